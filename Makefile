@@ -1,0 +1,33 @@
+# The single entry point: every target installs what it needs into .venv first.
+PY      ?= python3
+VENV    := .venv
+BIN     := $(VENV)/bin
+STAMP   := $(VENV)/.installed
+export PIP_DISABLE_PIP_VERSION_CHECK := 1
+
+.PHONY: demo test lint type check bench clean
+
+$(BIN)/python:
+	$(PY) -m venv $(VENV)
+
+$(STAMP): pyproject.toml | $(BIN)/python
+	$(BIN)/python -m pip install -q --upgrade pip
+	$(BIN)/python -m pip install -q -e ".[dev]"
+	touch $(STAMP)
+
+demo: $(STAMP)
+	$(BIN)/wsort capture --scenario ABC --out capture.png
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q -n auto -p no:cacheprovider
+
+lint: $(STAMP)
+	$(BIN)/ruff check wsort tests
+
+type: $(STAMP)
+	$(BIN)/mypy wsort
+
+check: lint type test
+
+clean:
+	rm -rf $(VENV) .pytest_cache capture.png capture.yaml

@@ -1,0 +1,55 @@
+# The sorting cell of the original course task. Base frame: x forward, y left, z up; metres; table top z = 0.
+version: 1
+robot: wx250s                      # data/robots/<robot>.yaml
+table:
+  x: [-0.15, 0.45]
+  y: [-0.30, 0.30]
+  thickness: 0.02
+  rgba: [0.78, 0.77, 0.74, 1.0]
+footprint:                         # the robot's mounting plate, kept clear
+  x: [-0.06, 0.06]
+  y: [-0.125, 0.125]
+recognition_area:                  # 18 x 30 cm
+  x: [0.13, 0.31]
+  y: [-0.15, 0.15]
+colors:                            # cube and pad colours (linear RGBA as rendered); add one here to add a colour
+  red:   {rgba: [0.80, 0.10, 0.10, 1.0]}
+  green: {rgba: [0.10, 0.62, 0.18, 1.0]}
+  blue:  {rgba: [0.10, 0.22, 0.80, 1.0]}
+pads:                              # placement areas, 10 cm along x, 9 cm along y
+  blue:  {center: [0.12, 0.245], size: [0.10, 0.09]}
+  red:   {center: [0.12, -0.245], size: [0.10, 0.09]}
+  green: {center: [0.40, 0.0], size: [0.10, 0.09]}
+pad_thickness: 0.001
+pad_color_scale: 0.55              # pads are drawn darker than the cubes of their colour
+cube:
+  edge: 0.02
+  mass: 0.010                      # kg; a sponge cube, weighted so the simulation stays stable
+  lateral_friction: 1.2
+  rolling_friction: 0.0001
+  spinning_friction: 0.001
+points:                            # named points of the course task (x, y)
+  A: [0.17, 0.10]
+  B: [0.27, 0.10]
+  C: [0.17, -0.10]
+  D: [0.27, -0.10]
+  E: [0.22, 0.00]
+capture_pose:                      # tool (ee_gripper_link) pose from which the wrist camera sees the recognition area
+  position: [0.15, 0.00, 0.30]
+  yaw_deg: 0.0                     # tool pointing straight down
+camera:
+  width: 640
+  height: 480
+  hfov_deg: 60.0
+  near: 0.01
+  far: 2.0
+limits:                            # the competition's "same maximum joint speed and acceleration", every arm joint
+  velocity: 1.5                    # rad/s
+  acceleration: 3.0                # rad/s^2
+gripper:
+  open_gap: 0.040                  # m, pad-to-pad, while approaching a cube
+  actuation_time: 0.25             # s, to close on a cube or open to release it
+  force: 5.0                       # N, finger force limit
+simulation:
+  rate_hz: 240
+  solver_iterations: 50

@@ -1,0 +1,32 @@
+# Cube placements. mode: all (every cube present at the start), sequential (the next cube appears at its
+# place once the previous one has left the recognition area), random (count cubes at random poses, from the seed).
+version: 1
+scenarios:
+  ABC:
+    description: blue at A, red at B, green at C
+    mode: all
+    cubes:
+      - {color: blue, at: A}
+      - {color: red, at: B}
+      - {color: green, at: C}
+  BCD:
+    description: blue at B, red at C, green at D
+    mode: all
+    cubes:
+      - {color: blue, at: B}
+      - {color: red, at: C}
+      - {color: green, at: D}
+  E:
+    description: blue, red, green placed at E one at a time
+    mode: sequential
+    cubes:
+      - {color: blue, at: E}
+      - {color: red, at: E}
+      - {color: green, at: E}
+  random:
+    description: N cubes of random colour and yaw inside the recognition area, not touching
+    mode: random
+    count: 3
+    colors: [red, green, blue]
+    min_gap: 0.015               # m between cube footprints (bounding circles)
+    border: 0.02                 # m kept clear inside the recognition area's edge

@@ -1,0 +1,7 @@
+"""``python -m wsort``."""
+
+import sys
+
+from wsort.cli import main
+
+sys.exit(main())

@@ -1,0 +1,9 @@
+"""The ``wsort`` command line: one thin command per stage, over the library.
+
+Each stage's commands live in their own module and register on :data:`wsort.cli.app.app`.
+"""
+
+from wsort.cli import capture as _capture  # noqa: F401  (registers the command)
+from wsort.cli.app import app, main
+
+__all__ = ["app", "main"]

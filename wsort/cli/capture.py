@@ -1,0 +1,50 @@
+"""``wsort capture``."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+from rich.table import Table
+
+from wsort.cli.app import app, console
+from wsort.cli.options import CellFile, Cubes, Distortion, Lighting, Noise, Scenario, Seed
+
+
+@app.command()
+def capture(
+    scenario: Scenario = "ABC",
+    seed: Seed = 0,
+    lighting: Lighting = "neutral",
+    cubes: Cubes = None,
+    distortion: Distortion = "0,0",
+    noise: Noise = 0.0,
+    camera: Annotated[str | None, typer.Option("--camera", help="Read from a real camera index N or a video/image file instead.")] = None,
+    out: Annotated[Path, typer.Option("--out", "-o", help="PNG to write; the sidecar YAML goes beside it.")] = Path("capture.png"),
+    cell_file: CellFile = None,
+) -> None:
+    """Move the arm to the capture pose and take a wrist-camera image (PNG + sidecar YAML)."""
+    from wsort.capture import capture_device, capture_sim
+    from wsort.config import load_cell, parse_float_list
+
+    cell = load_cell(cell_file)
+    k = parse_float_list(distortion, "--distortion", 2)
+    if camera is not None:
+        frame = capture_device(cell, camera)
+    else:
+        frame = capture_sim(cell, scenario, seed, lighting, cubes, (k[0], k[1]), noise)
+    png, side = frame.save(out)
+    console.print(f"wrote [bold]{png}[/] and [bold]{side}[/] ({frame.camera.width}x{frame.camera.height}, {frame.source})")
+    if frame.truth:
+        t = Table(title=f"ground truth: scenario {frame.scenario}, seed {frame.seed}, {frame.lighting} light")
+        for col in ("colour", "x [m]", "y [m]", "yaw [deg]", "pixel (u, v)"):
+            t.add_column(col, justify="right")
+        assert frame.T_camera_to_base is not None
+        for c in frame.truth:
+            uv = frame.camera.project(np.array(c.position) + [0, 0, 0], frame.T_camera_to_base, distort=True)[0]
+            t.add_row(c.color, f"{c.position[0]:.4f}", f"{c.position[1]:.4f}", f"{math.degrees(c.yaw):.1f}",
+                      f"({uv[0]:.1f}, {uv[1]:.1f})")
+        console.print(t)

@@ -1,0 +1,51 @@
+"""The project's exception types.
+
+Every expected failure raises a :class:`WsortError`; the CLI prints its message as one line and exits
+with code 2. Messages name the file, key or option at fault and what was expected.
+"""
+
+from __future__ import annotations
+
+
+class WsortError(Exception):
+    """Base class of every expected wsort failure (bad input, unreachable target, ...)."""
+
+
+class ConfigError(WsortError):
+    """A configuration or data file is missing, unreadable or invalid.
+
+    Attributes:
+        path: The file at fault.
+        key: Dotted key inside the file, or ``None`` for the file as a whole.
+    """
+
+    def __init__(self, path: object, key: str | None, problem: str) -> None:
+        self.path = str(path)
+        self.key = key
+        where = f"{self.path}: {key}" if key else self.path
+        super().__init__(f"{where}: {problem}")
+
+
+class InputError(WsortError):
+    """A command-line value or input file (image, video, camera) is invalid."""
+
+
+class UnreachableError(WsortError):
+    """No inverse-kinematics solution inside the joint limits reaches a target pose.
+
+    Attributes:
+        target: Human-readable name of the target, e.g. ``"grasp of red cube at (0.31, 0.15)"``.
+    """
+
+    def __init__(self, target: str, detail: str = "") -> None:
+        self.target = target
+        msg = f"unreachable: {target}"
+        super().__init__(f"{msg} ({detail})" if detail else msg)
+
+
+class PlanningError(WsortError):
+    """No collision-free, time-parametrizable path was found."""
+
+
+class DetectionError(WsortError):
+    """Vision could not find what a stage needs (e.g. the calibration cube)."""

@@ -1,0 +1,1 @@
+"""Kinematics, inverse kinematics, paths, collision checking and time-optimal timing."""

@@ -1,0 +1,266 @@
+"""A headless PyBullet world of the sorting cell: table, pads, arm, cubes, wrist and scene cameras.
+
+The world is deterministic for a given scenario and seed. Ground truth (``ground_truth``) is for
+scoring and tests only; the decision path sees the world through :meth:`SimWorld.capture` alone.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from wsort.sim._pybullet import p
+
+from wsort.camera import CubeTruth, Frame, PinholeCamera
+from wsort.config import Cell, CubePlacement, Lighting, Scenario, load_lighting
+from wsort.motion.kinematics import arm_kinematics, top_down_pose
+from wsort.scenarios import placements
+
+SETTLE_STEPS = 24  # physics steps to let freshly placed cubes settle before a capture
+ARM_FORCE = 200.0  # [N m] position-control force limit of the arm joints (the servos are far stronger than needed)
+ARM_POSITION_GAIN = 0.9
+ARM_VELOCITY_GAIN = 1.0
+
+
+@dataclass
+class SimCube:
+    """A cube body in the world."""
+
+    body: int
+    color: str
+    placement: CubePlacement
+
+
+class SimWorld:
+    """The simulated cell.
+
+    Args:
+        cell: The cell description.
+        lighting: Lighting preset name or object.
+        scenario: Scenario to populate the table with (``None``: empty table).
+        seed: Seed of random scenarios and of image noise.
+        cubes: Cube count for random scenarios (default: the scenario's).
+        distortion: Radial lens distortion (k1, k2) of the wrist camera.
+        noise: Standard deviation of Gaussian pixel noise [grey levels].
+    """
+
+    def __init__(self, cell: Cell, lighting: str | Lighting = "neutral", scenario: Scenario | None = None,
+                 seed: int = 0, cubes: int | None = None, distortion: tuple[float, float] = (0.0, 0.0),
+                 noise: float = 0.0) -> None:
+        self.cell = cell
+        self.lighting = load_lighting(lighting) if isinstance(lighting, str) else lighting
+        self.seed = seed
+        self.noise = noise
+        self.camera = PinholeCamera.from_spec(cell.camera, distortion)
+        self.kin = arm_kinematics(cell.robot)
+        self.dt = 1.0 / cell.sim_rate_hz  # [s]
+        self.time = 0.0  # simulated [s]
+        self._rng = np.random.default_rng(seed + 7919)
+        self.client = p.connect(p.DIRECT)
+        c = self.client
+        p.setTimeStep(self.dt, physicsClientId=c)
+        p.setGravity(0, 0, -9.81, physicsClientId=c)
+        p.setPhysicsEngineParameter(numSolverIterations=cell.solver_iterations, deterministicOverlappingPairs=1,
+                                    physicsClientId=c)
+        self.table = self._static_box(cell.table.center, cell.table.size, cell.table_thickness,
+                                      -cell.table_thickness, cell.table_rgba)
+        self.pads: dict[str, int] = {}
+        for name, pad in cell.pads.items():
+            rgba = list(cell.colors[name])
+            rgba[:3] = [v * cell.pad_color_scale for v in rgba[:3]]
+            self.pads[name] = self._static_box(pad.area.center, pad.area.size, cell.pad_thickness, 0.0, rgba)
+        self.robot = p.loadURDF(str(cell.robot.urdf), useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE,
+                                physicsClientId=c)
+        self.joint_index: dict[str, int] = {}
+        self.link_index: dict[str, int] = {"base_link": -1}
+        for j in range(p.getNumJoints(self.robot, physicsClientId=c)):
+            info = p.getJointInfo(self.robot, j, physicsClientId=c)
+            self.joint_index[info[1].decode()] = j
+            self.link_index[info[12].decode()] = j
+            p.changeDynamics(self.robot, j, linearDamping=0, angularDamping=0, physicsClientId=c)
+        self.arm_ids = [self.joint_index[n] for n in cell.robot.arm_joints]
+        self.finger_ids = [self.joint_index[n] for n in cell.robot.finger_joints]
+        for j in self.finger_ids:
+            p.changeDynamics(self.robot, j, lateralFriction=cell.cube.lateral_friction, physicsClientId=c)
+        self.gripper_gap = cell.gripper.open_gap  # commanded pad-to-pad opening [m]
+        self.set_arm(np.array(cell.robot.home))
+        self.set_gripper(self.gripper_gap, instant=True)
+        self.cubes: list[SimCube] = []
+        self._queue: list[CubePlacement] = []
+        self.scenario = scenario
+        if scenario is not None:
+            todo = placements(cell, scenario, seed, cubes)
+            if scenario.mode == "sequential":
+                self._queue = todo[1:]
+                todo = todo[:1]
+            for pl in todo:
+                self.spawn_cube(pl)
+            self.step(SETTLE_STEPS)
+
+    # ------------------------------------------------------------------ building
+    def _static_box(self, center_xy: Sequence[float], size_xy: Sequence[float], thickness: float, z_bottom: float,
+                    rgba: Sequence[float]) -> int:
+        c = self.client
+        half = [size_xy[0] / 2, size_xy[1] / 2, thickness / 2]
+        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=c)
+        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=list(rgba), physicsClientId=c)
+        return p.createMultiBody(0, col, vis, [center_xy[0], center_xy[1], z_bottom + thickness / 2],
+                                 physicsClientId=c)
+
+    def spawn_cube(self, pl: CubePlacement) -> SimCube:
+        """Put a cube on the table at ``pl`` (resting on the table top)."""
+        c, spec = self.client, self.cell.cube
+        half = [spec.edge / 2] * 3
+        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=c)
+        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=list(self.cell.colors[pl.color]),
+                                  physicsClientId=c)
+        orn = p.getQuaternionFromEuler([0, 0, pl.yaw])
+        body = p.createMultiBody(spec.mass, col, vis, [pl.x, pl.y, spec.edge / 2], orn, physicsClientId=c)
+        p.changeDynamics(body, -1, lateralFriction=spec.lateral_friction, rollingFriction=spec.rolling_friction,
+                         spinningFriction=spec.spinning_friction, physicsClientId=c)
+        cube = SimCube(body, pl.color, pl)
+        self.cubes.append(cube)
+        return cube
+
+    def add_obstacle(self, center: Sequence[float], size: Sequence[float], rgba: Sequence[float] = (0.5, 0.5, 0.5, 1)) -> int:
+        """A static box obstacle [m] (for tests of re-planning)."""
+        c = self.client
+        half = [s / 2 for s in size]
+        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=c)
+        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=list(rgba), physicsClientId=c)
+        return p.createMultiBody(0, col, vis, list(center), physicsClientId=c)
+
+    # ------------------------------------------------------------------ state
+    def set_arm(self, q: np.ndarray) -> None:
+        """Teleport the arm to ``q`` [rad] at rest and hold it there (set-up only, never during a task)."""
+        for j, v in zip(self.arm_ids, q, strict=True):
+            p.resetJointState(self.robot, j, float(v), 0.0, physicsClientId=self.client)
+        self.command_arm(q, np.zeros(len(q)))
+
+    def command_arm(self, q: np.ndarray, qd: np.ndarray) -> None:
+        """Position-control set point of the arm joints: positions [rad] and feed-forward velocities [rad/s]."""
+        n = len(self.arm_ids)
+        p.setJointMotorControlArray(self.robot, self.arm_ids, p.POSITION_CONTROL, targetPositions=list(map(float, q)),
+                                    targetVelocities=list(map(float, qd)), forces=[ARM_FORCE] * n,
+                                    positionGains=[ARM_POSITION_GAIN] * n, velocityGains=[ARM_VELOCITY_GAIN] * n,
+                                    physicsClientId=self.client)
+
+    def set_gripper(self, gap: float, instant: bool = False) -> None:
+        """Command the pad-to-pad opening [m]; the fingers move under the configured force limit."""
+        self.gripper_gap = gap
+        targets = self.cell.robot.finger_positions(gap)
+        for j, t in zip(self.finger_ids, targets, strict=True):
+            if instant:
+                p.resetJointState(self.robot, j, t, 0.0, physicsClientId=self.client)
+            p.setJointMotorControl2(self.robot, j, p.POSITION_CONTROL, targetPosition=t, force=self.cell.gripper.force,
+                                    maxVelocity=0.2, physicsClientId=self.client)
+
+    def arm_q(self) -> np.ndarray:
+        """Measured arm joint positions [rad]."""
+        states = p.getJointStates(self.robot, self.arm_ids, physicsClientId=self.client)
+        return np.array([s[0] for s in states])
+
+    def arm_qd(self) -> np.ndarray:
+        """Measured arm joint velocities [rad/s]."""
+        states = p.getJointStates(self.robot, self.arm_ids, physicsClientId=self.client)
+        return np.array([s[1] for s in states])
+
+    def finger_gap(self) -> float:
+        """Measured pad-to-pad opening [m]."""
+        states = p.getJointStates(self.robot, self.finger_ids, physicsClientId=self.client)
+        r = self.cell.robot
+        return sum(s[0] * sg for s, sg in zip(states, r.finger_sign, strict=True)) - 2 * r.finger_pad_offset
+
+    def step(self, n: int = 1) -> None:
+        for _ in range(n):
+            p.stepSimulation(physicsClientId=self.client)
+            self.time += self.dt
+        if self._queue:
+            self._release_next()
+
+    def _release_next(self) -> None:
+        """Sequential scenarios: the next cube appears once the previous one has left the recognition area."""
+        last = self.cubes[-1]
+        (x, y, _), _ = p.getBasePositionAndOrientation(last.body, physicsClientId=self.client)
+        if not self.cell.recognition_area.contains(x, y, -self.cell.cube.edge / 2):
+            self.spawn_cube(self._queue.pop(0))
+
+    @property
+    def pending(self) -> int:
+        """Cubes of a sequential scenario not yet on the table."""
+        return len(self._queue)
+
+    def cube_pose(self, cube: SimCube) -> tuple[np.ndarray, float]:
+        """Ground-truth centre [m] and yaw [rad] of a cube (scoring and tests only)."""
+        pos, orn = p.getBasePositionAndOrientation(cube.body, physicsClientId=self.client)
+        yaw = p.getEulerFromQuaternion(orn)[2]
+        return np.array(pos), yaw
+
+    def ground_truth(self) -> tuple[CubeTruth, ...]:
+        out = []
+        for cube in self.cubes:
+            pos, yaw = self.cube_pose(cube)
+            out.append(CubeTruth(cube.color, (float(pos[0]), float(pos[1]), float(pos[2])), yaw % (math.pi / 2)))
+        return tuple(out)
+
+    # ------------------------------------------------------------------ cameras
+    def capture_configuration(self) -> np.ndarray:
+        """The arm configuration of the capture pose (IK, closest to home)."""
+        x, y, z = self.cell.capture_position
+        T = top_down_pose(x, y, z, math.radians(self.cell.capture_yaw_deg))
+        return self.kin.ik(T, np.array(self.cell.robot.home), target="capture pose")
+
+    def render(self, T_camera_to_base: np.ndarray, camera: PinholeCamera) -> np.ndarray:
+        """Render an RGB image (H, W, 3) uint8 with the TinyRenderer from an optical-frame pose."""
+        # OpenGL's camera looks along its -z with +y up: the optical frame turned half a turn about x
+        T_gl_to_base = T_camera_to_base @ np.diag([1.0, -1.0, -1.0, 1.0])
+        view = np.linalg.inv(T_gl_to_base).flatten(order="F").tolist()
+        spec = self.cell.camera
+        proj = p.computeProjectionMatrixFOV(camera.vfov_deg, camera.width / camera.height, spec.near, spec.far)
+        L = self.lighting
+        d = np.array(L.direction) / np.linalg.norm(L.direction)
+        _, _, rgba, _, _ = p.getCameraImage(
+            camera.width, camera.height, view, proj, lightDirection=d.tolist(), lightColor=list(L.color),
+            lightDistance=2.0, shadow=0, lightAmbientCoeff=L.ambient, lightDiffuseCoeff=L.diffuse,
+            lightSpecularCoeff=L.specular, renderer=p.ER_TINY_RENDERER, flags=p.ER_NO_SEGMENTATION_MASK,
+            physicsClientId=self.client)
+        return np.asarray(rgba, dtype=np.uint8).reshape(camera.height, camera.width, 4)[:, :, :3].copy()
+
+    def capture(self) -> Frame:
+        """What the wrist camera sees now (with the lens distortion and noise of this world)."""
+        q = self.arm_q()
+        T_cam = self.kin.T_camera_to_base(q)
+        ideal = PinholeCamera(self.camera.width, self.camera.height, self.camera.K)
+        image = self.camera.distort_image(self.render(T_cam, ideal))
+        if self.noise > 0:
+            noisy = image.astype(np.float64) + self._rng.normal(0.0, self.noise, image.shape)
+            image = np.clip(np.rint(noisy), 0, 255).astype(np.uint8)
+        return Frame(image=image, camera=self.camera, T_camera_to_base=T_cam, T_tool_to_base=self.kin.T_tool_to_base(q),
+                     q=q, lighting=self.lighting.name, scenario=self.scenario.name if self.scenario else None,
+                     seed=self.seed, truth=self.ground_truth(), source="simulation")
+
+    def render_scene(self, width: int = 640, height: int = 480) -> np.ndarray:
+        """A fixed scene camera's view of the whole cell (for videos)."""
+        eye, target = np.array([0.75, -0.55, 0.65]), np.array([0.15, 0.0, 0.05])
+        z = eye - target
+        z /= np.linalg.norm(z)
+        x = np.cross([0.0, 0.0, 1.0], z)
+        x /= np.linalg.norm(x)
+        y = np.cross(z, x)
+        T_gl = np.eye(4)
+        T_gl[:3, 0], T_gl[:3, 1], T_gl[:3, 2], T_gl[:3, 3] = x, y, z, eye
+        f = (width / 2) / math.tan(math.radians(25))
+        cam = PinholeCamera(width, height, np.array([[f, 0, width / 2], [0, f, height / 2], [0, 0, 1]]))
+        return self.render(T_gl @ np.diag([1.0, -1.0, -1.0, 1.0]), cam)
+
+    def close(self) -> None:
+        if p.isConnected(self.client):
+            p.disconnect(self.client)
+
+    def __enter__(self) -> SimWorld:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
