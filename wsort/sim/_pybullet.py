@@ -1,29 +1,36 @@
-"""Import pybullet without its build-time banner on stdout (it would corrupt ``--json`` output)."""
+"""Import pybullet without its build-time banner (printed from C on import)."""
 
 from __future__ import annotations
 
 import contextlib
+import ctypes
 import os
 import sys
+from types import ModuleType
 
 
-def _import_quietly():  # type: ignore[no-untyped-def]
-    try:
-        fd = sys.stdout.fileno()
-    except (AttributeError, OSError, ValueError):  # stdout replaced (tests, notebooks): nothing to hide
-        import pybullet
-
-        return pybullet
-    sys.stdout.flush()
-    saved = os.dup(fd)
+def _import_quietly() -> ModuleType:
+    fds = []
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+            fds.append(stream.fileno())
+        except (AttributeError, OSError, ValueError):  # stream replaced (tests, notebooks)
+            pass
+    saved = [os.dup(fd) for fd in fds]
     devnull = os.open(os.devnull, os.O_WRONLY)
     try:
-        os.dup2(devnull, fd)
+        for fd in fds:
+            os.dup2(devnull, fd)
         import pybullet
+
+        with contextlib.suppress(Exception):  # the banner may sit in C's stdio buffer
+            ctypes.CDLL(None).fflush(None)
     finally:
-        with contextlib.suppress(OSError):
-            os.dup2(saved, fd)
-        os.close(saved)
+        for fd, s in zip(fds, saved, strict=True):
+            with contextlib.suppress(OSError):
+                os.dup2(s, fd)
+            os.close(s)
         os.close(devnull)
     return pybullet
 
