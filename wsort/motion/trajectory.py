@@ -1,0 +1,65 @@
+"""A timed joint trajectory: the contract between motion planning and execution."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Joint positions, velocities and accelerations sampled at increasing times.
+
+    Attributes:
+        t: Sample times [s], shape (N,), ``t[0] == 0``.
+        q: Positions [rad], shape (N, n).
+        qd: Velocities [rad/s], shape (N, n).
+        qdd: Accelerations [rad/s^2], shape (N, n).
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+
+    def __post_init__(self) -> None:
+        n = len(self.t)
+        if n < 1 or self.q.shape[0] != n or self.qd.shape != self.q.shape or self.qdd.shape != self.q.shape:
+            raise ValueError("Trajectory arrays must share their first dimension (N) and q, qd, qdd their shape")
+        if n > 1 and np.any(np.diff(self.t) <= 0):
+            raise ValueError("Trajectory times must increase strictly")
+
+    @property
+    def duration(self) -> float:
+        """[s]"""
+        return float(self.t[-1])
+
+    @property
+    def start(self) -> np.ndarray:
+        return self.q[0]
+
+    @property
+    def end(self) -> np.ndarray:
+        return self.q[-1]
+
+    def sample(self, time: float) -> tuple[np.ndarray, np.ndarray]:
+        """Position [rad] and velocity [rad/s] at ``time`` [s] (clamped to the ends; linear between samples)."""
+        if time <= self.t[0]:
+            return self.q[0].copy(), self.qd[0].copy()
+        if time >= self.t[-1]:
+            return self.q[-1].copy(), np.zeros_like(self.qd[-1])
+        i = int(np.searchsorted(self.t, time) - 1)
+        a = (time - self.t[i]) / (self.t[i + 1] - self.t[i])
+        q = (1 - a) * self.q[i] + a * self.q[i + 1]
+        qd = (1 - a) * self.qd[i] + a * self.qd[i + 1]
+        return q, qd
+
+    @classmethod
+    def hold(cls, q: np.ndarray, duration: float = 0.0) -> Trajectory:
+        """Standing still at ``q`` for ``duration`` [s]."""
+        q = np.asarray(q, dtype=float)
+        z = np.zeros_like(q)
+        if duration <= 0:
+            return cls(np.zeros(1), q[None], z[None], z[None])
+        return cls(np.array([0.0, duration]), np.stack([q, q]), np.stack([z, z]), np.stack([z, z]))
