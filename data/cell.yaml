@@ -52,4 +52,4 @@ gripper:
   force: 5.0                       # N, finger force limit
 simulation:
   rate_hz: 240
-  solver_iterations: 50
+  solver_iterations: 150            # see wsort/sim/world.py SOLVER_RESIDUAL_THRESHOLD (measured in tests/test_robot.py)

@@ -33,3 +33,12 @@ def resolve(path: str | Path) -> Path:
     """Resolve a path named inside a data file (e.g. ``urdf/wx250s.urdf``) against the project root."""
     p = Path(path)
     return p if p.is_absolute() else project_root() / p
+
+
+def calib_path(name: str) -> Path:
+    """Default location of a calibration file: ``./calib/<name>`` if present, else the shipped default."""
+    local = Path("calib") / name
+    if local.exists():
+        return local
+    shipped = project_root() / "calib" / name
+    return shipped if shipped.exists() else local

@@ -11,17 +11,32 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from wsort.sim._pybullet import p
 
 from wsort.camera import CubeTruth, Frame, PinholeCamera
 from wsort.config import Cell, CubePlacement, Lighting, Scenario, load_lighting
 from wsort.motion.kinematics import arm_kinematics, top_down_pose
 from wsort.scenarios import placements
+from wsort.sim._pybullet import p
 
+# The solver stops iterating once its residual drops below this. PyBullet's default (1e-7) stops early and
+# leaves ~5e-6 rad of noise on the arm joints, which second differences at 240 Hz turn into up to 8 % of the
+# acceleration limit; at 1e-12 (with cell.yaml's 150 iterations) the arm lands within ~2e-8 rad of its set
+# points, also while it lifts a squeezed cube off the table (100 iterations: 1e-5 rad spikes there).
+SOLVER_RESIDUAL_THRESHOLD = 1e-12
 SETTLE_STEPS = 24  # physics steps to let freshly placed cubes settle before a capture
 ARM_FORCE = 200.0  # [N m] position-control force limit of the arm joints (the servos are far stronger than needed)
-ARM_POSITION_GAIN = 0.9
+# PyBullet's joint motor asks the solver for the joint velocity
+#     v_next = kp * (q_target - q) / dt + qd + kd * (qd_target - qd)     (qd: the current velocity)
+# so with kd = 1 the current velocity drops out and with kp = 1 the position error is removed in one step:
+# the joint ends the step at q_target + dt * qd_target. wsort.robot feeds q(t_k) and the secant velocity
+# (q(t_k+1) - q(t_k)) / dt, so the arm lands on every 240 Hz sample of the trajectory (measured error ~2e-8 rad)
+# and the measured motion keeps the trajectory's velocity and acceleration bounds (see tests/test_robot.py).
+ARM_POSITION_GAIN = 1.0
 ARM_VELOCITY_GAIN = 1.0
+FINGER_SPEED = 0.08  # [m/s] per finger: closes on a cube in ~0.13 s, slow enough not to shove it
+# The real gripper drives both fingers from one servo. Without that coupling two force-limited fingers
+# squeezing a cube float freely along the closing axis and the arm's accelerations shake the cube loose.
+FINGER_COUPLING_FORCE = 100.0  # [N] force limit of the gear constraint that mirrors the fingers
 
 
 @dataclass
@@ -63,7 +78,7 @@ class SimWorld:
         p.setTimeStep(self.dt, physicsClientId=c)
         p.setGravity(0, 0, -9.81, physicsClientId=c)
         p.setPhysicsEngineParameter(numSolverIterations=cell.solver_iterations, deterministicOverlappingPairs=1,
-                                    physicsClientId=c)
+                                    solverResidualThreshold=SOLVER_RESIDUAL_THRESHOLD, physicsClientId=c)
         self.table = self._static_box(cell.table.center, cell.table.size, cell.table_thickness,
                                       -cell.table_thickness, cell.table_rgba)
         self.pads: dict[str, int] = {}
@@ -83,11 +98,21 @@ class SimWorld:
         self.arm_ids = [self.joint_index[n] for n in cell.robot.arm_joints]
         self.finger_ids = [self.joint_index[n] for n in cell.robot.finger_joints]
         for j in self.finger_ids:
-            p.changeDynamics(self.robot, j, lateralFriction=cell.cube.lateral_friction, physicsClientId=c)
+            # friction anchors keep the static-friction contact points in place from step to step; without them a
+            # squeezed cube creeps in the grasp under the arm's accelerations (~9 mm over a carry, then drops)
+            p.changeDynamics(self.robot, j, lateralFriction=cell.cube.lateral_friction, frictionAnchor=1,
+                             physicsClientId=c)
+        if len(self.finger_ids) == 2:  # mirror the fingers (gear ratio 1 on opposite joint signs)
+            left, right = self.finger_ids
+            gear = p.createConstraint(self.robot, left, self.robot, right, p.JOINT_GEAR, [0, 1, 0], [0, 0, 0],
+                                      [0, 0, 0], physicsClientId=c)
+            ratio = -cell.robot.finger_sign[1] / cell.robot.finger_sign[0]
+            p.changeConstraint(gear, gearRatio=ratio, maxForce=FINGER_COUPLING_FORCE, erp=0.2, physicsClientId=c)
         self.gripper_gap = cell.gripper.open_gap  # commanded pad-to-pad opening [m]
         self.set_arm(np.array(cell.robot.home))
         self.set_gripper(self.gripper_gap, instant=True)
         self.cubes: list[SimCube] = []
+        self.obstacles: list[int] = []  # bodies added by add_obstacle
         self._queue: list[CubePlacement] = []
         self.scenario = scenario
         if scenario is not None:
@@ -119,10 +144,15 @@ class SimWorld:
         orn = p.getQuaternionFromEuler([0, 0, pl.yaw])
         body = p.createMultiBody(spec.mass, col, vis, [pl.x, pl.y, spec.edge / 2], orn, physicsClientId=c)
         p.changeDynamics(body, -1, lateralFriction=spec.lateral_friction, rollingFriction=spec.rolling_friction,
-                         spinningFriction=spec.spinning_friction, physicsClientId=c)
+                         spinningFriction=spec.spinning_friction, frictionAnchor=1, physicsClientId=c)
         cube = SimCube(body, pl.color, pl)
         self.cubes.append(cube)
         return cube
+
+    def remove_cube(self, cube: SimCube) -> None:
+        """Take a cube off the table (a person removing it)."""
+        p.removeBody(cube.body, physicsClientId=self.client)
+        self.cubes.remove(cube)
 
     def add_obstacle(self, center: Sequence[float], size: Sequence[float], rgba: Sequence[float] = (0.5, 0.5, 0.5, 1)) -> int:
         """A static box obstacle [m] (for tests of re-planning)."""
@@ -130,7 +160,9 @@ class SimWorld:
         half = [s / 2 for s in size]
         col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=c)
         vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=list(rgba), physicsClientId=c)
-        return p.createMultiBody(0, col, vis, list(center), physicsClientId=c)
+        body = p.createMultiBody(0, col, vis, list(center), physicsClientId=c)
+        self.obstacles.append(body)
+        return body
 
     # ------------------------------------------------------------------ state
     def set_arm(self, q: np.ndarray) -> None:
@@ -147,15 +179,31 @@ class SimWorld:
                                     positionGains=[ARM_POSITION_GAIN] * n, velocityGains=[ARM_VELOCITY_GAIN] * n,
                                     physicsClientId=self.client)
 
-    def set_gripper(self, gap: float, instant: bool = False) -> None:
-        """Command the pad-to-pad opening [m]; the fingers move under the configured force limit."""
+    def set_gripper(self, gap: float, instant: bool = False, speed: float = FINGER_SPEED) -> None:
+        """Command the pad-to-pad opening [m]; the fingers move under the configured force limit.
+
+        Args:
+            gap: Pad-to-pad opening [m]; below :attr:`closed_gap` the fingers stop at their joint limits.
+            instant: Teleport the fingers there (set-up only).
+            speed: Finger speed limit [m/s] per finger.
+        """
         self.gripper_gap = gap
         targets = self.cell.robot.finger_positions(gap)
         for j, t in zip(self.finger_ids, targets, strict=True):
             if instant:
                 p.resetJointState(self.robot, j, t, 0.0, physicsClientId=self.client)
             p.setJointMotorControl2(self.robot, j, p.POSITION_CONTROL, targetPosition=t, force=self.cell.gripper.force,
-                                    maxVelocity=0.2, physicsClientId=self.client)
+                                    maxVelocity=speed, physicsClientId=self.client)
+
+    @property
+    def closed_gap(self) -> float:
+        """Pad-to-pad opening [m] of the fully closed gripper (fingers at their joint limits)."""
+        r = self.cell.robot
+        closed = []
+        for j, sign in zip(self.finger_ids, r.finger_sign, strict=True):
+            lower, upper = p.getJointInfo(self.robot, j, physicsClientId=self.client)[8:10]
+            closed.append(min(sign * lower, sign * upper))
+        return sum(closed) - 2 * r.finger_pad_offset
 
     def arm_q(self) -> np.ndarray:
         """Measured arm joint positions [rad]."""
@@ -188,6 +236,11 @@ class SimWorld:
             self.spawn_cube(self._queue.pop(0))
 
     @property
+    def pending_placements(self) -> tuple[CubePlacement, ...]:
+        """Cubes of a sequential scenario not yet on the table (scoring only)."""
+        return tuple(self._queue)
+
+    @property
     def pending(self) -> int:
         """Cubes of a sequential scenario not yet on the table."""
         return len(self._queue)
@@ -197,6 +250,57 @@ class SimWorld:
         pos, orn = p.getBasePositionAndOrientation(cube.body, physicsClientId=self.client)
         yaw = p.getEulerFromQuaternion(orn)[2]
         return np.array(pos), yaw
+
+    def link_pose(self, link: str) -> np.ndarray:
+        """Ground-truth T_link_to_base [m] of a robot link (URDF link frame), shape (4, 4)."""
+        if link not in self.link_index:
+            raise ValueError(f"unknown robot link {link!r}; links: {', '.join(self.link_index)}")
+        i = self.link_index[link]
+        if i < 0:
+            pos, orn = p.getBasePositionAndOrientation(self.robot, physicsClientId=self.client)
+        else:
+            pos, orn = p.getLinkState(self.robot, i, computeForwardKinematics=True, physicsClientId=self.client)[4:6]
+        T = np.eye(4)
+        T[:3, :3] = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
+        T[:3, 3] = pos
+        return T
+
+    def body_pose(self, body: int) -> np.ndarray:
+        """Ground-truth T_body_to_base [m] of a body's base, shape (4, 4)."""
+        pos, orn = p.getBasePositionAndOrientation(body, physicsClientId=self.client)
+        T = np.eye(4)
+        T[:3, :3] = np.array(p.getMatrixFromQuaternion(orn)).reshape(3, 3)
+        T[:3, 3] = pos
+        return T
+
+    def body_name(self, body: int) -> str:
+        """``robot``, ``table``, ``pad:<color>``, ``cube:<i>`` (index in :attr:`cubes`), ``obstacle:<i>``."""
+        if body == self.robot:
+            return "robot"
+        if body == self.table:
+            return "table"
+        for color, pad in self.pads.items():
+            if body == pad:
+                return f"pad:{color}"
+        for i, cube in enumerate(self.cubes):
+            if body == cube.body:
+                return f"cube:{i}"
+        if body in self.obstacles:
+            return f"obstacle:{self.obstacles.index(body)}"
+        return f"body:{body}"
+
+    def robot_contacts(self) -> list[tuple[str, str, float]]:
+        """Ground truth: contacts of the robot after the last step (scoring and tests only).
+
+        Returns:
+            (robot link name, other body name, normal force [N]) per contact point, the other body's
+            name as :meth:`body_name` gives it (``robot`` for a self-contact).
+        """
+        names = {i: n for n, i in self.link_index.items()}
+        out = []
+        for cp in p.getContactPoints(bodyA=self.robot, physicsClientId=self.client):
+            out.append((names[cp[3]], self.body_name(cp[2]), float(cp[9])))
+        return out
 
     def ground_truth(self) -> tuple[CubeTruth, ...]:
         out = []

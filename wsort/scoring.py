@@ -1,0 +1,111 @@
+"""Scoring from physics: where every cube really ended up, and what touched what.
+
+The only module that reads the simulator's ground truth (besides tests): the decision path never does.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from wsort.config import Cell
+from wsort.sim.world import SimCube, SimWorld
+
+RESTING_HEIGHT_TOLERANCE = 0.003  # [m] a cube's centre this close to half an edge above its support rests on it
+INSIDE_MARGIN = 0.01  # [m] how far inside every pad edge a placed cube's centre must be
+
+
+@dataclass(frozen=True)
+class CubeScore:
+    """One cube's fate.
+
+    Attributes:
+        color: Its colour.
+        start: Where it was placed [m], (x, y, z).
+        final: Where physics has it at the end [m].
+        pad: The pad it rests on, else ``None``.
+        sorted: ``pad == color``.
+        inset_m: Distance of its centre inside the nearest edge of that pad [m] (``None`` off every pad).
+    """
+
+    color: str
+    start: tuple[float, float, float]
+    final: tuple[float, float, float]
+    pad: str | None
+    sorted: bool
+    inset_m: float | None
+
+
+def score_cube(world: SimWorld, cube: SimCube) -> CubeScore:
+    T = world.body_pose(cube.body)
+    x, y, z = (float(v) for v in T[:3, 3])
+    pad = cube_on_pad(world, cube)
+    inset = None
+    if pad is not None:
+        a = world.cell.pads[pad].area
+        inset = min(x - a.x[0], a.x[1] - x, y - a.y[0], a.y[1] - y)
+    pl = cube.placement
+    return CubeScore(cube.color, (pl.x, pl.y, world.cell.cube.edge / 2), (x, y, z), pad, pad == cube.color, inset)
+
+
+def score(world: SimWorld) -> list[CubeScore]:
+    """Every cube of the run, including those of a sequential scenario that never appeared (not sorted)."""
+    scores = [score_cube(world, c) for c in world.cubes]
+    for pl in world.pending_placements:
+        start = (pl.x, pl.y, world.cell.cube.edge / 2)
+        scores.append(CubeScore(pl.color, start, start, None, False, None))
+    return scores
+
+
+
+
+def contacts(world: SimWorld) -> list[tuple[str, str]]:
+    """Ground truth: distinct (robot link name, other body name) pairs in contact after the last step.
+
+    Bodies are named ``table``, ``pad:<color>``, ``cube:<i>`` (index in ``world.cubes``), ``obstacle:<i>``.
+    Scoring and tests only.
+    """
+    return sorted({(link, other) for link, other, _ in world.robot_contacts()})
+
+
+def cube_in_tool(world: SimWorld, cube: SimCube) -> np.ndarray:
+    """Ground truth: T_cube_to_tool [m], shape (4, 4), the cube's pose in the tool frame (scoring and tests)."""
+    T_tool_to_base = world.link_pose(world.cell.robot.tool_frame)
+    return np.linalg.inv(T_tool_to_base) @ world.body_pose(cube.body)
+
+
+def cube_on_pad(world: SimWorld, cube: SimCube, cell: Cell | None = None) -> str | None:
+    """Ground truth: the colour of the pad whose area contains the cube's centre, the cube resting on it.
+
+    Resting: upright (within a few degrees) with its centre half an edge above the pad top. Scoring only.
+
+    Returns:
+        The pad colour, or ``None`` (off every pad, tipped over, held, or in the air).
+    """
+    cell = cell or world.cell
+    T = world.body_pose(cube.body)
+    x, y, z = T[:3, 3]
+    rest_z = cell.pad_thickness + cell.cube.edge / 2
+    if abs(z - rest_z) > RESTING_HEIGHT_TOLERANCE or not _upright(T[:3, :3]):
+        return None
+    for color, pad in cell.pads.items():
+        if pad.area.contains(x, y):
+            return color
+    return None
+
+
+def inside_margin(world: SimWorld, cube: SimCube, cell: Cell | None = None, margin: float = INSIDE_MARGIN) -> bool:
+    """Ground truth: the cube rests on a pad with its centre at least ``margin`` [m] inside every edge."""
+    cell = cell or world.cell
+    color = cube_on_pad(world, cube, cell)
+    if color is None:
+        return False
+    x, y = world.body_pose(cube.body)[:2, 3]
+    return cell.pads[color].area.contains(x, y, margin)
+
+
+def _upright(R_cube_to_base: np.ndarray, tol_rad: float = math.radians(5)) -> bool:
+    """Some face of the cube points up within ``tol_rad``."""
+    return float(np.max(np.abs(R_cube_to_base[2, :]))) >= math.cos(tol_rad)
