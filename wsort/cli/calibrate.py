@@ -1,0 +1,68 @@
+"""``wsort calibrate``."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.table import Table
+
+from wsort.cli.app import app, console
+from wsort.cli.options import CellFile, Distortion, Lighting, Noise, Seed
+
+
+@app.command()
+def calibrate(
+    points: Annotated[int, typer.Option("--points", "-n", min=2, help="Calibration points spread over the recognition area.")] = 5,
+    method: Annotated[str, typer.Option("--method", "-m", help="Model to save: homography (default, exact for a pinhole camera), affine or regression (the course's).")] = "homography",
+    lighting: Lighting = "neutral",
+    seed: Seed = 0,
+    distortion: Distortion = "0,0",
+    noise: Noise = 0.0,
+    undistort: Annotated[bool, typer.Option("--undistort/--no-undistort", help="Undistort detections with the known intrinsics before fitting.")] = True,
+    holdout: Annotated[int, typer.Option("--holdout", min=1, help="Held-out test points (not used for fitting).")] = 8,
+    color: Annotated[str, typer.Option("--color", help="Colour of the calibration cube.")] = "red",
+    vision: Annotated[Path | None, typer.Option("--vision", help="HSV thresholds (default: calib/vision.yaml).")] = None,
+    interactive: Annotated[bool, typer.Option("--interactive", help="Prompt a person to place the cube at each point (real rig).")] = False,
+    out: Annotated[Path, typer.Option("--out", "-o", help="Calibration file to write.")] = Path("calib/calibration.yaml"),
+    cell_file: CellFile = None,
+) -> None:
+    """Calibrate pixel -> table automatically: visit points, place the cube, detect it, fit, verify on held-out points."""
+    from wsort.calibration import METHODS, PUBLISHED_MM, run_calibration, save_calibration
+    from wsort.config import load_cell, parse_float_list
+    from wsort.errors import InputError
+
+    if method not in METHODS:
+        raise InputError(f"--method: {method!r} is not one of: {', '.join(METHODS)}")
+    cell = load_cell(cell_file)
+    k = parse_float_list(distortion, "--distortion", 2)
+    if out == Path("calib/calibration.yaml"):
+        out.parent.mkdir(exist_ok=True)
+
+    def prompt(message: str) -> None:
+        typer.prompt(message, default="", show_default=False)
+
+    with console.status("calibrating…") as status:
+        run = run_calibration(cell, points=points, method=method, lighting=lighting, seed=seed, distortion=(k[0], k[1]),
+                              noise=noise, vision_path=vision, color=color, undistort=undistort, holdout=holdout,
+                              prompt=prompt if interactive else None, progress=lambda s: status.update(s))
+    path = save_calibration(run.calibration, out)
+
+    t = Table(title=f"held-out points, {method} (fitted on {points} points)")
+    for col in ("point", "x [m]", "y [m]", "pixel (u, v)", "error [mm]"):
+        t.add_column(col, justify="right")
+    for i, (obs, e) in enumerate(zip(run.heldout, run.errors_mm[method], strict=True)):
+        t.add_row(str(i + 1), f"{obs.xy[0]:.3f}", f"{obs.xy[1]:.3f}", f"({obs.uv[0]:.2f}, {obs.uv[1]:.2f})", f"{e:.3f}")
+    console.print(t)
+    cond = f"distortion {k[0]:g},{k[1]:g}, {'undistorted' if undistort else 'not undistorted'}, noise {noise:g}, {lighting} light"
+    s = Table(title=f"every method on the same points ({cond}) beside the published figures")
+    for col in ("method", "mean [mm]", "max [mm]"):
+        s.add_column(col, justify="right")
+    for m, e in run.errors_mm.items():
+        mark = " (saved)" if m == method else ""
+        s.add_row(f"wsort {m}{mark}", f"{e.mean():.3f}", f"{e.max():.3f}")
+    for name, (mean, mx) in PUBLISHED_MM.items():
+        s.add_row(f"published: {name}", f"{mean:.1f}", f"{mx:.1f}")
+    console.print(s)
+    console.print(f"wrote [bold]{path}[/]")

@@ -1,0 +1,130 @@
+"""``wsort sort``."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.live import Live
+from rich.table import Table
+
+from wsort.cli.app import app, console
+from wsort.cli.options import CellFile, Cubes, Lighting, Seed
+
+COURSE_TASKS = ("ABC", "E", "BCD", "random")  # --scenario all, in the course's order
+PLANNERS = ("wsort", "stop-and-go", "moveit-defaults")
+
+
+def planner_options(name: str) -> Any:
+    """PlannerOptions of a named planner: wsort's, or one of the baselines."""
+    from wsort.errors import InputError
+    from wsort.motion.planner import PlannerOptions
+
+    if name == "wsort":
+        return PlannerOptions()
+    if name == "stop-and-go":
+        return PlannerOptions(stop_at_waypoints=True)
+    if name == "moveit-defaults":
+        return PlannerOptions(stop_at_waypoints=True, velocity_scale=0.1, acceleration_scale=0.1)
+    raise InputError(f"--planner: {name!r} is not one of: {', '.join(PLANNERS)}")
+
+
+def parse_limit(text: str | None, option: str) -> float | list[float] | None:
+    from wsort.config import parse_float_list
+
+    if text is None:
+        return None
+    vals = parse_float_list(text, option)
+    return vals[0] if len(vals) == 1 else vals
+
+
+@app.command()
+def sort(
+    scenario: Annotated[str, typer.Option("--scenario", "-s", help="ABC, BCD, E, random, or all (the course's tasks in order).")] = "ABC",
+    seed: Seed = 0,
+    cubes: Cubes = None,
+    lighting: Lighting = "neutral",
+    vmax: Annotated[str | None, typer.Option("--vmax", help="Joint velocity limit [rad/s]: one value or one per joint.")] = None,
+    amax: Annotated[str | None, typer.Option("--amax", help="Joint acceleration limit [rad/s^2]: one value or one per joint.")] = None,
+    planner: Annotated[str, typer.Option("--planner", help="wsort, or a baseline: stop-and-go, moveit-defaults.")] = "wsort",
+    vision: Annotated[Path | None, typer.Option("--vision", help="HSV thresholds (default: calib/vision.yaml).")] = None,
+    calib: Annotated[Path | None, typer.Option("--calib", help="Pixel -> table calibration (default: calib/calibration.yaml).")] = None,
+    out: Annotated[Path, typer.Option("--out", "-o", help="Results YAML.")] = Path("results.yaml"),
+    log: Annotated[Path | None, typer.Option("--log", help="Joint log CSV: one row per simulation step.")] = None,
+    video: Annotated[Path | None, typer.Option("--video", help="Record the run (scene camera + wrist inset, 30 fps).")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON instead of tables.")] = False,
+    cell_file: CellFile = None,
+) -> None:
+    """See, pick and place every cube on the pad of its colour until the recognition area is empty.
+
+    Exit code 0 when every cube ended on its pad (measured in physics), 1 when any did not, 2 for bad input.
+    """
+    from wsort.config import atomic_write_text, dump_yaml, get_scenario, load_cell
+    from wsort.sortrun import run_sort
+
+    cell = load_cell(cell_file).with_limits(parse_limit(vmax, "--vmax"), parse_limit(amax, "--amax"))
+    names = list(COURSE_TASKS) if scenario == "all" else [scenario]
+    for n in names:
+        get_scenario(cell, n)  # fail early, before anything runs
+    opts = planner_options(planner)
+    results = []
+    for n in names:
+        suffix = f"-{n}" if len(names) > 1 else ""
+        log_path = log.with_name(f"{log.stem}{suffix}{log.suffix}") if log else None
+        video_path = video.with_name(f"{video.stem}{suffix}{video.suffix}") if video else None
+        status = _Status(n)
+        with Live(status.render(), console=console, transient=True, disable=as_json) as live:
+            def on_event(ev: Any, live: Live = live, status: _Status = status) -> None:
+                status.update(ev)
+                live.update(status.render())
+
+            res = run_sort(cell, n, seed=seed, cubes=cubes, lighting=lighting, vision_path=vision, calibration_path=calib,
+                           planner=opts, log_path=log_path, video_path=video_path, on_event=on_event)
+        results.append(res)
+        if not as_json:
+            _summary(res, planner)
+    doc: dict[str, Any] = results[0].to_yaml() if len(results) == 1 else {
+        "version": 1, "scenario": "all", "success": all(r.success for r in results), "runs": [r.to_yaml() for r in results]}
+    atomic_write_text(out, "# wsort sort: results (physics-scored)\n" + dump_yaml(doc))
+    if as_json:
+        console.print_json(json.dumps(doc))
+    else:
+        console.print(f"wrote [bold]{out}[/]" + (f", {log}" if log else "") + (f", {video}" if video else ""))
+    raise typer.Exit(0 if all(r.success for r in results) else 1)
+
+
+class _Status:
+    def __init__(self, scenario: str) -> None:
+        self.scenario = scenario
+        self.state = "start"
+        self.message = ""
+        self.t = 0.0
+        self.placed = 0
+
+    def update(self, ev: Any) -> None:
+        self.state, self.message, self.t = ev.state, ev.message, ev.t
+        if ev.state == "verify_place" and ev.message.startswith("released"):
+            self.placed += 1
+
+    def render(self) -> Table:
+        t = Table.grid(padding=(0, 2))
+        t.add_row(f"[bold]{self.scenario}[/]", f"t = {self.t:6.2f} s", f"[cyan]{self.state}[/]",
+                  f"{self.placed} placed", self.message[:70])
+        return t
+
+
+def _summary(res: Any, planner: str) -> None:
+    t = Table(title=f"{res.scenario} (seed {res.seed}, {res.lighting} light, {planner}): "
+                    f"{'[green]all sorted[/]' if res.success else '[red]NOT all sorted[/]'}")
+    for col in ("colour", "start (x, y) [m]", "final (x, y) [m]", "pad", "sorted"):
+        t.add_column(col, justify="right")
+    for c in res.cubes:
+        t.add_row(c.color, f"({c.start[0]:.3f}, {c.start[1]:.3f})", f"({c.final[0]:.3f}, {c.final[1]:.3f})",
+                  c.pad or "-", "yes" if c.sorted else "[red]no[/]")
+    console.print(t)
+    console.print(f"task time [bold]{res.task_time_s:.2f} s[/] (lower bound {res.lower_bound_s:.2f} s, "
+                  f"ratio {res.ratio:.3f}), {res.picks} picks, {res.retries} retries, wall time {res.wall_time_s:.2f} s")
+    for s in res.skipped:
+        console.print(f"[yellow]skipped:[/] {s}")

@@ -1,0 +1,250 @@
+"""``wsort tune-hsv`` and ``wsort detect``."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+from typing import TYPE_CHECKING, Annotated
+
+import typer
+from rich.table import Table
+
+from wsort.cli.app import app, console, err_console
+from wsort.cli.options import CellFile, Cubes, Distortion, Lighting, Noise, Scenario, Seed
+from wsort.errors import InputError
+
+if TYPE_CHECKING:
+    from wsort.vision import VisionConfig
+
+DEFAULT_VISION = Path("calib/vision.yaml")
+
+Image = Annotated[Path | None, typer.Argument(help="Input image (PNG; a capture's sidecar YAML beside it is used).")]
+
+
+def _vision_default() -> Path:
+    """``calib/vision.yaml`` in the working folder, else the one shipped with the project."""
+    from wsort.resources import calib_path
+
+    return calib_path("vision.yaml")
+
+
+def _parse_roi(text: str) -> tuple[int, int, int, int]:
+    parts = [t.strip() for t in text.split(",")]
+    try:
+        x, y, w, h = (int(t) for t in parts)
+    except ValueError:
+        raise InputError(f"--roi: expected four integers x,y,w,h [px], got {text!r}") from None
+    if w <= 0 or h <= 0:
+        raise InputError(f"--roi: the ROI {text!r} is empty (width and height must be > 0)")
+    if x < 0 or y < 0:
+        raise InputError(f"--roi: x and y must be >= 0, got {text!r}")
+    return x, y, w, h
+
+
+def _hue_range_text(lo: float, hi: float) -> str:
+    return f"{lo:.1f}-{hi:.1f}"
+
+
+@app.command("tune-hsv")
+def tune_hsv(
+    image: Image = None,
+    color: Annotated[str | None, typer.Option("--color", help="Colour to set by hand (with --hmin/--hmax ...).")] = None,
+    hmin: Annotated[float | None, typer.Option("--hmin", min=0.0, max=360.0, help="Hue low bound [deg], 0-360 (hmin > hmax wraps through 0).")] = None,
+    hmax: Annotated[float | None, typer.Option("--hmax", min=0.0, max=360.0, help="Hue high bound [deg], 0-360 (hmin > hmax wraps through 0).")] = None,
+    smin: Annotated[int | None, typer.Option("--smin", min=0, max=255, help="Saturation low bound, 0-255.")] = None,
+    smax: Annotated[int | None, typer.Option("--smax", min=0, max=255, help="Saturation high bound, 0-255.")] = None,
+    vmin: Annotated[int | None, typer.Option("--vmin", min=0, max=255, help="Value low bound, 0-255.")] = None,
+    vmax: Annotated[int | None, typer.Option("--vmax", min=0, max=255, help="Value high bound, 0-255.")] = None,
+    roi: Annotated[str | None, typer.Option("--roi", help="Region of interest x,y,w,h [px].")] = None,
+    auto: Annotated[bool, typer.Option("--auto", help="Find every colour's thresholds from the image alone.")] = False,
+    margin: Annotated[float, typer.Option("--margin", min=0.0, max=60.0, help="--auto: hue margin each side [deg].")] = 12.0,
+    preview: Annotated[Path | None, typer.Option("--preview", help="PNG: the image and each colour's mask.")] = None,
+    import_ros_file: Annotated[Path | None, typer.Option("--import-ros", help="Convert the course's ROS vision_config.yaml.")] = None,
+    hue_scale: Annotated[int, typer.Option("--hue-scale", help="Hue scale of --import-ros: 180, 255 or 360.")] = 180,
+    out: Annotated[Path, typer.Option("--out", "-o", help="Vision file to write (others' colours are kept).")] = DEFAULT_VISION,
+    cell_file: CellFile = None,
+) -> None:
+    """Set the HSV thresholds by hand (--color), from the image (--auto) or from a ROS file (--import-ros)."""
+    from wsort.vision import default_vision, load_vision, save_vision
+    from wsort.vision.thresholds import ColorRange
+
+    modes = [name for name, on in (("--auto", auto), ("--import-ros", import_ros_file is not None),
+                                   ("--color", color is not None)) if on]
+    if len(modes) > 1:
+        raise InputError(f"{' and '.join(modes)} cannot be combined; give one of --auto, --import-ros, --color")
+    if (auto or preview is not None) and image is None:
+        raise InputError(f"{'--auto' if auto else '--preview'} needs an IMAGE")
+    if not modes and roi is None and preview is None:
+        raise InputError("nothing to do: give --auto, --color NAME, --import-ros FILE, --roi or --preview")
+    if color is None and any(v is not None for v in (hmin, hmax, smin, smax, vmin, vmax)):
+        raise InputError("--hmin/--hmax/--smin/--smax/--vmin/--vmax need --color NAME")
+    roi_px = _parse_roi(roi) if roi is not None else None
+    existing = load_vision(out) if out.exists() else None
+    cfg = existing if existing is not None else default_vision()
+    header = ""
+
+    if auto:
+        assert image is not None
+        cfg, header = _auto(image, roi_px, existing, margin, cell_file)
+    elif import_ros_file is not None:
+        from wsort.vision import import_ros
+
+        res = import_ros(import_ros_file, hue_scale, cfg.cube)
+        cfg = res.config if roi_px is None else res.config.with_roi(roi_px)
+        header = f"converted by wsort tune-hsv --import-ros {import_ros_file} --hue-scale {hue_scale}"
+        for note in res.ignored:
+            console.print(f"[yellow]left out[/] {note}")
+        for note in res.defaulted:
+            console.print(f"[yellow]default[/] {note}")
+        _print_ranges(cfg, f"imported from {import_ros_file} (hue scale {hue_scale})")
+    else:
+        if roi_px is not None:
+            cfg = cfg.with_roi(roi_px)
+        if color is not None:
+            old = cfg.colors.get(color)
+            if old is None and (hmin is None or hmax is None):
+                raise InputError(f"--color {color}: a new colour needs both --hmin and --hmax "
+                                 f"(known: {', '.join(cfg.colors) or 'none'})")
+            base = old if old is not None else ColorRange(0.0, 0.0)
+            rng = dataclasses.replace(base, **{k: v for k, v in (("hmin_deg", hmin), ("hmax_deg", hmax),
+                                                                 ("smin", smin), ("smax", smax), ("vmin", vmin),
+                                                                 ("vmax", vmax)) if v is not None})
+            if rng.smin > rng.smax or rng.vmin > rng.vmax:
+                raise InputError(f"--color {color}: need smin <= smax and vmin <= vmax, got S {rng.smin}-{rng.smax}, "
+                                 f"V {rng.vmin}-{rng.vmax}")
+            cfg = cfg.with_color(color, rng)
+        if cfg.colors:
+            _print_ranges(cfg, str(out))
+    changed = bool(modes) or roi_px is not None
+    if changed:
+        if not cfg.colors:
+            raise InputError("no colour defined yet: add one with --color NAME --hmin H --hmax H, or use --auto")
+        save_vision(cfg, out, header=header)
+        console.print(f"wrote [bold]{out}[/]")
+    if preview is not None:
+        from wsort.camera import read_image
+        from wsort.vision import write_preview
+
+        assert image is not None
+        if not cfg.colors:
+            raise InputError(f"--preview: {out} has no colours to show")
+        write_preview(preview, read_image(image), cfg)
+        console.print(f"wrote [bold]{preview}[/]")
+
+
+def _auto(image: Path, roi_px: tuple[int, int, int, int] | None, existing: VisionConfig | None, margin: float,
+          cell_file: Path | None) -> tuple[VisionConfig, str]:
+    """Auto-tune: ROI from --roi, else the sidecar's camera pose, else the existing file's, else the default."""
+    from wsort.camera import load_frame
+    from wsort.config import load_cell
+    from wsort.vision import auto_tune, canonical_hues, roi_from_frame
+
+    frame = load_frame(image)
+    cell = load_cell(cell_file)
+    if roi_px is not None:
+        roi_used, roi_from = roi_px, "--roi"
+    elif frame.T_camera_to_base is not None:
+        roi_used, roi_from = roi_from_frame(frame, cell), f"the camera pose in {image.with_suffix('.yaml')}"
+    elif existing is not None:
+        roi_used, roi_from = existing.roi, "the existing vision file"
+    else:
+        roi_used, roi_from = None, "the default"
+    shape = existing.cube if existing is not None else None
+    cfg, rep = auto_tune(frame.image, roi_used, canonical_hues=canonical_hues(cell.colors), margin_deg=margin,
+                         shape=shape)
+    t = Table(title=f"auto-tuned from {image}: ROI {cfg.roi} ({roi_from})")
+    for col in ("colour", "hue [deg]", "cluster", "S", "V", "pixels", "margin [deg]"):
+        t.add_column(col, justify="right")
+    for c in rep.colors:
+        r = c.range
+        margin_text = "-" if c.margin_deg is None else f"{c.margin_deg:.1f} to {c.nearest}"
+        t.add_row(c.name, _hue_range_text(r.hmin_deg, r.hmax_deg), f"{c.mean_hue_deg:.1f}", f"{r.smin}-{r.smax}",
+                  f"{r.vmin}-{r.vmax}", str(c.pixels), margin_text)
+    console.print(t)
+    console.print(f"background: S median {rep.background_s:.0f} (p95 {rep.background_s_p95:.0f}), "
+                  f"V median {rep.background_v:.0f}; clustered S > {rep.saturation_cut:.0f}; "
+                  f"cube top face {rep.cube_area_px:.0f} px")
+    for w in rep.warnings:
+        err_console.print(f"[yellow]warning:[/] {w}")
+    made = (f"image: {frame.source} capture, scenario {frame.scenario}, seed {frame.seed}, {frame.lighting} light "
+            f"(wsort capture --scenario {frame.scenario} --seed {frame.seed} --lighting {frame.lighting})\n"
+            if frame.scenario is not None else f"image: {frame.source}\n")
+    header = (f"produced by: wsort tune-hsv {image} --auto --margin {margin:g}\n{made}"
+              f"ROI from {roi_from}; hue in degrees (0-360, hmin > hmax wraps through 0), S and V 0-255")
+    return cfg, header
+
+
+def _print_ranges(cfg: VisionConfig, title: str) -> None:
+    t = Table(title=f"{title}: ROI {cfg.roi}")
+    for col in ("colour", "hue [deg]", "S", "V"):
+        t.add_column(col, justify="right")
+    for name, r in cfg.colors.items():
+        t.add_row(name, _hue_range_text(r.hmin_deg, r.hmax_deg), f"{r.smin}-{r.smax}", f"{r.vmin}-{r.vmax}")
+    console.print(t)
+
+
+@app.command()
+def detect(
+    image: Image = None,
+    vision: Annotated[Path | None, typer.Option("--vision", help="Vision file (default: calib/vision.yaml).")] = None,
+    calib: Annotated[Path | None, typer.Option("--calib", help="Calibration file: adds table positions [m].")] = None,
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="Detections YAML to write.")] = Path("detections.yaml"),
+    annotate: Annotated[Path | None, typer.Option("--annotate", help="PNG with each detection drawn.")] = None,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the detections as JSON (for scripts).")] = False,
+    capture: Annotated[bool, typer.Option("--capture", help="Take a fresh capture from the simulated cell.")] = False,
+    scenario: Scenario = "ABC",
+    seed: Seed = 0,
+    lighting: Lighting = "neutral",
+    cubes: Cubes = None,
+    distortion: Distortion = "0,0",
+    noise: Noise = 0.0,
+    cell_file: CellFile = None,
+) -> None:
+    """Find every cube of every colour in vision.yaml: colour, top-face centre, area, yaw (and table x, y)."""
+    from wsort.camera import read_image
+    from wsort.vision import detect as run_detect
+    from wsort.vision import load_vision, save_detections, write_annotated
+
+    if capture == (image is not None):
+        raise InputError("give an IMAGE or --capture (one of them)")
+    vision_path = vision if vision is not None else _vision_default()
+    cfg = load_vision(vision_path)
+    to_table = None
+    if calib is not None:
+        from wsort.calibration import load_calibration
+
+        to_table = load_calibration(calib).pixel_to_table
+    if capture:
+        from wsort.capture import capture_sim
+        from wsort.config import load_cell, parse_float_list
+
+        k = parse_float_list(distortion, "--distortion", 2)
+        frame = capture_sim(load_cell(cell_file), scenario, seed, lighting, cubes, (k[0], k[1]), noise)
+        rgb, source = frame.image, f"capture: scenario {scenario}, seed {seed}, {lighting} light"
+    else:
+        assert image is not None
+        rgb, source = read_image(image), str(image)
+    dets = run_detect(rgb, cfg, to_table)
+    say = err_console if as_json else console
+    if out is not None:
+        save_detections(out, dets, image=source, vision=str(vision_path),
+                        calibration=None if calib is None else str(calib), roi=cfg.roi)
+        say.print(f"wrote [bold]{out}[/]")
+    if annotate is not None:
+        write_annotated(annotate, rgb, dets, cfg)
+        say.print(f"wrote [bold]{annotate}[/]")
+    if as_json:
+        from wsort.vision.detections_io import detections_to_dict
+
+        doc = detections_to_dict(dets, image=source, vision=str(vision_path),
+                                 calibration=None if calib is None else str(calib), roi=cfg.roi)
+        typer.echo(json.dumps(doc))
+        return
+    t = Table(title=f"{len(dets)} cube(s) in {source}")
+    for col in ("#", "colour", "u [px]", "v [px]", "area [px]", "yaw [deg]", "x [m]", "y [m]"):
+        t.add_column(col, justify="right")
+    for i, d in enumerate(dets, start=1):
+        xy = ("-", "-") if d.table_xy is None else (f"{d.table_xy[0]:.4f}", f"{d.table_xy[1]:.4f}")
+        t.add_row(str(i), d.color, f"{d.u:.2f}", f"{d.v:.2f}", f"{d.area_px:.0f}", f"{d.yaw_deg:.1f}", *xy)
+    console.print(t)

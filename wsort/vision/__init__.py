@@ -1,0 +1,34 @@
+"""Vision: HSV thresholds (``calib/vision.yaml``), their automatic tuning, and cube detection."""
+
+from wsort.vision.annotate import annotate_image, write_annotated
+from wsort.vision.autotune import AutoTuneReport, ColorReport, auto_tune, canonical_hues
+from wsort.vision.detect import Detection, detect
+from wsort.vision.detections_io import load_detections, save_detections
+from wsort.vision.preview import preview_image, write_preview
+from wsort.vision.roi import roi_from_frame
+from wsort.vision.ros_import import RosImport, import_ros
+from wsort.vision.thresholds import ColorRange, CubeShape, VisionConfig, default_vision, load_vision, save_vision
+
+__all__ = [
+    "AutoTuneReport",
+    "ColorRange",
+    "ColorReport",
+    "CubeShape",
+    "Detection",
+    "RosImport",
+    "VisionConfig",
+    "annotate_image",
+    "auto_tune",
+    "canonical_hues",
+    "default_vision",
+    "detect",
+    "import_ros",
+    "load_detections",
+    "load_vision",
+    "preview_image",
+    "roi_from_frame",
+    "save_detections",
+    "save_vision",
+    "write_annotated",
+    "write_preview",
+]

@@ -1,0 +1,212 @@
+"""Cube detection: every colour of a :class:`VisionConfig` in one pass over the ROI.
+
+Pipeline, per colour: HSV threshold (hue wrap through a look-up table), morphological open/close,
+connected components. Inside each component the *top face* is kept: the pixels whose V is at least
+``top_face_fraction`` of the component's bright level (its 90th percentile of V, robust and independent
+of the lighting's brightness). Under flat shading the visible side faces share the hue but are clearly
+darker, and the top face's centroid is the point the grasp needs; a silhouette with the sides is off by
+several pixels. Each top-face blob is then checked against the expected cube area and shape (aspect ratio
+of the minimum-area rectangle, solidity); a blob of about ``k`` cube areas is ``k`` touching cubes and is
+split (:mod:`wsort.vision.split`). The centre is the centroid of the top-face pixels (sub-pixel, the
+first image moments), the yaw comes from the minimum-area rectangle, modulo 90 deg.
+
+Yaw in the table frame: with ``to_table`` the rectangle's edge direction is mapped through it; without,
+the capture pose's axes are assumed (camera straight down, image up = +x, image left = +y, so
+``dx = -dv``, ``dy = -du``: a mirror image, the sense of rotation flips).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from wsort.vision.masks import check_image, clean_mask, color_mask, crop, hue_lut, to_hsv
+from wsort.vision.split import split_squares
+from wsort.vision.thresholds import CubeShape, VisionConfig
+
+PixelToTable = Callable[[np.ndarray], np.ndarray]
+
+BRIGHT_PERCENTILE = 90.0  # a blob's bright level: this percentile of its V (the top face dominates a blob)
+MIN_COMPONENT_FRACTION = 0.3  # colour components smaller than this x a cube's area are specks
+IMAGE_TO_TABLE_AXES = np.array([[0.0, -1.0], [-1.0, 0.0]])  # (dx, dy) = M @ (du, dv) from the capture pose
+SIDE_TOLERANCE = (0.8, 1.25)  # accepted rectangle sides / sqrt(area_px): a cube, not a piece of a larger patch
+MAX_TOUCHING_CUBES = 6  # a blob of more cube areas than this is not a cluster of cubes (e.g. a pad)
+YAW_PROBE_PX = 10.0  # length of the edge direction mapped through ``to_table`` [px]
+
+
+@dataclass(frozen=True)
+class Detection:
+    """One cube found in an image.
+
+    Attributes:
+        color: Colour name from the vision configuration.
+        u, v: Top-face centre [px], full-image OpenCV coordinates (integers at pixel centres).
+        area_px: Top-face area [px].
+        yaw_deg: Yaw of the cube in the table frame [deg], modulo 90, in [0, 90).
+        table_xy: Table position (x, y) [m] in the base frame, when a pixel-to-table mapping was given.
+    """
+
+    color: str
+    u: float
+    v: float
+    area_px: float
+    yaw_deg: float
+    table_xy: tuple[float, float] | None = None
+
+
+@dataclass(frozen=True)
+class _Face:
+    """A top face found in the image, before the mapping to the table."""
+
+    color: str
+    u: float
+    v: float
+    area_px: float
+    edge: tuple[float, float]  # unit edge direction (du, dv) of the minimum-area rectangle
+
+
+def _shape_ok(points: np.ndarray, shape: CubeShape) -> tuple[bool, tuple[float, float]]:
+    """Whether a pixel set, shape (N, 2), looks like one top face; and its edge direction (du, dv)."""
+    import cv2
+
+    pts = points.astype(np.float32)
+    hull = cv2.convexHull(pts)
+    rect = cv2.minAreaRect(hull)
+    box = cv2.boxPoints(rect)
+    e = box[1] - box[0]
+    norm = float(np.hypot(e[0], e[1]))
+    edge = (float(e[0] / norm), float(e[1] / norm)) if norm > 0 else (1.0, 0.0)
+    # pixel centres span one pixel less than the face: add it back before comparing sides
+    w, h = rect[1][0] + 1.0, rect[1][1] + 1.0
+    aspect = max(w, h) / min(w, h)
+    side = math.sqrt(shape.area_px)
+    sides_ok = all(SIDE_TOLERANCE[0] * side <= s <= SIDE_TOLERANCE[1] * side for s in (w, h))
+    # Pick's theorem: a lattice polygon of area A and perimeter P holds about A + P/2 + 1 pixel centres
+    solidity = len(pts) / (cv2.contourArea(hull) + cv2.arcLength(hull, True) / 2 + 1.0)
+    return sides_ok and aspect <= shape.max_aspect and solidity >= shape.min_solidity, edge
+
+
+def _faces_in_blob(color: str, points: np.ndarray, shape: CubeShape) -> list[_Face]:
+    """The cubes in one top-face blob (pixel coordinates, shape (N, 2)): none, one, or several touching."""
+    lo, hi = shape.area_ratio
+    ratio = len(points) / shape.area_px
+    if ratio < lo:
+        return []
+    k = max(1, int(round(ratio)))
+    if (k == 1 and ratio > hi) or k > MAX_TOUCHING_CUBES:
+        return []
+    labels = split_squares(points, k) if k > 1 else np.zeros(len(points), dtype=int)
+    faces = []
+    for j in range(k):
+        part = points[labels == j]
+        if not lo <= len(part) / shape.area_px <= hi:
+            continue
+        ok, edge = _shape_ok(part, shape)
+        if ok:
+            c = part.mean(axis=0)
+            faces.append(_Face(color, float(c[0]), float(c[1]), float(len(part)), edge))
+    return faces
+
+
+def _bright_level(values: np.ndarray) -> float:
+    """The BRIGHT_PERCENTILE of a 1-D array (np.partition: cheaper than np.percentile)."""
+    k = int(BRIGHT_PERCENTILE / 100.0 * (len(values) - 1))
+    return float(np.partition(values, k)[k])
+
+
+def find_faces(image: np.ndarray, cfg: VisionConfig) -> list[_Face]:
+    """Top faces of every colour, in configuration order, each colour's sorted by (v, u).
+
+    The full ROI is thresholded once with the loosest S/V bounds of all colours and traced (outer
+    contours); the per-colour thresholds, morphology, labelling and the top-face selection then run on each
+    candidate's bounding box alone, which keeps a 640x480 frame at a few ms.
+    """
+    import cv2
+
+    img = check_image(image)
+    sub, (x0, y0, w, h) = crop(img, cfg.roi)
+    hsv = to_hsv(sub)
+    shape = cfg.cube
+    colors = list(cfg.colors.items())
+    if not colors:
+        return []
+    luts = [hue_lut(rng) for _, rng in colors]
+    loose = cv2.inRange(hsv, (0, min(r.smin for _, r in colors), min(r.vmin for _, r in colors)),
+                        (255, max(r.smax for _, r in colors), max(r.vmax for _, r in colors)))
+    contours, _ = cv2.findContours(loose, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
+    min_component = MIN_COMPONENT_FRACTION * shape.area_px * shape.area_ratio[0]
+    min_face = shape.area_px * shape.area_ratio[0]
+    pad = max(cfg.open_px, cfg.close_px, 1)
+    found: list[list[_Face]] = [[] for _ in colors]
+    for cnt in contours:
+        bx, by, bw, bh = cv2.boundingRect(cnt)
+        if bw * bh < min_component:
+            continue
+        bx0, by0 = max(bx - pad, 0), max(by - pad, 0)
+        bx1, by1 = min(bx + bw + pad, w), min(by + bh + pad, h)
+        # this candidate alone: another one may reach into its padded box
+        region = np.zeros((by1 - by0, bx1 - bx0), np.uint8)
+        cv2.drawContours(region, [cnt], -1, 255, cv2.FILLED, offset=(-bx0, -by0))
+        hsv_box = hsv[by0:by1, bx0:bx1]
+        hue_box = np.ascontiguousarray(hsv_box[..., 0])
+        v_box = hsv_box[..., 2]
+        for ci, (name, rng) in enumerate(colors):
+            mask = cv2.bitwise_and(color_mask(hsv_box, rng, luts[ci], hue_box), region)
+            if cv2.countNonZero(mask) < min_component:
+                continue
+            mask = clean_mask(mask, cfg.open_px, cfg.close_px)
+            n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+            for i in range(1, n):
+                if stats[i, cv2.CC_STAT_AREA] < min_component:
+                    continue
+                inside = labels == i
+                bright = _bright_level(v_box[inside])
+                top = (inside & (v_box >= shape.top_face_fraction * bright)).astype(np.uint8)
+                m, top_labels, top_stats, _ = cv2.connectedComponentsWithStats(top, connectivity=8)
+                for t in range(1, m):
+                    if top_stats[t, cv2.CC_STAT_AREA] < min_face:
+                        continue
+                    rows, cols = np.nonzero(top_labels == t)
+                    points = np.stack([cols + (bx0 + x0), rows + (by0 + y0)], axis=1).astype(np.float64)
+                    found[ci].extend(_faces_in_blob(name, points, shape))
+    return [f for per_color in found for f in sorted(per_color, key=lambda f: (f.v, f.u))]
+
+
+def _yaw_deg(dx: float, dy: float) -> float:
+    return math.degrees(math.atan2(dy, dx)) % 90.0
+
+
+def detect(image: np.ndarray, cfg: VisionConfig, to_table: PixelToTable | None = None) -> list[Detection]:
+    """Find every cube of every configured colour.
+
+    Args:
+        image: RGB image, shape (H, W, 3), uint8.
+        cfg: Vision configuration (ROI, colour ranges, cube shape).
+        to_table: Optional mapping of pixels (u, v), shape (N, 2), to table positions (x, y) [m], shape (N, 2).
+
+    Returns:
+        One detection per cube, in configuration colour order, then by image row.
+
+    Raises:
+        InputError: The image is not (H, W, 3) or the ROI is empty / outside the image.
+    """
+    faces = find_faces(image, cfg)
+    if not faces:
+        return []
+    if to_table is None:
+        out = []
+        for f in faces:
+            dx, dy = IMAGE_TO_TABLE_AXES @ np.array(f.edge)
+            out.append(Detection(f.color, f.u, f.v, f.area_px, _yaw_deg(float(dx), float(dy))))
+        return out
+    centres = np.array([[f.u, f.v] for f in faces])
+    probes = centres + YAW_PROBE_PX * np.array([f.edge for f in faces])
+    xy = np.asarray(to_table(np.vstack([centres, probes])), dtype=float).reshape(-1, 2)
+    n = len(faces)
+    return [Detection(f.color, f.u, f.v, f.area_px,
+                      _yaw_deg(float(xy[n + i, 0] - xy[i, 0]), float(xy[n + i, 1] - xy[i, 1])),
+                      (float(xy[i, 0]), float(xy[i, 1])))
+            for i, f in enumerate(faces)]
