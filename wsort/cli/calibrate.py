@@ -50,14 +50,14 @@ def calibrate(
     path = save_calibration(run.calibration, out)
 
     t = Table(title=f"held-out points, {method} (fitted on {points} points)")
-    for col in ("point", "x [m]", "y [m]", "pixel (u, v)", "error [mm]"):
+    for col in ("point", "x \\[m]", "y \\[m]", "pixel (u, v)", "error \\[mm]"):
         t.add_column(col, justify="right")
     for i, (obs, e) in enumerate(zip(run.heldout, run.errors_mm[method], strict=True)):
         t.add_row(str(i + 1), f"{obs.xy[0]:.3f}", f"{obs.xy[1]:.3f}", f"({obs.uv[0]:.2f}, {obs.uv[1]:.2f})", f"{e:.3f}")
     console.print(t)
     cond = f"distortion {k[0]:g},{k[1]:g}, {'undistorted' if undistort else 'not undistorted'}, noise {noise:g}, {lighting} light"
     s = Table(title=f"every method on the same points ({cond}) beside the published figures")
-    for col in ("method", "mean [mm]", "max [mm]"):
+    for col in ("method", "mean \\[mm]", "max \\[mm]"):
         s.add_column(col, justify="right")
     for m, e in run.errors_mm.items():
         mark = " (saved)" if m == method else ""

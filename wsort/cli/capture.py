@@ -40,7 +40,7 @@ def capture(
     console.print(f"wrote [bold]{png}[/] and [bold]{side}[/] ({frame.camera.width}x{frame.camera.height}, {frame.source})")
     if frame.truth:
         t = Table(title=f"ground truth: scenario {frame.scenario}, seed {frame.seed}, {frame.lighting} light")
-        for col in ("colour", "x [m]", "y [m]", "yaw [deg]", "pixel (u, v)"):
+        for col in ("colour", "x \\[m]", "y \\[m]", "yaw \\[deg]", "pixel (u, v)"):
             t.add_column(col, justify="right")
         assert frame.T_camera_to_base is not None
         for c in frame.truth:

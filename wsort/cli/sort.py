@@ -118,7 +118,7 @@ class _Status:
 def _summary(res: Any, planner: str) -> None:
     t = Table(title=f"{res.scenario} (seed {res.seed}, {res.lighting} light, {planner}): "
                     f"{'[green]all sorted[/]' if res.success else '[red]NOT all sorted[/]'}")
-    for col in ("colour", "start (x, y) [m]", "final (x, y) [m]", "pad", "sorted"):
+    for col in ("colour", "start (x, y) \\[m]", "final (x, y) \\[m]", "pad", "sorted"):
         t.add_column(col, justify="right")
     for c in res.cubes:
         t.add_row(c.color, f"({c.start[0]:.3f}, {c.start[1]:.3f})", f"({c.final[0]:.3f}, {c.final[1]:.3f})",

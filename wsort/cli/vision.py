@@ -154,7 +154,7 @@ def _auto(image: Path, roi_px: tuple[int, int, int, int] | None, existing: Visio
     cfg, rep = auto_tune(frame.image, roi_used, canonical_hues=canonical_hues(cell.colors), margin_deg=margin,
                          shape=shape)
     t = Table(title=f"auto-tuned from {image}: ROI {cfg.roi} ({roi_from})")
-    for col in ("colour", "hue [deg]", "cluster", "S", "V", "pixels", "margin [deg]"):
+    for col in ("colour", "hue \\[deg]", "cluster", "S", "V", "pixels", "margin \\[deg]"):
         t.add_column(col, justify="right")
     for c in rep.colors:
         r = c.range
@@ -177,7 +177,7 @@ def _auto(image: Path, roi_px: tuple[int, int, int, int] | None, existing: Visio
 
 def _print_ranges(cfg: VisionConfig, title: str) -> None:
     t = Table(title=f"{title}: ROI {cfg.roi}")
-    for col in ("colour", "hue [deg]", "S", "V"):
+    for col in ("colour", "hue \\[deg]", "S", "V"):
         t.add_column(col, justify="right")
     for name, r in cfg.colors.items():
         t.add_row(name, _hue_range_text(r.hmin_deg, r.hmax_deg), f"{r.smin}-{r.smax}", f"{r.vmin}-{r.vmax}")
@@ -242,7 +242,7 @@ def detect(
         typer.echo(json.dumps(doc))
         return
     t = Table(title=f"{len(dets)} cube(s) in {source}")
-    for col in ("#", "colour", "u [px]", "v [px]", "area [px]", "yaw [deg]", "x [m]", "y [m]"):
+    for col in ("#", "colour", "u \\[px]", "v \\[px]", "area \\[px]", "yaw \\[deg]", "x \\[m]", "y \\[m]"):
         t.add_column(col, justify="right")
     for i, d in enumerate(dets, start=1):
         xy = ("-", "-") if d.table_xy is None else (f"{d.table_xy[0]:.4f}", f"{d.table_xy[1]:.4f}")
