@@ -1,0 +1,90 @@
+"""Collision checking: table, cubes, target straddling, carried cube, self-collision, path checks."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from wsort.config import load_cell
+from wsort.motion.collision import (CollisionScene, Obstacle, arm_collision_model, carried_cube, cell_obstacles,
+                                    cube_obstacle)
+from wsort.motion.kinematics import arm_kinematics, top_down_pose
+from wsort.motion.path import BlendedPath
+
+
+@pytest.fixture(scope="module")
+def setup():
+    cell = load_cell()
+    return cell, arm_kinematics(cell.robot), arm_collision_model(cell.robot, cell.gripper.open_gap)
+
+
+def _q(kin, x, y, z, yaw=0.0):
+    return kin.ik(top_down_pose(x, y, z, yaw), np.array([math.atan2(y, x), 0, 0, 0, 1.5708, 0]))
+
+
+def test_grasp_pose_free_but_too_low_hits_table(setup) -> None:
+    cell, kin, arm = setup
+    target = cube_obstacle("target", 0.22, 0.0, 0.3, cell.cube.edge, -0.001)
+    scene = CollisionScene(arm, cell_obstacles(cell), None, target)
+    assert scene.contact(_q(kin, 0.22, 0.0, 0.0115, 0.3)) is None
+    c = scene.contact(_q(kin, 0.22, 0.0, 0.002, 0.3))
+    assert c is not None and "table" in str(c)
+
+
+def test_fingers_off_centre_hit_target(setup) -> None:
+    """The open fingers straddle the target only when centred over it (12 mm off along the closing axis: hit)."""
+    cell, kin, arm = setup
+    target = cube_obstacle("target", 0.22, 0.0, 0.0, cell.cube.edge, -0.001)
+    scene = CollisionScene(arm, cell_obstacles(cell), None, target)
+    c = scene.contact(_q(kin, 0.22, 0.012, 0.0115, 0.0))  # closing axis at yaw 0 is +y
+    assert c is not None and "target" in str(c)
+
+
+def test_neighbour_cube_and_carried_cube(setup) -> None:
+    cell, kin, arm = setup
+    obs = cell_obstacles(cell) + [cube_obstacle("cube B", 0.27, 0.10, 0.0, cell.cube.edge)]
+    q_over_b = _q(kin, 0.27, 0.10, 0.039)
+    assert CollisionScene(arm, obs).contact(q_over_b) is None  # pad tips 31 mm up, cube + margin 30 mm
+    # the carried cube hangs 2.5 mm below the pad tips
+    c = CollisionScene(arm, obs, carried_cube(cell.cube.edge, 0.0115)).contact(q_over_b)
+    assert c is not None and c.a == "carried cube" and c.b == "cube B"
+    # at the grasp the carried cube rests (shrunk) just above the table: free
+    assert CollisionScene(arm, cell_obstacles(cell), carried_cube(cell.cube.edge, 0.0115)).contact(
+        _q(kin, 0.2, 0.0, 0.0115)) is None
+
+
+def test_self_collision_and_free_poses(setup) -> None:
+    cell, kin, arm = setup
+    scene = CollisionScene(arm, [])
+    assert scene.contact(np.array(cell.robot.home)) is None
+    folded = np.array([0.0, -1.8, 1.6, 0.0, 2.1, 0.0])  # shoulder back, elbow and wrist folded onto the base
+    assert scene.contact(folded) is not None
+
+
+def test_path_check_finds_a_box_on_the_way(setup) -> None:
+    cell, kin, arm = setup
+    q0, q1 = _q(kin, 0.17, 0.10, 0.05), _q(kin, 0.17, -0.10, 0.05)
+    path = BlendedPath(np.stack([q0, q1]), [])
+    assert CollisionScene(arm, cell_obstacles(cell)).check_path(path, path.length).free
+    wall = Obstacle("wall", (0.17, 0.0, 0.05), (0.10, 0.01, 0.10))
+    res = CollisionScene(arm, cell_obstacles(cell) + [wall]).check_path(path, path.length)
+    assert not res.free and res.contact is not None and res.contact.b == "wall"
+    assert 0.0 < res.s < path.length
+
+
+def test_path_check_agrees_with_dense_sampling(setup) -> None:
+    """Conservative advancement never misses what checking at 500 configurations finds (seeded paths)."""
+    cell, kin, arm = setup
+    rng = np.random.default_rng(0)
+    obs = cell_obstacles(cell) + [cube_obstacle(f"c{i}", *rng.uniform([0.15, -0.12], [0.3, 0.12]), 0.0,
+                                                cell.cube.edge) for i in range(4)]
+    scene = CollisionScene(arm, obs)
+    for _ in range(6):
+        a = _q(kin, *rng.uniform([0.14, -0.14, 0.02], [0.3, 0.14, 0.12]))
+        b = _q(kin, *rng.uniform([0.14, -0.14, 0.02], [0.3, 0.14, 0.12]))
+        path = BlendedPath(np.stack([a, b]), [])
+        dense = scene.first_collision(path(np.linspace(0, path.length, 500)))
+        if dense is not None:
+            assert not scene.check_path(path, path.length).free

@@ -1,0 +1,99 @@
+"""Planning: grasp choice (37 deg cube), A-E x pads within limits, re-planning around a blocking box."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from wsort.config import load_cell
+from wsort.errors import UnreachableError
+from wsort.motion.collision import Obstacle
+from wsort.motion.limits import check_limits
+from wsort.motion.planner import MotionPlanner, PlannerOptions
+
+
+@pytest.fixture(scope="module")
+def planner() -> MotionPlanner:
+    return MotionPlanner(load_cell())
+
+
+@pytest.fixture(scope="module")
+def q_capture(planner: MotionPlanner) -> np.ndarray:
+    return planner.capture_configuration()
+
+
+def _yaw_error_mod_90(a: float, b: float) -> float:
+    d = (a - b) % (math.pi / 2)
+    return min(d, math.pi / 2 - d)
+
+
+def test_cube_at_37_degrees_is_gripped_squarely(planner: MotionPlanner, q_capture: np.ndarray) -> None:
+    x, y = planner.cell.points["E"]
+    yaw = math.radians(37)
+    move = planner.plan_pick(q_capture, x, y, yaw)
+    T = planner.kin.T_tool_to_base(move.trajectory.end)
+    tool_yaw = math.atan2(-T[0, 1], T[1, 1])
+    assert _yaw_error_mod_90(tool_yaw, yaw) < 1e-4  # square to the cube's faces
+    assert T[2, 0] == pytest.approx(-1.0, abs=1e-6)  # pointing straight down
+    np.testing.assert_allclose(T[:3, 3], [x, y, planner.z_grasp], atol=1e-5)
+    # the chosen wrist turn is the best of 37 deg + k 90 deg: no other k is reached sooner
+    from wsort.motion.limits import lower_bound
+    q_end = move.trajectory.end
+    for k in range(1, 4):
+        q = q_end.copy()
+        q[5] = (q[5] - k * math.pi / 2 + math.pi) % (2 * math.pi) - math.pi
+        assert lower_bound(q_capture, q, planner.vmax, planner.amax) >= move.lower_bound_s - 1e-9
+    assert move.gripper_after == "close"
+    assert move.lower_bound_s == pytest.approx(lower_bound(q_capture, move.trajectory.end, planner.vmax,
+                                                           planner.amax))
+
+
+@pytest.mark.parametrize("point", ["A", "B", "C", "D", "E"])
+def test_pick_and_place_to_every_pad_within_limits(planner: MotionPlanner, q_capture: np.ndarray,
+                                                    point: str) -> None:
+    x, y = planner.cell.points[point]
+    others = [(f"cube {p}", *planner.cell.points[p], 0.2) for p in planner.cell.points if p != point]
+    obs = planner.obstacles(others)
+    pick = planner.plan_pick(q_capture, x, y, math.radians(37), obs)
+    for pad in planner.cell.pads:
+        place = planner.plan_place(pick.trajectory.end, pad, obs)
+        back = planner.plan_to(place.trajectory.end, q_capture, obs)
+        for m in (pick, place, back):
+            rep = check_limits(m.trajectory, planner.vmax, planner.amax)
+            assert rep.ok, (m.name, rep)
+            assert m.duration_s >= m.lower_bound_s * 0.998
+            assert np.all(m.trajectory.qd[-1] == 0)
+        T = planner.kin.T_tool_to_base(place.trajectory.end)
+        assert planner.cell.pads[pad].area.contains(T[0, 3], T[1, 3], margin=planner.cell.cube.edge / 2)
+        assert place.gripper_after == "open" and place.gripper_s == planner.cell.gripper.actuation_time
+
+
+def test_blocked_path_is_replanned(planner: MotionPlanner, q_capture: np.ndarray) -> None:
+    x, y = planner.cell.points["C"]
+    pick = planner.plan_pick(q_capture, x, y, 0.0)
+    free = planner.plan_place(pick.trajectory.end, "red")
+    assert free.route == "direct"
+    wall = Obstacle("wall", (0.15, -0.17, 0.04), (0.14, 0.02, 0.08))  # between C and the red pad, 8 cm high
+    obs = planner.obstacles(extra=[wall])
+    blocked = planner.plan_place(pick.trajectory.end, "red", obs)
+    assert blocked.route != "direct"
+    from wsort.motion.collision import CollisionScene, carried_cube
+    scene = CollisionScene(planner.arm, obs, carried_cube(planner.cell.cube.edge, planner.z_grasp))
+    assert scene.first_collision(blocked.trajectory.q) is None  # every sample of the trajectory is free
+    assert check_limits(blocked.trajectory, planner.vmax, planner.amax).ok
+
+
+def test_unreachable_cube_names_the_target(planner: MotionPlanner, q_capture: np.ndarray) -> None:
+    with pytest.raises(UnreachableError, match=r"grasp of cube at \(0\.900"):
+        planner.plan_pick(q_capture, 0.9, 0.0, 0.0)
+
+
+def test_stop_and_go_baseline_is_slower(q_capture: np.ndarray) -> None:
+    cell = load_cell()
+    fast, slow = MotionPlanner(cell), MotionPlanner(cell, PlannerOptions(stop_at_waypoints=True))
+    x, y = cell.points["A"]
+    a, b = fast.plan_pick(q_capture, x, y, 0.0), slow.plan_pick(q_capture, x, y, 0.0)
+    assert a.duration_s < b.duration_s
+    assert check_limits(b.trajectory, slow.vmax, slow.amax).ok

@@ -1,0 +1,113 @@
+"""Timing: bang-bang bounds, TOPP-RA over the awkward-move suite, limits at every sample."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from wsort.errors import PlanningError
+from wsort.motion.limits import bang_bang_time, check_limits, lower_bound
+from wsort.motion.path import BlendedPath
+from wsort.motion.timing import rest_to_rest, time_path
+
+RATE = 240.0
+SUITE = yaml.safe_load((Path(__file__).parent / "data" / "motion_suite.yaml").read_text())["cases"]
+
+
+def _limits(case: dict, key: str, default: float) -> np.ndarray:
+    v = case.get(key, default)
+    return np.full(6, float(v)) if not isinstance(v, list) else np.array(v, dtype=float)
+
+
+def test_bang_bang_triangular_and_trapezoidal() -> None:
+    assert bang_bang_time(0.0, 1.5, 3.0) == 0.0
+    assert bang_bang_time(0.75, 1.5, 3.0) == pytest.approx(2 * math.sqrt(0.25))  # d = v^2/a: both forms agree
+    assert bang_bang_time(0.75, 1.5, 3.0) == pytest.approx(0.75 / 1.5 + 1.5 / 3.0)
+    assert bang_bang_time(0.3, 1.5, 3.0) == pytest.approx(2 * math.sqrt(0.1))
+    assert bang_bang_time(-3.0, 1.5, 3.0) == pytest.approx(2.0 + 0.5)
+    assert lower_bound(np.zeros(3), np.array([0.1, -3.0, 0.5]), np.full(3, 1.5), np.full(3, 3.0)) == pytest.approx(2.5)
+
+
+@pytest.mark.parametrize("case", SUITE, ids=[c["name"] for c in SUITE])
+def test_suite_within_limits(case: dict) -> None:
+    W = np.array(case["waypoints"], dtype=float)
+    vmax, amax = _limits(case, "vmax", 1.5), _limits(case, "amax", 3.0)
+    lb = lower_bound(W[0], W[-1], vmax, amax)
+    for traj in (time_path(W, vmax, amax, RATE, case.get("blends")), rest_to_rest(W, vmax, amax, RATE)):
+        rep = check_limits(traj, vmax, amax)
+        assert rep.ok, (case["name"], rep)
+        np.testing.assert_allclose(traj.q[0], W[0], atol=1e-9)
+        np.testing.assert_allclose(traj.q[-1], W[-1], atol=1e-6)
+        assert np.all(traj.qd[0] == 0) and np.all(traj.qd[-1] == 0)
+        assert traj.duration >= lb * (1 - 2e-3) - 1e-9
+        if case.get("hold"):
+            assert traj.duration == 0.0
+        else:
+            assert traj.duration > 0.0
+            assert np.all(np.diff(traj.t) <= 1 / RATE + 1e-9)  # sampled at the simulation rate
+        # positions integrate the velocities (the sampled trajectory is self-consistent)
+        if len(traj.t) > 3:
+            qd_fd = np.gradient(traj.q, traj.t, axis=0)
+            assert np.max(np.abs(qd_fd[1:-1] - traj.qd[1:-1])) < 0.05 * float(np.max(vmax))
+
+
+def test_straight_line_is_bang_bang() -> None:
+    """A straight joint-space segment is timed as the slowest joint's bang-bang profile."""
+    q0, q1 = np.zeros(6), np.array([0.4, -1.2, 0.3, 0.0, 0.2, 0.1])
+    v, a = np.full(6, 1.5), np.full(6, 3.0)
+    traj = time_path(np.stack([q0, q1]), v, a, RATE)
+    assert traj.duration == pytest.approx(lower_bound(q0, q1, v, a), rel=0.02)
+
+
+def test_blending_beats_stopping() -> None:
+    W = np.array(SUITE[9]["waypoints"])
+    v, a = np.full(6, 1.5), np.full(6, 3.0)
+    assert time_path(W, v, a, RATE).duration < rest_to_rest(W, v, a, RATE).duration
+
+
+def test_blended_path_is_c1_with_exact_derivatives() -> None:
+    rng = np.random.default_rng(3)
+    W = rng.uniform(-1, 1, (5, 6))
+    path = BlendedPath(W, [0.3, 1.0, 0.7])
+    s = np.linspace(0, path.length, 997)[1:-1]
+    h = 1e-6
+    np.testing.assert_allclose((path(s + h) - path(s - h)) / (2 * h), path(s, 1), atol=1e-5)
+    inside = np.array([all(abs(x - b) > 2 * h for a, b, _ in path.pieces for x in (a,)) for x in s])
+    d2 = (path(s + h, 1) - path(s - h, 1)) / (2 * h)
+    near_boundary = np.array([min(abs(x - p) for a, b, _ in path.pieces for p in (a, b)) < 2 * h for x in s])
+    np.testing.assert_allclose(d2[~near_boundary], path(s[~near_boundary], 2), atol=1e-4)
+    del inside
+
+
+@pytest.mark.parametrize("bad", [np.full((2, 6), np.nan), np.zeros((0, 6))])
+def test_bad_waypoints_raise(bad: np.ndarray) -> None:
+    with pytest.raises(PlanningError):
+        time_path(bad, np.full(6, 1.5), np.full(6, 3.0), RATE)
+
+
+def test_bad_limits_raise() -> None:
+    with pytest.raises(PlanningError):
+        time_path(np.array([[0.0] * 6, [1.0] * 6]), np.zeros(6), np.full(6, 3.0), RATE)
+
+
+def test_failed_parametrization_is_not_silent(monkeypatch: pytest.MonkeyPatch) -> None:
+    """If TOPP-RA returns nothing, time_path raises rather than returning a trajectory."""
+    import wsort.motion.timing as timing
+
+    monkeypatch.setattr(timing, "_toppra_speeds", lambda *a, **k: None)
+    with pytest.raises(PlanningError, match="no parametrization"):
+        time_path(np.array([[0.0] * 6, [1.0] * 6]), np.full(6, 1.5), np.full(6, 3.0), RATE)
+
+
+def test_violating_parametrization_is_rejected(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A parametrization over the limits (here: TOPP-RA's speeds doubled) is rejected, not returned."""
+    import wsort.motion.timing as timing
+
+    real = timing._toppra_speeds
+    monkeypatch.setattr(timing, "_toppra_speeds", lambda *a, **k: 2.0 * real(*a, **k))
+    with pytest.raises(PlanningError, match="exceeds its limits"):
+        time_path(np.array([[0.0] * 6, [1.0] * 6]), np.full(6, 1.5), np.full(6, 3.0), RATE)

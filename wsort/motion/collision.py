@@ -1,0 +1,323 @@
+"""Collision checking of arm configurations and paths against box obstacles given as data, with coal.
+
+The planner never reads the simulator: the table, the pads, the other cubes (from camera detections,
+inflated by a margin) and any extra boxes are passed in as :class:`Obstacle` boxes. The arm is the
+URDF's collision geometry (primitive boxes and cylinders) in a Pinocchio geometry model with the fingers
+locked at the approach opening, checked by coal (through ``pinocchio.computeCollisions``):
+
+* arm links against every obstacle (the fixed base is not: it stands on the table);
+* non-adjacent arm links against each other (parent-child pairs always touch at their joint);
+* a carried cube, a box attached to the tool, against obstacles and the links before the wrist;
+* the cube being picked (``target``), slightly shrunk, against everything on the arm, fingers included:
+  the open fingers straddle it, so touching it means the approach was not vertical enough.
+
+A path is checked by conservative advancement (:meth:`CollisionScene.check_path`): the clearance at one
+configuration, divided by a per-joint lever-arm bound on how fast arm points move, says how far along
+the path the next check can be; the step never falls below ``CHECK_RESOLUTION``, which obstacle margins
+must exceed.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, replace
+from functools import cache
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from wsort.config import Cell, RobotSpec
+from wsort.motion.constants import (CARRIED_SHRINK, CHECK_RESOLUTION, CUBE_INFLATION, TABLE_MARGIN,
+                                    TARGET_SHRINK)
+
+GRIPPER_REACH = 0.07  # [m] how far beyond the tool frame arm geometry or a carried cube can reach (lever bound)
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A box obstacle in the base frame.
+
+    Attributes:
+        name: For messages, e.g. ``"cube blue@(0.27, 0.10)"``.
+        center: Box centre (x, y, z) [m].
+        size: Full edge lengths (sx, sy, sz) [m] along the box's own axes.
+        yaw: Rotation about the vertical [rad].
+    """
+
+    name: str
+    center: tuple[float, float, float]
+    size: tuple[float, float, float]
+    yaw: float = 0.0
+
+    def inflated(self, margin: float) -> Obstacle:
+        """The same box grown by ``margin`` [m] on every side (negative shrinks)."""
+        return replace(self, size=tuple(max(s + 2 * margin, 1e-6) for s in self.size))  # type: ignore[arg-type]
+
+    def T_box_to_base(self) -> np.ndarray:
+        """Pose of the box centre, shape (4, 4)."""
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        T = np.eye(4)
+        T[:2, :2] = [[c, -s], [s, c]]
+        T[:3, 3] = self.center
+        return T
+
+
+def cube_obstacle(name: str, x: float, y: float, yaw: float, edge: float, margin: float = CUBE_INFLATION,
+                  z_bottom: float = 0.0) -> Obstacle:
+    """A cube of ``edge`` [m] standing at (x, y) [m] with ``yaw`` [rad], inflated by ``margin`` [m]."""
+    return Obstacle(name, (x, y, z_bottom + edge / 2), (edge, edge, edge), yaw).inflated(margin)
+
+
+def cell_obstacles(cell: Cell, margin: float = TABLE_MARGIN) -> list[Obstacle]:
+    """The table and the pads of ``cell`` as obstacles, grown by ``margin`` [m]."""
+    t = cell.table
+    out = [Obstacle("table", (*t.center, -cell.table_thickness / 2), (*t.size, cell.table_thickness)).inflated(margin)]
+    for name, pad in cell.pads.items():
+        out.append(Obstacle(f"pad {name}", (*pad.area.center, cell.pad_thickness / 2),
+                            (*pad.area.size, cell.pad_thickness)).inflated(margin))
+    return out
+
+
+@dataclass(frozen=True)
+class CarriedBox:
+    """A box held by the gripper, centred ``offset`` [m] along the tool's approach axis (+x) from the tool frame.
+
+    Attributes:
+        size: Edge lengths [m] (x along the approach axis).
+        offset: Centre along the tool's +x [m] (positive: below the tool when it points down).
+    """
+
+    size: tuple[float, float, float]
+    offset: float
+
+
+def carried_cube(edge: float, grasp_height: float, shrink: float = CARRIED_SHRINK) -> CarriedBox:
+    """The gripped cube: gripped with the tool at ``grasp_height`` [m] above the table, its centre at edge / 2."""
+    e = edge - 2 * shrink
+    return CarriedBox((e, e, e), grasp_height - edge / 2)
+
+
+# ---------------------------------------------------------------------------- the arm
+
+
+class ArmCollisionModel:
+    """The arm's Pinocchio model and collision geometry, fingers locked at ``finger_gap`` [m]."""
+
+    def __init__(self, robot: RobotSpec, finger_gap: float) -> None:
+        full = pin.buildModelFromUrdf(str(robot.urdf))
+        geom = pin.buildGeomFromUrdf(full, str(robot.urdf), pin.GeometryType.COLLISION)
+        q_ref = pin.neutral(full)
+        for name, value in zip(robot.finger_joints, robot.finger_positions(finger_gap), strict=True):
+            q_ref[full.joints[full.getJointId(name)].idx_q] = value
+        lock = [full.getJointId(name) for name in robot.finger_joints]
+        self.model, geoms = pin.buildReducedModel(full, [geom], lock, q_ref)
+        self.geom: pin.GeometryModel = geoms[0]
+        self.data = self.model.createData()
+        self.nq = self.model.nq
+        self.n_arm_geoms = len(self.geom.geometryObjects)
+        tool = self.model.getFrameId(robot.tool_frame)
+        self.tool_joint = self.model.frames[tool].parentJoint
+        self.M_tool_to_joint: pin.SE3 = self.model.frames[tool].placement
+        self.self_pairs = self._self_pairs()
+        self.lever = self._levers(robot)
+
+    def _self_pairs(self) -> list[tuple[int, int]]:
+        parents = self.model.parents
+        objs = self.geom.geometryObjects
+        pairs = []
+        for i in range(len(objs)):
+            for j in range(i + 1, len(objs)):
+                a, b = objs[i].parentJoint, objs[j].parentJoint
+                if a == b or parents[a] == b or parents[b] == a:
+                    continue
+                pairs.append((i, j))
+        return pairs
+
+    def _levers(self, robot: RobotSpec) -> np.ndarray:
+        """Per joint, a bound [m] on the distance from its axis to any point it moves.
+
+        The sum of the distances between the origins of the joints after it, plus the tool offset and
+        ``GRIPPER_REACH`` (a straight chain is the longest it can be).
+        """
+        q = pin.neutral(self.model)
+        pin.forwardKinematics(self.model, self.data, q)
+        origins = [self.data.oMi[j].translation.copy() for j in range(1, self.model.njoints)]
+        hops = [float(np.linalg.norm(origins[k + 1] - origins[k])) for k in range(len(origins) - 1)]
+        tool_hop = float(np.linalg.norm(self.M_tool_to_joint.translation))
+        return np.array([sum(hops[j:]) + tool_hop + GRIPPER_REACH for j in range(len(origins))])
+
+
+@cache
+def arm_collision_model(robot: RobotSpec, finger_gap: float) -> ArmCollisionModel:
+    """A cached model per robot and finger opening."""
+    return ArmCollisionModel(robot, finger_gap)
+
+
+@dataclass(frozen=True)
+class Contact:
+    """The first colliding pair found: names of the two bodies."""
+
+    a: str
+    b: str
+
+    def __str__(self) -> str:
+        return f"{self.a} hits {self.b}"
+
+
+@dataclass(frozen=True)
+class PathCheck:
+    """Outcome of checking a path.
+
+    Attributes:
+        contact: The first colliding pair, or ``None`` when the path is free.
+        s: Path position [rad] of the first collision (the path's end when free).
+        evaluations: Distance queries made.
+        min_clearance: Smallest clearance met [m] (negative: penetration).
+    """
+
+    contact: Contact | None
+    s: float
+    evaluations: int
+    min_clearance: float
+
+    @property
+    def free(self) -> bool:
+        return self.contact is None
+
+
+class CollisionScene:
+    """The arm among given obstacles, optionally carrying a box and approaching a target cube.
+
+    Two coal pair sets are kept: pairs with one moving body (arm or carried box against obstacles and the
+    target) and pairs with two (arm self-collision, carried box against the arm), because their clearances
+    allow different steps along a path (see :meth:`check_path`).
+
+    Args:
+        arm: The arm's collision model.
+        obstacles: Boxes to avoid (already inflated as wanted).
+        carried: A box attached to the tool, or ``None``.
+        target: The cube being picked, checked against everything on the arm, fingers included; pass it
+            slightly shrunk (e.g. ``cube_obstacle(..., margin=-TARGET_SHRINK)``). ``None`` when not picking.
+    """
+
+    def __init__(self, arm: ArmCollisionModel, obstacles: Sequence[Obstacle], carried: CarriedBox | None = None,
+                 target: Obstacle | None = None) -> None:
+        self.arm = arm
+        gm = pin.GeometryModel()
+        for obj in arm.geom.geometryObjects:
+            gm.addGeometryObject(pin.GeometryObject(obj))
+        moving = [i for i in range(arm.n_arm_geoms) if gm.geometryObjects[i].parentJoint != 0]
+        self_pairs = list(arm.self_pairs)
+        env_pairs: list[tuple[int, int]] = []
+        carried_id = None
+        if carried is not None:
+            M = arm.M_tool_to_joint * pin.SE3(np.eye(3), np.array([carried.offset, 0.0, 0.0]))
+            carried_id = gm.addGeometryObject(pin.GeometryObject("carried cube", arm.tool_joint, M,
+                                                                 _box(carried.size)))
+            near = (arm.tool_joint, arm.model.parents[arm.tool_joint])  # the gripper and wrist hold it
+            self_pairs += [(i, carried_id) for i in moving if gm.geometryObjects[i].parentJoint not in near]
+            self_pairs += [(i, carried_id) for i in range(arm.n_arm_geoms) if gm.geometryObjects[i].parentJoint == 0]
+        for ob in list(obstacles) + ([target] if target is not None else []):
+            oid = gm.addGeometryObject(pin.GeometryObject(ob.name, 0, pin.SE3(ob.T_box_to_base()),
+                                                          _box(ob.size)))
+            env_pairs.extend((i, oid) for i in moving)
+            if carried_id is not None and ob is not target:
+                env_pairs.append((carried_id, oid))
+        self._sets = []
+        for pairs in (env_pairs, self_pairs):
+            g = pin.GeometryModel()
+            for obj in gm.geometryObjects:
+                g.addGeometryObject(pin.GeometryObject(obj))
+            for a, b in pairs:
+                g.addCollisionPair(pin.CollisionPair(a, b))
+            self._sets.append((g, pin.GeometryData(g)))
+        self.data = arm.model.createData()
+        self.obstacles = tuple(obstacles)
+        self.target = target
+        self.carried = carried
+
+    def in_collision(self, q: np.ndarray) -> bool:
+        """True when configuration ``q`` [rad], shape (n,), collides (some pair's distance is <= 0)."""
+        return self.contact(q) is not None
+
+    def contact(self, q: np.ndarray) -> Contact | None:
+        """The closest penetrating pair at ``q``, or ``None``.
+
+        Decided on coal distances (``computeDistances``), not on ``computeCollisions``: with this
+        pinocchio/coal build the boolean query missed a 1.5 mm penetration of the carried cube into a
+        neighbour that the distance query (and ``coal.collide`` itself) reported.
+        """
+        q = np.asarray(q, dtype=float)
+        for g, gd in self._sets:
+            if len(g.collisionPairs) == 0:
+                continue
+            k = pin.computeDistances(self.arm.model, self.data, g, gd, q)
+            if gd.distanceResults[k].min_distance <= 0.0:
+                cp = g.collisionPairs[k]
+                return Contact(_pretty(g.geometryObjects[cp.first].name), _pretty(g.geometryObjects[cp.second].name))
+        return None
+
+    def clearance(self, q: np.ndarray) -> float:
+        """Step clearance [m] at ``q``: min(obstacle clearance, self clearance / 2).
+
+        Any motion from ``q`` during which no point of the arm moves more than this is collision-free:
+        an obstacle is still, two arm bodies may both move (hence the half).
+        """
+        q = np.asarray(q, dtype=float)
+        out = math.inf
+        for (g, gd), share in zip(self._sets, (1.0, 0.5), strict=True):
+            if len(g.collisionPairs) == 0:
+                continue
+            k = pin.computeDistances(self.arm.model, self.data, g, gd, q)
+            out = min(out, share * gd.distanceResults[k].min_distance)
+        return out
+
+    def check_path(self, path: Callable[[np.ndarray], np.ndarray], s_end: float,
+                   floor: float = CHECK_RESOLUTION) -> PathCheck:
+        """Check ``path(s)``, s in [0, s_end] [rad], by conservative advancement.
+
+        At a configuration with clearance ``d`` (see :meth:`clearance`) the path is free as far as the
+        motion bound ``sum_j lever_j |dq_j|`` stays below ``d``; the next check is made there. The bound
+        is accumulated on a fine grid of the path (2 mrad of joint-space arc per step), and the step is at
+        least ``floor`` [m], which is then the resolution of the check where clearances are smaller than
+        it (obstacle margins must exceed it).
+        """
+        fine = max(8, int(math.ceil(s_end / 0.002)))
+        ss = np.linspace(0.0, s_end, fine + 1)
+        qs = path(ss)
+        cum = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(qs, axis=0)) @ self.arm.lever)])
+        i, n_eval, lowest = 0, 0, math.inf
+        while True:
+            d = self.clearance(qs[i])
+            n_eval += 1
+            lowest = min(lowest, d)
+            if d <= 0.0:
+                c = self.contact(qs[i])
+                return PathCheck(c if c is not None else Contact("?", "?"), float(ss[i]), n_eval, lowest)
+            if i == fine:
+                return PathCheck(None, float(s_end), n_eval, lowest)
+            # the furthest fine point whose motion bound from here stays within the step
+            j = int(np.searchsorted(cum, cum[i] + max(d, floor), side="right")) - 1
+            i = min(max(j, i + 1), fine)
+
+    def first_collision(self, configurations: np.ndarray) -> tuple[int, Contact] | None:
+        """Index and contact of the first colliding configuration of shape (K, n), or ``None``."""
+        for k, q in enumerate(configurations):
+            c = self.contact(q)
+            if c is not None:
+                return k, c
+        return None
+
+
+def _box(size: Sequence[float]) -> coal.Box:
+    """A coal box with its bounding box computed (coal's collision pre-filter uses it; a box built from
+    Python without it can be missed by ``computeCollisions`` while ``computeDistances`` sees it)."""
+    b = coal.Box(*size)
+    b.computeLocalAABB()
+    return b
+
+
+def _pretty(name: str) -> str:
+    return name[:-2] if name.endswith("_0") or name.endswith("_1") else name

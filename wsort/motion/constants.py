@@ -1,0 +1,46 @@
+"""Named tolerances and defaults of motion planning, in one place.
+
+Units are in each comment: [rad] for joint quantities, [m] for Cartesian ones, [s] for times.
+"""
+
+from __future__ import annotations
+
+# ------------------------------------------------------------------ timing (TOPP-RA)
+WAYPOINT_MERGE_TOL = 1e-6  # [rad] consecutive waypoints closer than this (max-norm) are one waypoint
+MIN_PATH_LENGTH = 1e-7  # [rad] a path shorter than this is a hold, not a motion
+COLLINEAR_TOL = 1e-9  # corners whose unit directions differ by less than this (norm) need no blend
+GRID_POINTS = 50  # TOPP-RA gridpoints spread over a path in proportion to length (blend pieces get more)
+GRID_POINTS_PER_BLEND = 10  # minimum gridpoints inside one corner blend
+GRID_POINTS_PER_LINE = 4  # minimum gridpoints on one straight piece
+LIMIT_REL_TOL = 1e-3  # relative tolerance of the after-sampling check: |qd| <= v (1 + tol), |qdd| <= a (1 + tol)
+LIMIT_ABS_TOL = 1e-6  # [rad/s] or [rad/s^2] absolute slack of the same check (numeric noise near zero)
+LIMIT_RETRY_SCALES = (1.0, 0.97, 0.92, 0.85)  # limits are scaled by these in turn until the sampled trajectory fits
+DEFAULT_BLEND = 0.5  # default corner blend: this fraction of each adjacent segment
+
+# ------------------------------------------------------------------ kinematics / paths
+VERTICAL_TOL = 1e-3  # [m] lateral deviation allowed from the vertical line on the straight approach/lift parts
+VERTICAL_CHECK_POINTS = 6  # FK samples per straight vertical segment when checking that it is straight
+IK_FAST_SEEDS = 2  # nearest-neighbour seeds tried before the robot's full seed set
+
+# ------------------------------------------------------------------ collision checking
+CHECK_RESOLUTION = 0.001  # [m] least step of the path check: its resolution where clearances are smaller
+CUBE_INFLATION = 0.010  # [m] margin by which other cubes are inflated
+TABLE_MARGIN = 0.0005  # [m] margin of the table and the pads
+TARGET_SHRINK = 0.001  # [m] the cube being picked is shrunk by this per side (the open fingers straddle it)
+CARRIED_SHRINK = 0.001  # [m] the carried cube is shrunk by this per side (it rests on the table when gripped)
+
+# ------------------------------------------------------------------ pick and place
+GRASP_HEIGHT = 0.0115  # [m] tool frame above the table top at a grasp (pad tips ~3.5 mm above the table)
+RELEASE_CLEARANCE = 0.002  # [m] cube bottom above the pad top at the release
+STRAIGHT_HEIGHTS = (0.012, 0.02, 0.03, 0.05)  # [m] straight vertical parts tried in turn, shortest first
+APPROACH_STRAIGHT_MIN = 0.02  # [m] least straight descent onto a cube: pad tips clear the cube top above it
+BLEND_HEIGHT = 0.02  # [m] extra vertical travel above the straight part in which the corner blend may turn
+TRANSFER_HEIGHTS = (0.08, 0.12, 0.17, 0.24)  # [m] tool heights of the up-over-down detours, tried in turn
+NEAR_TABLE_Z = 0.06  # [m] a start whose tool is lower than this and pointing down retreats vertically first
+RETREAT_HEIGHT = 0.03  # [m] vertical retreat from such a start
+CANDIDATES_TIMED = 2  # grasp/place candidates (ranked by lower bound) that are fully planned and timed
+PAD_SLOT_OFFSETS = (0.0, 0.03, -0.03)  # [m] place positions tried on a pad, around its centre, per axis
+PAD_SLOTS_SOLVED = 4  # pad slots (ranked by waist turn) whose IK is solved and planned
+RRT_MAX_ITERATIONS = 1500
+RRT_STEP = 0.15  # [rad] RRT-Connect extension step (max-norm)
+RRT_SEED = 0

@@ -1,0 +1,574 @@
+"""Pick-and-place motion planning: grasp and place poses, blended paths, collision checks, TOPP-RA timing.
+
+A *move* runs between two stops, where the gripper acts (or the arm waits for a capture). Each move is one
+joint-space path through a few waypoints, blended at every corner (:mod:`wsort.motion.path`) so the arm
+does not stop at them, and timed by TOPP-RA (:mod:`wsort.motion.timing`):
+
+* pick: ``q_start`` -> [vertical retreat if the start is a pose near the table] -> above the cube ->
+  straight vertical descent -> grasp (fingers open, ready to close);
+* place: grasp -> straight vertical lift -> above the pad slot -> straight vertical descent -> release;
+* to: ``q_start`` -> [vertical retreat] -> ``q_goal``.
+
+The point above a cube is ``straight + blend`` high: the corner blend there may turn over the upper
+``blend`` part, the lower ``straight`` part stays on the vertical line within ``VERTICAL_TOL`` (checked by
+forward kinematics). Between the vertical parts the path is one straight joint-space segment, which is
+already time-optimal for the slowest joint; the figure of merit is the duration over
+:func:`~wsort.motion.limits.lower_bound`, the slowest joint's rest-to-rest bang-bang time.
+
+Grasp and place poses: a cube looks the same every 90 deg, so every tool yaw ``yaw + k 90 deg`` and every
+IK branch (elbow-up with the wrist down, and the forearm rolled over with the wrist flipped) is a
+candidate. For a top-down tool these differ only in the forearm roll, the wrist angle's sign and the wrist
+rotation (the wrist rotation axis is the vertical approach axis), so one IK solve gives them all. On a
+pad the yaw is free: the wrist rotation is left where it is. Candidates are ranked by the lower bound
+(cheap), the best few are timed, and the fastest collision-free one wins (a candidate whose lower bound
+exceeds the best duration found cannot win and is not timed).
+
+When a path collides the planner re-plans: longer straight vertical parts (``STRAIGHT_HEIGHTS``), then
+up-over-down detours at rising transfer heights (``TRANSFER_HEIGHTS``), then an RRT-Connect search in
+joint space with shortcutting; only if all fail is :class:`~wsort.errors.PlanningError` raised.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from wsort.config import Cell
+from wsort.errors import PlanningError, UnreachableError
+from wsort.motion import constants as K
+from wsort.motion.collision import (CollisionScene, Obstacle, arm_collision_model, carried_cube,
+                                    cell_obstacles, cube_obstacle)
+from wsort.motion.kinematics import arm_kinematics, top_down_pose
+from wsort.motion.limits import lower_bound, lower_bound_many
+from wsort.motion.path import BlendedPath, merge_waypoints
+from wsort.motion.rrt import rrt_connect
+from wsort.motion.timing import rest_to_rest, time_geometric_path
+from wsort.motion.trajectory import Trajectory
+
+logger = logging.getLogger(__name__)
+
+GripperAction = Literal["close", "open"]
+
+
+@dataclass(frozen=True)
+class PlannerOptions:
+    """Settings of :class:`MotionPlanner` (all optional).
+
+    Attributes:
+        velocity_scale: Factor on every joint velocity limit (the MoveIt-defaults baseline uses 0.1).
+        acceleration_scale: Factor on every joint acceleration limit.
+        stop_at_waypoints: The stop-and-go baseline: time each segment rest to rest, no blends.
+        approach_straight: Straight vertical descent onto a cube [m] (pad tips clear its top above it).
+        lift_straight: Straight vertical lift of a gripped cube, and descent onto a pad [m].
+        blend_height: Vertical travel above a straight part in which a corner blend may turn [m].
+        grasp_height: Tool frame above the table top at a grasp [m].
+        inflation: Margin by which :meth:`MotionPlanner.obstacles` inflates cubes [m].
+        transfer_heights: Tool heights [m] of the up-over-down detours, tried in turn.
+        candidates_timed: Grasp / place candidates fully timed per attempt.
+        rrt: Whether to fall back to RRT-Connect when every detour collides.
+    """
+
+    velocity_scale: float = 1.0
+    acceleration_scale: float = 1.0
+    stop_at_waypoints: bool = False
+    approach_straight: float = K.APPROACH_STRAIGHT_MIN
+    lift_straight: float = K.STRAIGHT_HEIGHTS[0]
+    blend_height: float = K.BLEND_HEIGHT
+    grasp_height: float = K.GRASP_HEIGHT
+    inflation: float = K.CUBE_INFLATION
+    transfer_heights: tuple[float, ...] = K.TRANSFER_HEIGHTS
+    candidates_timed: int = K.CANDIDATES_TIMED
+    rrt: bool = True
+
+
+@dataclass(frozen=True)
+class Move:
+    """One planned motion between two stops.
+
+    Attributes:
+        name: e.g. ``"pick (0.170, 0.100)"``.
+        trajectory: The timed joint trajectory (starts and ends at rest).
+        duration_s: Arm motion time [s] (the gripper's actuation comes after it).
+        lower_bound_s: Slowest joint's bang-bang time between the two stops [s].
+        planning_time_s: Wall-clock planning time [s].
+        waypoints: Joint waypoints of the path [rad], shape (M, n).
+        tool_target: Tool pose at the end (x [m], y [m], z [m], yaw [rad]).
+        gripper_after: Gripper action at the end, or ``None``.
+        gripper_s: Modelled gripper actuation time after the motion [s].
+        route: How the path was found: ``"direct"``, ``"straight 0.03 m"``, ``"over 0.12 m"``, ``"rrt"``.
+        candidates: Grasp/place candidates considered.
+    """
+
+    name: str
+    trajectory: Trajectory
+    duration_s: float
+    lower_bound_s: float
+    planning_time_s: float
+    waypoints: np.ndarray
+    tool_target: tuple[float, float, float, float]
+    gripper_after: GripperAction | None = None
+    gripper_s: float = 0.0
+    route: str = "direct"
+    candidates: int = 1
+
+    @property
+    def ratio(self) -> float:
+        """duration / lower bound (the figure of merit; 1.0 for a move that does not move)."""
+        return self.duration_s / self.lower_bound_s if self.lower_bound_s > 0 else 1.0
+
+    @property
+    def total_s(self) -> float:
+        """Motion plus gripper time [s]."""
+        return self.duration_s + self.gripper_s
+
+
+@dataclass
+class _Candidate:
+    q_goal: np.ndarray
+    lb: float
+    yaw: float
+    tops: dict[float, np.ndarray] = field(default_factory=dict)  # height above goal -> q
+
+
+@dataclass(frozen=True)
+class _Plan:
+    waypoints: np.ndarray
+    blends: tuple[float, ...]
+    path: BlendedPath
+    trajectory: Trajectory
+    route: str
+
+
+class MotionPlanner:
+    """Plans pick, place and free moves of one cell's arm.
+
+    Args:
+        cell: The cell (limits, pads, cube, gripper); use ``cell.with_limits`` for ``--vmax``/``--amax``.
+        options: Planner settings; ``None`` for the defaults.
+    """
+
+    def __init__(self, cell: Cell, options: PlannerOptions | None = None) -> None:
+        self.cell = cell
+        self.options = options if options is not None else PlannerOptions()
+        o = self.options
+        self.kin = arm_kinematics(cell.robot)
+        self.arm = arm_collision_model(cell.robot, cell.gripper.open_gap)
+        self.vmax = np.array(cell.limits.velocity) * o.velocity_scale  # [rad/s]
+        self.amax = np.array(cell.limits.acceleration) * o.acceleration_scale  # [rad/s^2]
+        self.rate_hz = cell.sim_rate_hz
+        self.z_grasp = o.grasp_height  # [m]
+        self.z_release = cell.pad_thickness + K.RELEASE_CLEARANCE + o.grasp_height  # [m]
+        self._carried = carried_cube(cell.cube.edge, o.grasp_height)
+        self._rng = np.random.default_rng(K.RRT_SEED)
+
+    # ------------------------------------------------------------------ scene helpers
+    def obstacles(self, cubes: Sequence[tuple[str, float, float, float]] = (),
+                  extra: Sequence[Obstacle] = ()) -> list[Obstacle]:
+        """The table, the pads, cubes (name, x [m], y [m], yaw [rad]) inflated by the margin, and ``extra``."""
+        edge, m = self.cell.cube.edge, self.options.inflation
+        return (cell_obstacles(self.cell) + [cube_obstacle(n, x, y, yaw, edge, m) for n, x, y, yaw in cubes]
+                + list(extra))
+
+    def capture_configuration(self, q_near: np.ndarray | None = None) -> np.ndarray:
+        """Joint configuration [rad] of the capture pose."""
+        x, y, z = self.cell.capture_position
+        seed = np.asarray(q_near if q_near is not None else self.cell.robot.home, dtype=float)
+        return self.kin.ik(top_down_pose(x, y, z, math.radians(self.cell.capture_yaw_deg)), seed,
+                           target="capture pose")
+
+    # ------------------------------------------------------------------ public planning API
+    def plan_pick(self, q_start: np.ndarray, x: float, y: float, yaw: float,
+                  obstacles: Sequence[Obstacle] | None = None,
+                  released: tuple[float, float, float] | None = None) -> Move:
+        """Plan from ``q_start`` to the grasp of a cube at (x, y) [m] with ``yaw`` [rad].
+
+        The move ends at rest at the grasp pose, fingers open, ready to close. ``obstacles`` must not
+        contain the cube being picked (it is modelled here, shrunk, so the fingers may straddle it).
+        A start near the table pointing down (e.g. just after a release) first retreats vertically.
+
+        Args:
+            released: The cube just released between the open fingers at the start, (x [m], y [m], yaw
+                [rad]), resting on a pad: modelled shrunk (the fingers straddle it) as in :meth:`plan_to`.
+
+        Raises:
+            UnreachableError: No grasp inside the joint limits (the caller may skip the cube).
+            PlanningError: No collision-free, limit-respecting trajectory found.
+        """
+        t0 = time.perf_counter()
+        q_start = np.asarray(q_start, dtype=float)
+        name = f"pick ({x:.3f}, {y:.3f}) yaw {math.degrees(yaw):.0f} deg"
+        obstacles = self.obstacles() if obstacles is None else list(obstacles)
+        target = cube_obstacle("target cube", x, y, yaw, self.cell.cube.edge, -K.TARGET_SHRINK)
+        if released is not None:
+            obstacles.append(self._released_obstacle(released))
+        scene = CollisionScene(self.arm, obstacles, None, target)
+        cands = self._candidates(q_start, x, y, self.z_grasp, [yaw + k * math.pi / 2 for k in range(4)],
+                                 f"grasp of cube at ({x:.3f}, {y:.3f}) m", None)
+        move = self._plan_best(name, q_start, cands, scene, x, y, self.z_grasp,
+                               straight_end=self.options.approach_straight,
+                               straight_start=self.options.lift_straight if self._near_table(q_start) else None)
+        return self._finish(move, t0, "close")
+
+    def plan_place(self, q_start: np.ndarray, pad_color: str, obstacles: Sequence[Obstacle] | None = None,
+                   carried: bool = True, xy: tuple[float, float] | None = None) -> Move:
+        """Plan from a grasp ``q_start`` to the release pose above pad ``pad_color``.
+
+        Lifts straight up, moves over a free slot of the pad (the one reached fastest, unless ``xy``
+        [m] is given), descends straight and stops with the cube ``RELEASE_CLEARANCE`` above the pad.
+
+        Raises:
+            UnreachableError: No slot of the pad is reachable.
+            PlanningError: Unknown pad, or no collision-free trajectory found.
+        """
+        t0 = time.perf_counter()
+        if pad_color not in self.cell.pads:
+            raise PlanningError(f"unknown pad {pad_color!r}; pads: {', '.join(self.cell.pads)}")
+        q_start = np.asarray(q_start, dtype=float)
+        obstacles = self.obstacles() if obstacles is None else list(obstacles)
+        scene = CollisionScene(self.arm, obstacles, self._carried if carried else None)
+        pad = self.cell.pads[pad_color].area
+        if xy is not None:
+            slots = [xy]
+        else:
+            slots = [(pad.center[0] + dx, pad.center[1] + dy) for dx in K.PAD_SLOT_OFFSETS
+                     for dy in K.PAD_SLOT_OFFSETS]
+            # the waist usually dominates a transfer: solve IK only for the slots it reaches soonest
+            slots.sort(key=lambda p: abs(_wrap(math.atan2(p[1], p[0]) - q_start[0])))
+        cands: list[_Candidate] = []
+        n_free = 0
+        for sx, sy in slots:
+            if n_free >= K.PAD_SLOTS_SOLVED:
+                break
+            try:
+                wrists = [_wrap(q_start[5] + k * math.pi / 2) for k in (0, 1, -1, 2)]  # the cube's 4 symmetries
+                got = self._candidates(q_start, sx, sy, self.z_release, None, f"{pad_color} pad at ({sx:.3f}, "
+                                       f"{sy:.3f}) m", wrists)
+            except UnreachableError:
+                continue
+            free = [c for c in got if not scene.in_collision(c.q_goal)]
+            n_free += bool(free)
+            cands.extend(free)
+        cands.sort(key=lambda c: c.lb)
+        if not cands:
+            raise UnreachableError(f"placing on the {pad_color} pad", "no free slot reachable inside the joint "
+                                   "limits")
+        T = self.kin.T_tool_to_base(q_start)
+        lift = (T[0, 3], T[1, 3], T[2, 3]) if _points_down(T) else None
+        move = self._plan_best(f"place on {pad_color}", q_start, cands, scene, None, None, self.z_release,
+                               straight_end=self.options.lift_straight,
+                               straight_start=self.options.lift_straight if lift is not None else None)
+        return self._finish(move, t0, "open")
+
+    def plan_to(self, q_start: np.ndarray, q_goal: np.ndarray, obstacles: Sequence[Obstacle] | None = None,
+                carried: bool = False, name: str = "move",
+                released: tuple[float, float, float] | None = None) -> Move:
+        """Plan from ``q_start`` to ``q_goal`` (e.g. the capture pose), retreating vertically first when
+        ``q_start`` is a top-down pose near the table.
+
+        Args:
+            released: The cube just released between the fingers at the start, (x [m], y [m], yaw [rad]):
+                modelled shrunk like a pick's target (the open fingers straddle it) instead of being in
+                ``obstacles``.
+
+        Raises:
+            PlanningError: No collision-free trajectory found.
+        """
+        t0 = time.perf_counter()
+        q_start, q_goal = np.asarray(q_start, dtype=float), np.asarray(q_goal, dtype=float)
+        obstacles = self.obstacles() if obstacles is None else list(obstacles)
+        target = self._released_obstacle(released) if released is not None else None
+        scene = CollisionScene(self.arm, obstacles, self._carried if carried else None, target)
+        Tg = self.kin.T_tool_to_base(q_goal)
+        cand = _Candidate(q_goal, lower_bound(q_start, q_goal, self.vmax, self.amax), _yaw_of(Tg))
+        near = self._near_table(q_start)
+        move = self._plan_best(name, q_start, [cand], scene, None, None, float(Tg[2, 3]), straight_end=None,
+                               straight_start=self.options.lift_straight if near else None)
+        return self._finish(move, t0, None)
+
+    def _released_obstacle(self, released: tuple[float, float, float]) -> Obstacle:
+        rx, ry, ryaw = released
+        return cube_obstacle("released cube", rx, ry, ryaw, self.cell.cube.edge, -K.TARGET_SHRINK,
+                             z_bottom=self.cell.pad_thickness)
+
+    def _near_table(self, q: np.ndarray) -> bool:
+        """The tool points down close to the table: leave vertically."""
+        T = self.kin.T_tool_to_base(q)
+        return _points_down(T) and T[2, 3] < K.NEAR_TABLE_Z
+
+    # ------------------------------------------------------------------ candidates
+    def _candidates(self, q_start: np.ndarray, x: float, y: float, z: float, yaws: list[float] | None,
+                    what: str, wrists: list[float] | None) -> list[_Candidate]:
+        """Goal configurations for a top-down tool at (x, y, z): every IK branch x every yaw in ``yaws``
+        (or, with ``yaws=None``, any yaw: the wrist rotation set to each of ``wrists``), ranked by lower
+        bound."""
+        yaw0 = yaws[0] if yaws is not None else math.atan2(y, x)
+        q0 = self._ik(top_down_pose(x, y, z, yaw0), q_start, what)
+        base = [q0] + _flips(q0, self.kin.lower, self.kin.upper)
+        qs: list[np.ndarray] = []
+        for q in base:
+            if yaws is None:
+                variants = list(wrists) if wrists is not None else [q[5]]
+            else:
+                variants = [_wrap(q[5] - (yw - yaw0)) for yw in yaws]  # tool yaw + d <=> wrist rotate - d
+            for w in variants:
+                v = q.copy()
+                v[5] = w
+                if self.kin.within_limits(v):
+                    qs.append(v)
+        qs = _unique(qs)
+        # verify the branch algebra once per goal by forward kinematics (cheap, and it catches a URDF change)
+        good = []
+        for q in qs:
+            T = self.kin.T_tool_to_base(q)
+            if np.linalg.norm(T[:3, 3] - (x, y, z)) < 1e-5 and T[2, 0] < -1 + 1e-6:
+                good.append(q)
+        if not good:
+            raise UnreachableError(what, "no inverse-kinematics branch inside the joint limits")
+        lbs = lower_bound_many(q_start, np.array(good), self.vmax, self.amax)
+        order = np.argsort(lbs)
+        return [_Candidate(good[i], float(lbs[i]), _yaw_of(self.kin.T_tool_to_base(good[i]))) for i in order]
+
+    def _ik(self, T: np.ndarray, q_near: np.ndarray, what: str) -> np.ndarray:
+        """IK from a few good seeds first (the start with its waist turned to the target, the elbow-up
+        wrist-down seed), then from the robot's full seed set."""
+        az = math.atan2(T[1, 3], T[0, 3])
+        seeds = []
+        for s in (q_near, np.array(self.cell.robot.ik_seeds[0])):
+            s = np.array(s, dtype=float)
+            s[0] = az
+            seeds.append(s)
+        for s in seeds[:K.IK_FAST_SEEDS]:
+            sol = self.kin.solve(T, s)
+            if sol is not None:
+                return sol.q
+        return self.kin.ik(T, q_near, target=what)
+
+    def _above(self, q: np.ndarray, height: float) -> np.ndarray:
+        """The configuration with the tool ``height`` [m] straight above its pose at ``q`` (seeded by q)."""
+        T = self.kin.T_tool_to_base(q)
+        T[2, 3] += height
+        sol = self.kin.solve(T, q)
+        if sol is None:
+            sol_q = self.kin.ik(T, q, target=f"point {height:.3f} m above ({T[0, 3]:.3f}, {T[1, 3]:.3f})")
+            return sol_q
+        return sol.q
+
+    # ------------------------------------------------------------------ routes and the search
+    def _routes(self, straight_start: float | None, straight_end: float | None) -> list[tuple[str, float, float | None]]:
+        """(name, extra straight height, transfer height) attempts, fastest first."""
+        out: list[tuple[str, float, float | None]] = [("direct", 0.0, None)]
+        base = min(x for x in (straight_start, straight_end) if x is not None) if (
+            straight_start is not None or straight_end is not None) else None
+        if base is not None:
+            for h in K.STRAIGHT_HEIGHTS:
+                if h > base + 1e-9:
+                    out.append((f"straight {h:.3f} m", h - base, None))
+        for h in self.options.transfer_heights:
+            out.append((f"over {h:.2f} m", 0.0, h))
+        return out
+
+    def _waypoints(self, q_start: np.ndarray, cand: _Candidate, straight_start: float | None,
+                   straight_end: float | None, extra: float, transfer: float | None
+                   ) -> tuple[np.ndarray, list[float], list[tuple[int, float]]]:
+        """Waypoints, corner blends and the vertical segments to verify: (segment index, straight height)."""
+        hb = self.options.blend_height
+        W: list[np.ndarray] = [q_start]
+        blends: list[float] = []
+        verticals: list[tuple[int, float]] = []
+        if straight_start is not None:
+            hs = straight_start + extra
+            W.append(self._above(q_start, hs + hb))
+            verticals.append((0, hs))
+            blends.append(hb / (hs + hb))
+        if transfer is not None:  # up, over, down: above the start and the goal at the transfer height
+            for q in (W[-1], cand.q_goal):
+                z = self.kin.T_tool_to_base(q)[2, 3]
+                if z < transfer:
+                    W.append(self._above(q, transfer - z))
+                    blends.append(K.DEFAULT_BLEND)
+        if straight_end is not None:
+            hs = straight_end + extra
+            key = round(hs + hb, 6)
+            if key not in cand.tops:
+                cand.tops[key] = self._above(cand.q_goal, hs + hb)
+            W.append(cand.tops[key])
+            blends.append(hb / (hs + hb))
+        W.append(cand.q_goal)
+        if straight_end is not None:
+            verticals.append((len(W) - 2, straight_end + extra))
+        return np.array(W), blends, verticals
+
+    def _plan_best(self, name: str, q_start: np.ndarray, cands: list[_Candidate], scene: CollisionScene,
+                   x: float | None, y: float | None, z: float, straight_end: float | None,
+                   straight_start: float | None) -> Move:
+        contacts: list[str] = []
+        skipped: list[str] = []
+        for route, extra, transfer in self._routes(straight_start, straight_end):
+            timed: list[tuple[float, _Candidate, _Plan]] = []
+            for cand in cands:
+                if len(timed) >= self.options.candidates_timed:
+                    break
+                if timed and cand.lb >= min(d for d, _, _ in timed):
+                    break  # its lower bound already exceeds a found duration: it cannot win
+                try:
+                    plan = self._timed(q_start, cand, straight_start, straight_end, extra, transfer, route)
+                except (PlanningError, UnreachableError) as exc:
+                    logger.debug("%s: candidate skipped (%s)", name, exc)
+                    skipped.append(f"{route}: {exc}")
+                    continue
+                timed.append((plan.trajectory.duration, cand, plan))
+            for _dur, cand, plan in sorted(timed, key=lambda t: t[0]):
+                check = scene.check_path(plan.path, plan.path.length)
+                if check.free:
+                    return self._move(name, q_start, cand, plan, len(cands))
+                contacts.append(f"{route}: {check.contact}")
+        if self.options.rrt:
+            plan_rrt = self._rrt(q_start, cands[0], scene, straight_start, straight_end)
+            if plan_rrt is not None:
+                return self._move(name, q_start, cands[0], plan_rrt, len(cands))
+            contacts.append("rrt: no path")
+        why = "; ".join((contacts + skipped)[:6])
+        raise PlanningError(f"{name}: no collision-free path ({why})")
+
+    def _timed(self, q_start: np.ndarray, cand: _Candidate, straight_start: float | None,
+               straight_end: float | None, extra: float, transfer: float | None, route: str) -> _Plan:
+        W, blends, verticals = self._waypoints(q_start, cand, straight_start, straight_end, extra, transfer)
+        return self._time(W, blends, verticals, route)
+
+    def _time(self, W: np.ndarray, blends: list[float], verticals: list[tuple[int, float]], route: str) -> _Plan:
+        Wm, bm = merge_waypoints(W, blends)
+        if Wm.shape[0] < 2:
+            traj = Trajectory.hold(W[-1])
+            return _Plan(W, tuple(blends), BlendedPath(np.stack([W[0], W[0] + 1e-9]), []), traj, route)
+        if self.options.stop_at_waypoints:
+            path = BlendedPath(Wm, [0.0] * len(bm))
+            traj = rest_to_rest(Wm, self.vmax, self.amax, self.rate_hz)
+        else:
+            path = BlendedPath(Wm, bm)
+            traj = time_geometric_path(path, self.vmax, self.amax, self.rate_hz)
+        if len(Wm) == len(W):
+            self._check_vertical(path, Wm, verticals)
+        return _Plan(W, tuple(blends), path, traj, route)
+
+    def _check_vertical(self, path: BlendedPath, W: np.ndarray, verticals: list[tuple[int, float]]) -> None:
+        """Every point of the lower ``h`` of each vertical segment lies within VERTICAL_TOL of its line."""
+        s_nodes = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(W, axis=0), axis=1))])
+        for seg, h in verticals:
+            b = seg if seg == 0 else seg + 1  # the stop at the bottom of the vertical segment
+            p_bottom = self.kin.T_tool_to_base(W[b])[:3, 3]
+            s0, s1 = s_nodes[seg], s_nodes[seg + 1]
+            for s in np.linspace(s0, s1, K.VERTICAL_CHECK_POINTS):
+                p = self.kin.T_tool_to_base(path(s))[:3, 3]
+                if p[2] - p_bottom[2] > h + 1e-6:
+                    continue  # in the blend part above the straight part
+                dev = math.hypot(p[0] - p_bottom[0], p[1] - p_bottom[1])
+                if dev > K.VERTICAL_TOL:
+                    raise PlanningError(f"vertical segment deviates {dev * 1e3:.2f} mm from its line at "
+                                        f"{(p[2] - p_bottom[2]) * 1e3:.1f} mm above the stop")
+
+    def _rrt(self, q_start: np.ndarray, cand: _Candidate, scene: CollisionScene, straight_start: float | None,
+             straight_end: float | None) -> _Plan | None:
+        """RRT-Connect between the tops of the vertical parts, shortcut, then blended and timed."""
+        W, blends, verticals = self._waypoints(q_start, cand, straight_start, straight_end, 0.0, None)
+        head = list(W[:2]) if straight_start is not None else [W[0]]  # the start (and the top of its lift)
+        tail = list(W[-2:]) if straight_end is not None else [W[-1]]  # (the top of the descent and) the goal
+        q_a, q_b = head[-1], tail[0]
+        mid = rrt_connect(q_a, q_b, scene.in_collision, self.kin.lower, self.kin.upper, self._rng)
+        if mid is None:
+            return None
+        mid = _shortcut(mid, scene, self._rng)
+        Wr = np.array(head[:-1] + list(mid) + tail[1:])
+        br = [K.DEFAULT_BLEND] * (len(Wr) - 2)
+        if straight_start is not None:
+            br[0] = blends[0]
+        if straight_end is not None:
+            br[-1] = blends[-1]
+        vr = [(0, verticals[0][1])] if straight_start is not None else []
+        if straight_end is not None:
+            vr.append((len(Wr) - 2, verticals[-1][1]))
+        try:
+            plan = self._time(Wr, br, vr, "rrt")
+        except PlanningError:
+            return None
+        return plan if scene.check_path(plan.path, plan.path.length).free else None
+
+    # ------------------------------------------------------------------ results
+    def _move(self, name: str, q_start: np.ndarray, cand: _Candidate, plan: _Plan, n_cands: int) -> Move:
+        T = self.kin.T_tool_to_base(cand.q_goal)
+        return Move(name=name, trajectory=plan.trajectory, duration_s=plan.trajectory.duration,
+                    lower_bound_s=lower_bound(q_start, cand.q_goal, self.vmax, self.amax), planning_time_s=0.0,
+                    waypoints=plan.waypoints, tool_target=(float(T[0, 3]), float(T[1, 3]), float(T[2, 3]),
+                                                           _yaw_of(T)),
+                    route=plan.route, candidates=n_cands)
+
+    def _finish(self, move: Move, t0: float, gripper: GripperAction | None) -> Move:
+        import dataclasses
+
+        return dataclasses.replace(move, planning_time_s=time.perf_counter() - t0, gripper_after=gripper,
+                                   gripper_s=self.cell.gripper.actuation_time if gripper else 0.0)
+
+
+# ---------------------------------------------------------------------------- helpers
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def _yaw_of(T: np.ndarray) -> float:
+    """Yaw [rad] of a top-down tool: its closing axis (+y) is (-sin yaw, cos yaw, 0)."""
+    return math.atan2(-T[0, 1], T[1, 1])
+
+
+def _points_down(T: np.ndarray) -> bool:
+    return bool(T[2, 0] < -0.99)
+
+
+def _flips(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> list[np.ndarray]:
+    """The other top-down branches of ``q``: forearm rolled by +-pi, wrist angle negated, wrist rotated by pi.
+
+    R_x(pi) R_y(-a) R_x(pi) = R_y(a): rolling the forearm over and bending the wrist the other way gives
+    the same wrist orientation up to a half turn about the approach axis, which the wrist rotation undoes.
+    """
+    out = []
+    for d in (math.pi, -math.pi):
+        f = q.copy()
+        f[3] = q[3] + d
+        f[4] = -q[4]
+        f[5] = _wrap(q[5] + math.pi)
+        if np.all(f >= lower - 1e-9) and np.all(f <= upper + 1e-9):
+            out.append(np.clip(f, lower, upper))
+    return out
+
+
+def _unique(qs: list[np.ndarray]) -> list[np.ndarray]:
+    out: list[np.ndarray] = []
+    for q in qs:
+        if all(np.max(np.abs(q - o)) > 1e-6 for o in out):
+            out.append(q)
+    return out
+
+
+def _shortcut(path: list[np.ndarray], scene: CollisionScene, rng: np.random.Generator,
+              tries: int = 60) -> list[np.ndarray]:
+    """Random shortcutting: replace a sub-path by its straight joint-space segment when that is free."""
+    pts = list(path)
+    for _ in range(tries):
+        if len(pts) < 3:
+            break
+        i, j = sorted(rng.choice(len(pts), 2, replace=False))
+        if j - i < 2:
+            continue
+        seg = BlendedPath(np.stack([pts[i], pts[j]]), [])
+        if scene.check_path(seg, seg.length).free:
+            pts = pts[:i + 1] + pts[j:]
+    return pts
+
+
+__all__ = ["Move", "MotionPlanner", "PlannerOptions"]

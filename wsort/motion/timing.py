@@ -1,0 +1,191 @@
+"""Time-optimal timing of joint paths with TOPP-RA, sampled at the simulation rate.
+
+TOPP-RA (reachability analysis) finds the fastest path speed ``sd(s)`` along a geometric path under
+``|q'(s) sd| <= vmax`` and ``|q'(s) sdd + q''(s) sd^2| <= amax`` per joint, at gridpoints. Between
+gridpoints the path acceleration ``sdd`` is taken constant (``ParametrizeConstAccel``'s model, evaluated
+here in vectorized form): with ``x = sd^2`` linear in ``s`` on each interval,
+
+    u_i = (x_{i+1} - x_i) / (2 (s_{i+1} - s_i)),    t_{i+1} = t_i + 2 (s_{i+1} - s_i) / (sd_i + sd_{i+1}).
+
+The constraints are only imposed at gridpoints, so the sampled trajectory is checked against the limits
+afterwards; when a sample goes over (by more than ``LIMIT_REL_TOL``) the problem is solved again with
+slightly lower limits (``LIMIT_RETRY_SCALES``) and, if that does not help, :class:`PlanningError` is
+raised. A violating or empty parametrization never passes silently.
+
+Known TOPP-RA failure modes handled here: duplicate / near-duplicate waypoints are merged
+(``WAYPOINT_MERGE_TOL``); short segments get their own gridpoints (every piece boundary is one), so no
+piece is skipped by a coarse grid; the path is C1 by construction (:mod:`wsort.motion.path`), so
+TOPP-RA never meets a velocity jump it cannot follow.
+"""
+
+from __future__ import annotations
+
+import functools
+import logging
+from collections.abc import Sequence
+
+import numpy as np
+import toppra
+import toppra.algorithm
+import toppra.constraint
+
+from wsort.errors import PlanningError
+from wsort.motion.constants import LIMIT_RETRY_SCALES, MIN_PATH_LENGTH
+from wsort.motion.limits import LimitReport, check_limits
+from wsort.motion.path import Blend, BlendedPath, merge_waypoints
+from wsort.motion.trajectory import Trajectory
+
+logger = logging.getLogger(__name__)
+logging.getLogger("toppra").setLevel(logging.ERROR)  # toppra warns on every failure; we raise instead
+
+
+def time_path(waypoints: np.ndarray, vmax: np.ndarray, amax: np.ndarray, rate_hz: float,
+              blends: Sequence[Blend] | None = None) -> Trajectory:
+    """Time a blended joint path through ``waypoints`` from rest to rest, as fast as the limits allow.
+
+    Args:
+        waypoints: Joint waypoints [rad], shape (M, n). Duplicates and near-duplicates are merged.
+        vmax: Velocity limits [rad/s], shape (n,).
+        amax: Acceleration limits [rad/s^2], shape (n,).
+        rate_hz: Sampling rate of the result [Hz] (the simulation rate).
+        blends: Corner blends (f_in, f_out), one per interior waypoint (see :class:`BlendedPath`);
+            ``None`` for the default.
+
+    Returns:
+        The trajectory sampled every ``1 / rate_hz`` s plus its exact end; ``qd`` is 0 at both ends.
+
+    Raises:
+        PlanningError: TOPP-RA found no parametrization, or none within the limits at every sample.
+    """
+    vmax, amax = _limits(vmax, amax, np.asarray(waypoints).shape[-1])
+    W, kept = merge_waypoints(waypoints, blends)
+    if W.shape[0] < 2 or np.sum(np.linalg.norm(np.diff(W, axis=0), axis=1)) < MIN_PATH_LENGTH:
+        return Trajectory.hold(W[-1])
+    path = BlendedPath(W, kept)
+    if path.sharp_corners:  # the arm must stop there: time the pieces between them rest to rest
+        cuts = [0, *path.sharp_corners, W.shape[0] - 1]
+        parts = [time_path(W[a:b + 1], vmax, amax, rate_hz, kept[a:b - 1]) for a, b in zip(cuts[:-1], cuts[1:])]
+        return concatenate(parts)
+    return time_geometric_path(path, vmax, amax, rate_hz)
+
+
+def time_geometric_path(path: BlendedPath, vmax: np.ndarray, amax: np.ndarray, rate_hz: float) -> Trajectory:
+    """Time an already built :class:`BlendedPath` (see :func:`time_path`)."""
+    grid = path.gridpoints()
+    report: LimitReport | None = None
+    for scale in LIMIT_RETRY_SCALES:
+        sd = _toppra_speeds(path, grid, scale * vmax, scale * amax)
+        if sd is None:
+            continue
+        traj = _sample(path, grid, sd, rate_hz)
+        report = check_limits(traj, vmax, amax)
+        if report.ok:
+            if scale != 1.0:
+                logger.debug("limits met after scaling them by %.2f", scale)
+            return traj
+    if report is None:
+        raise PlanningError(f"TOPP-RA found no parametrization of a {path.length:.4f} rad path "
+                            f"({len(grid)} gridpoints)")
+    raise PlanningError(
+        f"timed path exceeds its limits even with limits scaled by {LIMIT_RETRY_SCALES[-1]}: "
+        f"velocity x{report.velocity_ratio:.3f} (joint {report.worst_joint_velocity}), "
+        f"acceleration x{report.acceleration_ratio:.3f} (joint {report.worst_joint_acceleration})")
+
+
+def rest_to_rest(waypoints: np.ndarray, vmax: np.ndarray, amax: np.ndarray, rate_hz: float) -> Trajectory:
+    """The stop-and-go baseline: each segment between consecutive waypoints timed on its own, rest to rest.
+
+    Args:
+        waypoints: shape (M, n) [rad]; vmax, amax: shape (n,); rate_hz: [Hz].
+
+    Returns:
+        The segments' trajectories one after another (the arm stops at every waypoint).
+    """
+    vmax, amax = _limits(vmax, amax, np.asarray(waypoints).shape[-1])
+    W, _ = merge_waypoints(waypoints)
+    if W.shape[0] < 2:
+        return Trajectory.hold(W[-1])
+    parts = [time_path(W[i:i + 2], vmax, amax, rate_hz) for i in range(W.shape[0] - 1)]
+    return concatenate(parts)
+
+
+def concatenate(parts: Sequence[Trajectory]) -> Trajectory:
+    """Trajectories one after another; each must start where (and when at rest) the previous ends."""
+    t, q, qd, qdd = [parts[0].t], [parts[0].q], [parts[0].qd], [parts[0].qdd]
+    offset = parts[0].duration
+    for p in parts[1:]:
+        if len(p.t) < 2:
+            continue
+        t.append(p.t[1:] + offset)
+        q.append(p.q[1:])
+        qd.append(p.qd[1:])
+        qdd.append(p.qdd[1:])
+        offset += p.duration
+    return Trajectory(np.concatenate(t), np.concatenate(q), np.concatenate(qd), np.concatenate(qdd))
+
+
+# ---------------------------------------------------------------------------- internals
+
+
+def _limits(vmax: np.ndarray, amax: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    v = np.broadcast_to(np.asarray(vmax, dtype=float), (n,)).copy()
+    a = np.broadcast_to(np.asarray(amax, dtype=float), (n,)).copy()
+    if np.any(v <= 0) or np.any(a <= 0) or not (np.all(np.isfinite(v)) and np.all(np.isfinite(a))):
+        raise PlanningError(f"limits must be positive and finite, got vmax={v}, amax={a}")
+    return v, a
+
+
+@functools.lru_cache(maxsize=32)
+def _constraints(vmax: tuple[float, ...], amax: tuple[float, ...]) -> tuple[toppra.constraint.Constraint, ...]:
+    """toppra's joint velocity and acceleration constraints, built once per set of limits (building formats
+    the limits into strings, a large part of a short problem's cost)."""
+    v, a = np.array(vmax), np.array(amax)
+    vel = toppra.constraint.JointVelocityConstraint(np.stack([-v, v], axis=1))
+    acc = toppra.constraint.JointAccelerationConstraint(
+        np.stack([-a, a], axis=1), discretization_scheme=toppra.constraint.DiscretizationType.Interpolation)
+    return vel, acc
+
+
+def _toppra_speeds(path: BlendedPath, grid: np.ndarray, vmax: np.ndarray, amax: np.ndarray) -> np.ndarray | None:
+    """Path speeds ``sd`` [1/s] at ``grid`` from TOPP-RA, starting and ending at rest; None on failure."""
+    vel, acc = _constraints(tuple(vmax.tolist()), tuple(amax.tolist()))
+    algo = toppra.algorithm.TOPPRA([vel, acc], path, gridpoints=grid, solver_wrapper="seidel",
+                                   parametrizer="ParametrizeConstAccel")
+    try:
+        algo.compute_parameterization(0.0, 0.0)
+    except Exception as exc:  # toppra raises bare exceptions from its solvers
+        logger.debug("TOPP-RA raised %s: %s", type(exc).__name__, exc)
+        return None
+    data = algo.problem_data
+    if data.return_code != toppra.algorithm.ParameterizationReturnCode.Ok or data.sd_vec is None:
+        return None
+    sd = np.asarray(data.sd_vec, dtype=float)
+    if sd.shape != grid.shape or not np.all(np.isfinite(sd)):
+        return None
+    return np.maximum(sd, 0.0)
+
+
+def _sample(path: BlendedPath, ss: np.ndarray, sd: np.ndarray, rate_hz: float) -> Trajectory:
+    """Evaluate the constant-path-acceleration parametrization every ``1 / rate_hz`` s (see module doc)."""
+    ds = np.diff(ss)
+    x = sd**2
+    u = (x[1:] - x[:-1]) / (2.0 * ds)  # path acceleration on each interval [1/s^2]
+    vsum = sd[:-1] + sd[1:]
+    if np.any(vsum <= 0):
+        raise PlanningError("TOPP-RA returned a path speed of zero across a whole interval")
+    ts = np.concatenate([[0.0], np.cumsum(2.0 * ds / vsum)])
+    T = float(ts[-1])
+    dt = 1.0 / rate_hz
+    n = int(np.floor(T / dt - 1e-9)) + 1
+    t = np.append(np.arange(n) * dt, T) if T - (n - 1) * dt > 1e-9 else np.arange(n) * dt
+    i = np.clip(np.searchsorted(ts, t, side="right") - 1, 0, len(ds) - 1)
+    tau = t - ts[i]
+    s = np.clip(ss[i] + sd[i] * tau + 0.5 * u[i] * tau**2, ss[0], ss[-1])
+    v = np.maximum(sd[i] + u[i] * tau, 0.0)
+    d1, d2 = path(s, 1), path(s, 2)
+    q = path(s, 0)
+    qd = d1 * v[:, None]
+    qdd = d2 * (v**2)[:, None] + d1 * u[i][:, None]
+    q[0], q[-1] = path(ss[0]), path(ss[-1])
+    qd[0], qd[-1] = 0.0, 0.0
+    return Trajectory(t, q, qd, qdd)
