@@ -16,10 +16,14 @@ $(STAMP): pyproject.toml | $(BIN)/python
 	touch $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/wsort capture --scenario ABC --out capture.png
+	$(BIN)/wsort sort --scenario ABC --out results.yaml --log joints.csv
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q -n auto -p no:cacheprovider
+
+bench: $(STAMP)
+	mkdir -p bench
+	$(BIN)/wsort bench --scenarios ABC,BCD,E,random --seeds 0-9 --jobs 2 --out bench/bench.yaml --report bench/bench.md --plots bench/
 
 lint: $(STAMP)
 	$(BIN)/ruff check wsort tests
@@ -30,4 +34,4 @@ type: $(STAMP)
 check: lint type test
 
 clean:
-	rm -rf $(VENV) .pytest_cache capture.png capture.yaml
+	rm -rf $(VENV) .pytest_cache capture.png capture.yaml results.yaml joints.csv bench

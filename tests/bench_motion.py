@@ -67,7 +67,7 @@ def main() -> None:
           f"median {statistics.median(times) * 1e3:.1f} ms, max {max(times) * 1e3:.1f} ms "
           f"(baseline median {statistics.median(base_t) * 1e3:.1f} ms)")
     print(f"{'cube':4} {'move':7} {'LB [s]':>7} | {'wsort [s]':>9} {'ratio':>6} | {'stop-go [s]':>11} {'ratio':>6}")
-    for (p, label, d, lb, r), (_, _, bd, blb, br) in zip(rows, base_rows, strict=True):
+    for (p, label, d, lb, r), (_, _, bd, _blb, br) in zip(rows, base_rows, strict=True):
         print(f"{p:4} {label:7} {lb:7.3f} | {d:9.3f} {r:6.3f} | {bd:11.3f} {br:6.3f}")
     tot = sum(r[2] for r in rows)
     btot = sum(r[2] for r in base_rows)

@@ -18,8 +18,8 @@ from wsort.calibration import (
 )
 from wsort.capture import capture_sim
 from wsort.config import Cell
-from wsort.vision import detect, load_vision
 from wsort.resources import calib_path
+from wsort.vision import detect, load_vision
 
 
 @pytest.fixture(scope="module")

@@ -8,8 +8,14 @@ import numpy as np
 import pytest
 
 from wsort.config import load_cell
-from wsort.motion.collision import (CollisionScene, Obstacle, arm_collision_model, carried_cube, cell_obstacles,
-                                    cube_obstacle)
+from wsort.motion.collision import (
+    CollisionScene,
+    Obstacle,
+    arm_collision_model,
+    carried_cube,
+    cell_obstacles,
+    cube_obstacle,
+)
 from wsort.motion.kinematics import arm_kinematics, top_down_pose
 from wsort.motion.path import BlendedPath
 

@@ -109,3 +109,43 @@ def inside_margin(world: SimWorld, cube: SimCube, cell: Cell | None = None, marg
 def _upright(R_cube_to_base: np.ndarray, tol_rad: float = math.radians(5)) -> bool:
     """Some face of the cube points up within ``tol_rad``."""
     return float(np.max(np.abs(R_cube_to_base[2, :]))) >= math.cos(tol_rad)
+
+
+class ContactAudit:
+    """Watches every physics step for contacts the arm must not make (scoring and tests only).
+
+    Allowed: the finger pads on one cube at a time (the one being gripped). Anything else — any arm
+    link on the table, a pad, an obstacle or a cube, the fingers on the table or on two cubes — is a
+    violation, recorded as ``(time [s], robot link, other body)``.
+    """
+
+    def __init__(self, world: SimWorld) -> None:
+        self.world = world
+        self.fingers = {f"{j}_link" for j in world.cell.robot.finger_joints}
+        self.violations: list[tuple[float, str, str]] = []
+        self.steps = 0
+
+    def __call__(self, *_: object) -> None:
+        self.steps += 1
+        touched_cubes = set()
+        for link, other, _force in self.world.robot_contacts():
+            if other == "robot":
+                continue
+            if link in self.fingers and other.startswith("cube:"):
+                touched_cubes.add(other)
+                continue
+            self._add(link, other)
+        if len(touched_cubes) > 1:
+            self._add("fingers", "+".join(sorted(touched_cubes)))
+
+    def _add(self, link: str, other: str) -> None:
+        if len(self.violations) < 1000:
+            self.violations.append((round(self.world.time, 4), link, other))
+
+    @property
+    def summary(self) -> list[str]:
+        """Distinct violating pairs with the first time each was seen."""
+        first: dict[tuple[str, str], float] = {}
+        for t, a, b in self.violations:
+            first.setdefault((a, b), t)
+        return [f"{a} touched {b} at t={t:.3f} s" for (a, b), t in first.items()]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 from pathlib import Path
 from typing import Annotated, Any
@@ -75,10 +76,12 @@ def sort(
         log_path = log.with_name(f"{log.stem}{suffix}{log.suffix}") if log else None
         video_path = video.with_name(f"{video.stem}{suffix}{video.suffix}") if video else None
         status = _Status(n)
-        with Live(status.render(), console=console, transient=True, disable=as_json) as live:
-            def on_event(ev: Any, live: Live = live, status: _Status = status) -> None:
+        live = contextlib.nullcontext() if as_json else Live(status.render(), console=console, transient=True)
+        with live:
+            def on_event(ev: Any, live: Any = live, status: _Status = status) -> None:
                 status.update(ev)
-                live.update(status.render())
+                if isinstance(live, Live):
+                    live.update(status.render())
 
             res = run_sort(cell, n, seed=seed, cubes=cubes, lighting=lighting, vision_path=vision, calibration_path=calib,
                            planner=opts, log_path=log_path, video_path=video_path, on_event=on_event)

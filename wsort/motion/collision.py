@@ -29,8 +29,7 @@ import numpy as np
 import pinocchio as pin
 
 from wsort.config import Cell, RobotSpec
-from wsort.motion.constants import (CARRIED_SHRINK, CHECK_RESOLUTION, CUBE_INFLATION, TABLE_MARGIN,
-                                    TARGET_SHRINK)
+from wsort.motion.constants import CARRIED_SHRINK, CHECK_RESOLUTION, CUBE_INFLATION, TABLE_MARGIN
 
 GRIPPER_REACH = 0.07  # [m] how far beyond the tool frame arm geometry or a carried cube can reach (lever bound)
 

@@ -20,6 +20,8 @@ DEFAULT_BLEND = 0.5  # default corner blend: this fraction of each adjacent segm
 # ------------------------------------------------------------------ kinematics / paths
 VERTICAL_TOL = 1e-3  # [m] lateral deviation allowed from the vertical line on the straight approach/lift parts
 VERTICAL_CHECK_POINTS = 6  # FK samples per straight vertical segment when checking that it is straight
+VERTICAL_PIECES = 2  # IK waypoints per straight vertical part (a joint-space line bows off the vertical)
+VERTICAL_BLEND = 0.25  # blend of the nearly collinear corners inside a vertical part
 IK_FAST_SEEDS = 2  # nearest-neighbour seeds tried before the robot's full seed set
 
 # ------------------------------------------------------------------ collision checking
@@ -32,8 +34,8 @@ CARRIED_SHRINK = 0.001  # [m] the carried cube is shrunk by this per side (it re
 # ------------------------------------------------------------------ pick and place
 GRASP_HEIGHT = 0.0115  # [m] tool frame above the table top at a grasp (pad tips ~3.5 mm above the table)
 RELEASE_CLEARANCE = 0.002  # [m] cube bottom above the pad top at the release
-STRAIGHT_HEIGHTS = (0.012, 0.02, 0.03, 0.05)  # [m] straight vertical parts tried in turn, shortest first
-APPROACH_STRAIGHT_MIN = 0.02  # [m] least straight descent onto a cube: pad tips clear the cube top above it
+STRAIGHT_HEIGHTS = (0.008, 0.012, 0.02, 0.03, 0.05)  # [m] straight vertical parts tried in turn, shortest first
+APPROACH_STRAIGHT_MIN = 0.012  # [m] straight descent onto a cube (above it the collision check guards the 10 mm finger clearance)
 BLEND_HEIGHT = 0.02  # [m] extra vertical travel above the straight part in which the corner blend may turn
 TRANSFER_HEIGHTS = (0.08, 0.12, 0.17, 0.24)  # [m] tool heights of the up-over-down detours, tried in turn
 NEAR_TABLE_Z = 0.06  # [m] a start whose tool is lower than this and pointing down retreats vertically first

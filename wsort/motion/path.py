@@ -23,11 +23,17 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-from toppra.interpolator import AbstractGeometricPath
 
 from wsort.errors import PlanningError
-from wsort.motion.constants import (COLLINEAR_TOL, DEFAULT_BLEND, GRID_POINTS, GRID_POINTS_PER_BLEND,
-                                    GRID_POINTS_PER_LINE, WAYPOINT_MERGE_TOL)
+from wsort.motion._toppra import AbstractGeometricPath
+from wsort.motion.constants import (
+    COLLINEAR_TOL,
+    DEFAULT_BLEND,
+    GRID_POINTS,
+    GRID_POINTS_PER_BLEND,
+    GRID_POINTS_PER_LINE,
+    WAYPOINT_MERGE_TOL,
+)
 
 Blend = float
 

@@ -42,8 +42,14 @@ import numpy as np
 from wsort.config import Cell
 from wsort.errors import PlanningError, UnreachableError
 from wsort.motion import constants as K
-from wsort.motion.collision import (CollisionScene, Obstacle, arm_collision_model, carried_cube,
-                                    cell_obstacles, cube_obstacle)
+from wsort.motion.collision import (
+    CollisionScene,
+    Obstacle,
+    arm_collision_model,
+    carried_cube,
+    cell_obstacles,
+    cube_obstacle,
+)
 from wsort.motion.kinematics import arm_kinematics, top_down_pose
 from wsort.motion.limits import lower_bound, lower_bound_many
 from wsort.motion.path import BlendedPath, merge_waypoints
@@ -166,6 +172,8 @@ class MotionPlanner:
         self.z_release = cell.pad_thickness + K.RELEASE_CLEARANCE + o.grasp_height  # [m]
         self._carried = carried_cube(cell.cube.edge, o.grasp_height)
         self._rng = np.random.default_rng(K.RRT_SEED)
+        # IK waypoints per vertical part: the baseline stops only at the key waypoints
+        self._pieces = 1 if o.stop_at_waypoints else K.VERTICAL_PIECES
 
     # ------------------------------------------------------------------ scene helpers
     def obstacles(self, cubes: Sequence[tuple[str, float, float, float]] = (),
@@ -375,17 +383,26 @@ class MotionPlanner:
 
     def _waypoints(self, q_start: np.ndarray, cand: _Candidate, straight_start: float | None,
                    straight_end: float | None, extra: float, transfer: float | None
-                   ) -> tuple[np.ndarray, list[float], list[tuple[int, float]]]:
-        """Waypoints, corner blends and the vertical segments to verify: (segment index, straight height)."""
+                   ) -> tuple[np.ndarray, list[float], list[tuple[int, int, float]]]:
+        """Waypoints, corner blends and the vertical parts to verify: (bottom index, top index, height).
+
+        A vertical part of height ``h`` is a chain of IK waypoints every ``h / VERTICAL_PIECES`` joined by
+        small blends (a joint-space line bows off the Cartesian vertical, quadratically in its length),
+        topped by a segment of height ``blend_height`` that the corner blend into the transfer consumes.
+        """
         hb = self.options.blend_height
+        pieces = self._pieces
         W: list[np.ndarray] = [q_start]
         blends: list[float] = []
-        verticals: list[tuple[int, float]] = []
+        verticals: list[tuple[int, int, float]] = []
         if straight_start is not None:
             hs = straight_start + extra
+            for k in range(1, pieces + 1):
+                W.append(self._above(q_start, hs * k / pieces))
+                blends.append(K.VERTICAL_BLEND)
             W.append(self._above(q_start, hs + hb))
-            verticals.append((0, hs))
-            blends.append(hb / (hs + hb))
+            blends.append(1.0)
+            verticals.append((0, pieces, hs))
         if transfer is not None:  # up, over, down: above the start and the goal at the transfer height
             for q in (W[-1], cand.q_goal):
                 z = self.kin.T_tool_to_base(q)[2, 3]
@@ -394,14 +411,16 @@ class MotionPlanner:
                     blends.append(K.DEFAULT_BLEND)
         if straight_end is not None:
             hs = straight_end + extra
-            key = round(hs + hb, 6)
-            if key not in cand.tops:
-                cand.tops[key] = self._above(cand.q_goal, hs + hb)
-            W.append(cand.tops[key])
-            blends.append(hb / (hs + hb))
+            heights = [hs + hb] + [hs * k / pieces for k in range(pieces, 0, -1)]
+            for i, h in enumerate(heights):
+                key = round(h, 6)
+                if key not in cand.tops:
+                    cand.tops[key] = self._above(cand.q_goal, h)
+                W.append(cand.tops[key])
+                blends.append(1.0 if i == 0 else K.VERTICAL_BLEND)
         W.append(cand.q_goal)
         if straight_end is not None:
-            verticals.append((len(W) - 2, straight_end + extra))
+            verticals.append((len(W) - 1, len(W) - 1 - pieces, straight_end + extra))
         return np.array(W), blends, verticals
 
     def _plan_best(self, name: str, q_start: np.ndarray, cands: list[_Candidate], scene: CollisionScene,
@@ -441,7 +460,7 @@ class MotionPlanner:
         W, blends, verticals = self._waypoints(q_start, cand, straight_start, straight_end, extra, transfer)
         return self._time(W, blends, verticals, route)
 
-    def _time(self, W: np.ndarray, blends: list[float], verticals: list[tuple[int, float]], route: str) -> _Plan:
+    def _time(self, W: np.ndarray, blends: list[float], verticals: list[tuple[int, int, float]], route: str) -> _Plan:
         Wm, bm = merge_waypoints(W, blends)
         if Wm.shape[0] < 2:
             traj = Trajectory.hold(W[-1])
@@ -452,18 +471,20 @@ class MotionPlanner:
         else:
             path = BlendedPath(Wm, bm)
             traj = time_geometric_path(path, self.vmax, self.amax, self.rate_hz)
-        if len(Wm) == len(W):
+        if len(Wm) == len(W) and not self.options.stop_at_waypoints:
+            # (the stop-and-go baseline moves on joint-space lines between its waypoints, as a simple
+            # joint-space script does; they bow up to ~1 mm off the vertical near the base)
             self._check_vertical(path, Wm, verticals)
         return _Plan(W, tuple(blends), path, traj, route)
 
-    def _check_vertical(self, path: BlendedPath, W: np.ndarray, verticals: list[tuple[int, float]]) -> None:
-        """Every point of the lower ``h`` of each vertical segment lies within VERTICAL_TOL of its line."""
+    def _check_vertical(self, path: BlendedPath, W: np.ndarray, verticals: list[tuple[int, int, float]]) -> None:
+        """Every point of each vertical part (waypoints ``bottom`` to ``top``, height ``h``) lies within
+        VERTICAL_TOL of the vertical line through its bottom, the stop."""
         s_nodes = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(W, axis=0), axis=1))])
-        for seg, h in verticals:
-            b = seg if seg == 0 else seg + 1  # the stop at the bottom of the vertical segment
-            p_bottom = self.kin.T_tool_to_base(W[b])[:3, 3]
-            s0, s1 = s_nodes[seg], s_nodes[seg + 1]
-            for s in np.linspace(s0, s1, K.VERTICAL_CHECK_POINTS):
+        for bottom, top, h in verticals:
+            p_bottom = self.kin.T_tool_to_base(W[bottom])[:3, 3]
+            lo, hi = sorted((bottom, top))
+            for s in np.linspace(s_nodes[lo], s_nodes[hi], K.VERTICAL_CHECK_POINTS * (hi - lo)):
                 p = self.kin.T_tool_to_base(path(s))[:3, 3]
                 if p[2] - p_bottom[2] > h + 1e-6:
                     continue  # in the blend part above the straight part
@@ -476,22 +497,25 @@ class MotionPlanner:
              straight_end: float | None) -> _Plan | None:
         """RRT-Connect between the tops of the vertical parts, shortcut, then blended and timed."""
         W, blends, verticals = self._waypoints(q_start, cand, straight_start, straight_end, 0.0, None)
-        head = list(W[:2]) if straight_start is not None else [W[0]]  # the start (and the top of its lift)
-        tail = list(W[-2:]) if straight_end is not None else [W[-1]]  # (the top of the descent and) the goal
-        q_a, q_b = head[-1], tail[0]
-        mid = rrt_connect(q_a, q_b, scene.in_collision, self.kin.lower, self.kin.upper, self._rng)
+        pieces = self._pieces
+        n_chain = pieces + 1  # waypoints of a vertical part above its stop, its top included
+        head = list(W[:n_chain + 1]) if straight_start is not None else [W[0]]  # start .. top of the lift
+        tail = list(W[-(n_chain + 1):]) if straight_end is not None else [W[-1]]  # top of the descent .. goal
+        mid = rrt_connect(head[-1], tail[0], scene.in_collision, self.kin.lower, self.kin.upper, self._rng)
         if mid is None:
             return None
         mid = _shortcut(mid, scene, self._rng)
         Wr = np.array(head[:-1] + list(mid) + tail[1:])
-        br = [K.DEFAULT_BLEND] * (len(Wr) - 2)
+        head_blends = [K.VERTICAL_BLEND] * pieces + [1.0] if straight_start is not None else []
+        tail_blends = [1.0] + [K.VERTICAL_BLEND] * pieces if straight_end is not None else []
+        # corners: head interior and its top, the RRT path's interior, the tail's top and interior
+        n_mid = len(Wr) - 2 - len(head_blends) - len(tail_blends)
+        br = head_blends + [K.DEFAULT_BLEND] * n_mid + tail_blends
+        vr = []
         if straight_start is not None:
-            br[0] = blends[0]
+            vr.append((0, pieces, verticals[0][2]))
         if straight_end is not None:
-            br[-1] = blends[-1]
-        vr = [(0, verticals[0][1])] if straight_start is not None else []
-        if straight_end is not None:
-            vr.append((len(Wr) - 2, verticals[-1][1]))
+            vr.append((len(Wr) - 1, len(Wr) - 1 - pieces, verticals[-1][2]))
         try:
             plan = self._time(Wr, br, vr, "rrt")
         except PlanningError:

@@ -21,15 +21,14 @@ TOPP-RA never meets a velocity jump it cannot follow.
 from __future__ import annotations
 
 import functools
+import itertools
 import logging
 from collections.abc import Sequence
 
 import numpy as np
-import toppra
-import toppra.algorithm
-import toppra.constraint
 
 from wsort.errors import PlanningError
+from wsort.motion._toppra import toppra
 from wsort.motion.constants import LIMIT_RETRY_SCALES, MIN_PATH_LENGTH
 from wsort.motion.limits import LimitReport, check_limits
 from wsort.motion.path import Blend, BlendedPath, merge_waypoints
@@ -64,7 +63,7 @@ def time_path(waypoints: np.ndarray, vmax: np.ndarray, amax: np.ndarray, rate_hz
     path = BlendedPath(W, kept)
     if path.sharp_corners:  # the arm must stop there: time the pieces between them rest to rest
         cuts = [0, *path.sharp_corners, W.shape[0] - 1]
-        parts = [time_path(W[a:b + 1], vmax, amax, rate_hz, kept[a:b - 1]) for a, b in zip(cuts[:-1], cuts[1:])]
+        parts = [time_path(W[a:b + 1], vmax, amax, rate_hz, kept[a:b - 1]) for a, b in itertools.pairwise(cuts)]
         return concatenate(parts)
     return time_geometric_path(path, vmax, amax, rate_hz)
 

@@ -1,0 +1,173 @@
+"""What a bench runs: the :class:`Trial` and the option parsing that expands a command line into trials."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from wsort.errors import InputError
+
+PLANNERS = ("wsort", "stop-and-go", "moveit-defaults")  # the order of every table; same names as ``wsort sort``
+MAX_SEED = 2**31 - 1
+
+
+@dataclass(frozen=True, order=True)
+class Trial:
+    """One physics-scored sorting run of the bench.
+
+    Attributes:
+        scenario: Scenario name from data/scenarios.yaml (ABC, BCD, E, random).
+        seed: Seed of the scenario's random placement and of the image noise.
+        lighting: Lighting preset from data/lighting.yaml.
+        planner: ``"wsort"`` or a baseline, ``"stop-and-go"`` or ``"moveit-defaults"``.
+    """
+
+    scenario: str
+    seed: int
+    lighting: str
+    planner: str
+
+    @property
+    def label(self) -> str:
+        """``"ABC seed 3 neutral wsort"``."""
+        return f"{self.scenario} seed {self.seed} {self.lighting} {self.planner}"
+
+
+@dataclass(frozen=True)
+class BenchSpec:
+    """The validated options of a bench.
+
+    Attributes:
+        scenarios: Scenario names, in the order given.
+        seeds: Seeds, ascending, without duplicates.
+        lighting: Lighting presets, in the order given.
+        planners: Planners to run, in :data:`PLANNERS` order.
+        moveit_seeds: Seeds on which the MoveIt-defaults baseline runs (it costs ~10x the physics of a run);
+            a subset of ``seeds``.
+        cubes: Cube count of the random scenario (``None``: the scenario's own).
+    """
+
+    scenarios: tuple[str, ...]
+    seeds: tuple[int, ...]
+    lighting: tuple[str, ...] = ("neutral",)
+    planners: tuple[str, ...] = PLANNERS
+    moveit_seeds: tuple[int, ...] = ()
+    cubes: int | None = None
+
+    def trials(self) -> tuple[Trial, ...]:
+        """Every trial, in a fixed order: scenario, lighting, seed, planner (the order of every output)."""
+        out = []
+        for scenario in self.scenarios:
+            for lighting in self.lighting:
+                for seed in self.seeds:
+                    for planner in self.planners:
+                        if planner == "moveit-defaults" and seed not in self.moveit_seeds:
+                            continue
+                        out.append(Trial(scenario, seed, lighting, planner))
+        return tuple(out)
+
+    def to_yaml(self) -> dict[str, object]:
+        return {"scenarios": list(self.scenarios), "seeds": format_seeds(self.seeds), "lighting": list(self.lighting),
+                "planners": list(self.planners), "moveit_seeds": format_seeds(self.moveit_seeds), "cubes": self.cubes}
+
+
+def parse_seeds(text: str, option: str = "--seeds") -> tuple[int, ...]:
+    """Parse seeds given as ranges and comma lists: ``"0-49"``, ``"0-4,7"``, ``"3"``.
+
+    Returns:
+        The seeds ascending, without duplicates.
+
+    Raises:
+        InputError: Empty, not integers, negative, or a range whose end is below its start; names ``option``.
+    """
+    seeds: set[int] = set()
+    for part in (p.strip() for p in text.split(",")):
+        if not part:
+            continue
+        lo_text, sep, hi_text = part.partition("-")
+        try:
+            lo = int(lo_text)
+            hi = int(hi_text) if sep else lo
+        except ValueError:
+            raise InputError(f"{option}: expected seeds like 0-49 or 0-4,7, got {text!r}") from None
+        if not 0 <= lo <= hi <= MAX_SEED:
+            raise InputError(f"{option}: {part!r} is not a range of seeds in 0..{MAX_SEED} with start <= end")
+        seeds.update(range(lo, hi + 1))
+    if not seeds:
+        raise InputError(f"{option}: no seeds in {text!r}")
+    return tuple(sorted(seeds))
+
+
+def format_seeds(seeds: Sequence[int]) -> str:
+    """The inverse of :func:`parse_seeds`: ``(0, 1, 2, 3, 7)`` -> ``"0-3,7"`` (``""`` for none)."""
+    parts: list[str] = []
+    ordered = sorted(set(seeds))
+    i = 0
+    while i < len(ordered):
+        j = i
+        while j + 1 < len(ordered) and ordered[j + 1] == ordered[j] + 1:
+            j += 1
+        parts.append(str(ordered[i]) if i == j else f"{ordered[i]}-{ordered[j]}")
+        i = j + 1
+    return ",".join(parts)
+
+
+def parse_names(text: str, option: str, known: Sequence[str]) -> tuple[str, ...]:
+    """Parse a comma list of names, each one of ``known``, keeping the given order without duplicates.
+
+    Raises:
+        InputError: Empty, or a name not in ``known``; names ``option`` and the valid choices.
+    """
+    names: list[str] = []
+    for name in (t.strip() for t in text.split(",")):
+        if not name:
+            continue
+        if name not in known:
+            raise InputError(f"{option}: {name!r} is not one of: {', '.join(known)}")
+        if name not in names:
+            names.append(name)
+    if not names:
+        raise InputError(f"{option}: expected a comma list of: {', '.join(known)}; got {text!r}")
+    return tuple(names)
+
+
+def make_spec(*, scenarios: str, seeds: str, lighting: str = "neutral", planners: str = ",".join(PLANNERS),
+              moveit_seeds: str | None = None, cubes: int | None = None, known_scenarios: Sequence[str],
+              known_lighting: Sequence[str]) -> BenchSpec:
+    """Validate the command-line options of a bench into a :class:`BenchSpec`.
+
+    Args:
+        scenarios: Comma list, e.g. ``"ABC,BCD,E,random"``.
+        seeds: Ranges and comma lists, e.g. ``"0-9"``.
+        lighting: Comma list of presets.
+        planners: Comma list of :data:`PLANNERS`.
+        moveit_seeds: Seeds of the MoveIt-defaults baseline: ranges and lists (each must be in ``seeds``),
+            ``"all"``, or ``None`` for the first of ``seeds`` only.
+        cubes: Cube count of the random scenario.
+        known_scenarios: Valid scenario names.
+        known_lighting: Valid lighting presets.
+
+    Raises:
+        InputError: Any option is invalid; the message names it.
+    """
+    seed_list = parse_seeds(seeds)
+    chosen = parse_names(planners, "--planners", PLANNERS)
+    if moveit_seeds is None:
+        mseeds: tuple[int, ...] = seed_list[:1]
+    elif moveit_seeds.strip() == "all":
+        mseeds = seed_list
+    else:
+        mseeds = parse_seeds(moveit_seeds, "--moveit-seeds")
+        extra = sorted(set(mseeds) - set(seed_list))
+        if extra:
+            raise InputError(f"--moveit-seeds: {format_seeds(extra)} not in --seeds {format_seeds(seed_list)}")
+    if cubes is not None and cubes < 1:
+        raise InputError(f"--cubes: expected a count >= 1, got {cubes}")
+    return BenchSpec(
+        scenarios=parse_names(scenarios, "--scenarios", known_scenarios),
+        seeds=seed_list,
+        lighting=parse_names(lighting, "--lighting", known_lighting),
+        planners=tuple(p for p in PLANNERS if p in chosen),
+        moveit_seeds=mseeds if "moveit-defaults" in chosen else (),
+        cubes=cubes,
+    )

@@ -1,0 +1,199 @@
+"""One bench trial: its :class:`TrialResult`, and the trial functions that produce one.
+
+A trial function is ``(trial, settings) -> TrialResult``; it must be a module-level function so that it can be
+sent to a worker process. :func:`run_trial` is the real one (a physics-scored :func:`~wsort.sortrun.run_sort`);
+:func:`synthetic_trial` is a deterministic stand-in without physics, for tests and for checking the outputs.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import statistics
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from wsort.bench.spec import Trial
+
+if TYPE_CHECKING:
+    from wsort.sortrun import SortResult
+
+
+@dataclass(frozen=True)
+class JointLogRequest:
+    """Write the joint log CSV of one trial (for the joint-velocity plot).
+
+    Attributes:
+        trial: The trial whose log to write.
+        path: Where to write it (``t,<joint names>,gripper``, one row per simulation step).
+    """
+
+    trial: Trial
+    path: Path
+
+
+@dataclass(frozen=True)
+class TrialSettings:
+    """What every trial of a bench shares (sent to each worker with the trial).
+
+    Attributes:
+        cell_path: Cell description (``None``: data/cell.yaml).
+        vision_path: HSV thresholds (``None``: calib/vision.yaml).
+        calibration_path: Pixel -> table calibration (``None``: calib/calibration.yaml).
+        cubes: Cube count of the random scenario (``None``: the scenario's own).
+        joint_log: Write one trial's joint log, or ``None``.
+    """
+
+    cell_path: Path | None = None
+    vision_path: Path | None = None
+    calibration_path: Path | None = None
+    cubes: int | None = None
+    joint_log: JointLogRequest | None = None
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    """The figures of one trial. Times in simulated seconds unless named ``wall``.
+
+    Deterministic figures (identical for any ``--jobs``) come first; the wall-clock ones last.
+
+    Attributes:
+        trial: What ran.
+        success: Every cube ended on the pad of its colour (physics); ``False`` when the trial crashed.
+        sorted_count: Cubes on the pad of their colour at the end.
+        cube_count: Cubes in the scene.
+        task_time_s: Simulated time from the first motion to the last release [s] (``nan`` if crashed).
+        lower_bound_s: Per-joint bang-bang time between the run's gripper stops, plus actuation [s].
+        picks: Pick attempts, retries included.
+        retries: Pick attempts after the first at a cube.
+        detection_error_mm: Per cube of the first capture: detected table position vs ground truth [mm].
+        sim_time_s: Simulated time of the whole run [s].
+        error: ``"ExceptionType: message"`` if the trial crashed, else ``None``.
+        wall_time_s: Real time of the trial [s] (wall clock).
+        planning_ms: Planning time of every move [ms] (wall clock).
+        worker_pid: Process that ran the trial.
+    """
+
+    trial: Trial
+    success: bool
+    sorted_count: int = 0
+    cube_count: int = 0
+    task_time_s: float = math.nan
+    lower_bound_s: float = math.nan
+    picks: int = 0
+    retries: int = 0
+    detection_error_mm: tuple[float, ...] = ()
+    sim_time_s: float = 0.0
+    skipped: tuple[str, ...] = ()
+    error: str | None = None
+    wall_time_s: float = field(default=0.0, compare=False)
+    planning_ms: tuple[float, ...] = field(default=(), compare=False)
+    worker_pid: int = field(default=0, compare=False)
+
+    @property
+    def failed(self) -> bool:
+        """Crashed, or not every cube sorted."""
+        return self.error is not None or not self.success
+
+    @property
+    def ratio(self) -> float:
+        """Task time over lower bound (``nan`` if either is missing)."""
+        ok = math.isfinite(self.task_time_s) and math.isfinite(self.lower_bound_s) and self.lower_bound_s > 0
+        return self.task_time_s / self.lower_bound_s if ok else math.nan
+
+    @property
+    def real_time_factor(self) -> float:
+        """Simulated seconds per wall-clock second."""
+        return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else math.nan
+
+    @property
+    def planning_ms_per_pick(self) -> float:
+        """Planning time of the run divided by its picks [ms] (wall clock; ``nan`` without picks)."""
+        return sum(self.planning_ms) / self.picks if self.picks else math.nan
+
+    @property
+    def detection_error_mean_mm(self) -> float:
+        return statistics.fmean(self.detection_error_mm) if self.detection_error_mm else math.nan
+
+    @property
+    def detection_error_max_mm(self) -> float:
+        return max(self.detection_error_mm) if self.detection_error_mm else math.nan
+
+    @classmethod
+    def crashed(cls, trial: Trial, error: BaseException | str, wall_time_s: float = 0.0, worker_pid: int = 0) -> TrialResult:
+        """A failed result for a trial that raised ``error``."""
+        text = error if isinstance(error, str) else f"{type(error).__name__}: {error}"
+        return cls(trial=trial, success=False, error=text, wall_time_s=wall_time_s, worker_pid=worker_pid)
+
+    @classmethod
+    def from_sort_result(cls, trial: Trial, res: SortResult) -> TrialResult:
+        """The figures of a :class:`~wsort.sortrun.SortResult`."""
+        return cls(trial=trial, success=bool(res.success), sorted_count=res.sorted_count, cube_count=len(res.cubes),
+                   task_time_s=float(res.task_time_s), lower_bound_s=float(res.lower_bound_s), picks=res.picks,
+                   retries=res.retries, detection_error_mm=tuple(float(e) for e in res.detection_error_mm),
+                   sim_time_s=float(res.sim_time_s), skipped=tuple(res.skipped), wall_time_s=float(res.wall_time_s),
+                   planning_ms=tuple(float(t) for t in res.planning_ms))
+
+    def to_yaml(self) -> dict[str, Any]:
+        """Plain data: deterministic figures, then the wall-clock ones under ``wall``."""
+        return {
+            "scenario": self.trial.scenario, "seed": self.trial.seed, "lighting": self.trial.lighting,
+            "planner": self.trial.planner, "success": self.success, "sorted": self.sorted_count,
+            "cubes": self.cube_count, "task_time_s": rounded(self.task_time_s, 4), "lower_bound_s": rounded(self.lower_bound_s, 4),
+            "ratio": rounded(self.ratio, 4), "picks": self.picks, "retries": self.retries,
+            "detection_error_mm": {"mean": rounded(self.detection_error_mean_mm, 3), "max": rounded(self.detection_error_max_mm, 3)},
+            "sim_time_s": rounded(self.sim_time_s, 4), "skipped": list(self.skipped), "error": self.error,
+            "wall": {"wall_time_s": rounded(self.wall_time_s, 3), "real_time_factor": rounded(self.real_time_factor, 3),
+                     "planning_ms_per_pick": rounded(self.planning_ms_per_pick, 2),
+                     "planning_ms_max": rounded(max(self.planning_ms), 2) if self.planning_ms else None},
+        }
+
+
+TrialFn = Callable[[Trial, TrialSettings], TrialResult]
+
+
+def run_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
+    """The real trial: :func:`~wsort.sortrun.run_sort` in this process's own headless PyBullet client."""
+    from wsort.cli.sort import planner_options  # the baselines' definitions, shared with ``wsort sort``
+    from wsort.config import load_cell
+    from wsort.sortrun import run_sort
+
+    log = settings.joint_log
+    res = run_sort(load_cell(settings.cell_path), trial.scenario, seed=trial.seed, cubes=settings.cubes,
+                   lighting=trial.lighting, vision_path=settings.vision_path,
+                   calibration_path=settings.calibration_path, planner=planner_options(trial.planner),
+                   log_path=log.path if log is not None and log.trial == trial else None)
+    return TrialResult.from_sort_result(trial, res)
+
+
+SYNTHETIC_SLOWDOWN = {"wsort": 1.25, "stop-and-go": 1.9, "moveit-defaults": 14.0}  # task time / lower bound
+
+
+def synthetic_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
+    """A deterministic stand-in for :func:`run_trial` without physics: figures from a hash of the trial.
+
+    For tests and for checking the bench's outputs (``wsort bench --dry-run``); the lower bound depends on
+    scenario and seed only, like a real one, and each planner's slowdown on it is :data:`SYNTHETIC_SLOWDOWN`.
+    """
+    def unit(*key: object) -> float:  # a uniform number in [0, 1) from the key, stable across processes
+        digest = hashlib.sha256(repr(key).encode()).digest()
+        return int.from_bytes(digest[:8], "big") / 2**64
+
+    cubes = settings.cubes or 3
+    lb = 4.0 * cubes * (0.8 + 0.4 * unit(trial.scenario, trial.seed))
+    task = lb * SYNTHETIC_SLOWDOWN.get(trial.planner, 1.0) * (1.0 + 0.1 * unit(*_key(trial)))
+    return TrialResult(trial=trial, success=True, sorted_count=cubes, cube_count=cubes, task_time_s=task,
+                       lower_bound_s=lb, picks=cubes, retries=0,
+                       detection_error_mm=tuple(2.0 * unit("det", i, *_key(trial)) for i in range(cubes)),
+                       sim_time_s=task + 0.5, wall_time_s=0.01, planning_ms=(1.0,) * (2 * cubes))
+
+
+def _key(trial: Trial) -> tuple[str, int, str, str]:
+    return (trial.scenario, trial.seed, trial.lighting, trial.planner)
+
+
+def rounded(value: float, digits: int) -> float | None:
+    """Rounded for YAML; ``None`` for nan / inf."""
+    return round(float(value), digits) if math.isfinite(value) else None

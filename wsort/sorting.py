@@ -1,0 +1,392 @@
+"""The closed sorting loop: an explicit state machine over a :class:`~wsort.cellapi.CellInterface`.
+
+    CAPTURE -> DETECT -> CHOOSE -> PICK -> VERIFY_GRASP -> PLACE -> VERIFY_PLACE -> (PICK | CAPTURE) ... DONE
+
+The controller decides from what the camera sees (detections mapped to the table by the calibration)
+and from the arm's and gripper's own readings. It never reads the simulator's ground truth; scoring
+(:mod:`wsort.scoring`) does that afterwards.
+"""
+
+from __future__ import annotations
+
+import enum
+import itertools
+import logging
+import math
+import time as _time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from wsort.calibration import Calibration
+from wsort.cellapi import CellInterface
+from wsort.config import Cell
+from wsort.errors import PlanningError, UnreachableError
+from wsort.motion.collision import Obstacle, cube_obstacle
+from wsort.motion.kinematics import top_down_pose
+from wsort.motion.limits import lower_bound
+from wsort.motion.planner import MotionPlanner, Move, PlannerOptions
+from wsort.vision import Detection, VisionConfig, detect
+
+log = logging.getLogger(__name__)
+
+SAME_CUBE_TOL = 0.015  # [m] two detections of one colour closer than this are the same cube
+MAX_ORDER_SEARCH = 6  # cubes up to which every pick order is evaluated (beyond: greedy)
+REPLAN_MARGINS = (0.005, 0.003)  # [m] smaller inflations of neighbour cubes tried when no pick path is found
+PLACED_CUBE_MARGIN = 0.003  # [m] inflation of cubes already released on a pad (1 cm leaves the fingers no room)
+
+
+class State(enum.Enum):
+    CAPTURE = "capture"
+    DETECT = "detect"
+    CHOOSE = "choose"
+    PICK = "pick"
+    VERIFY_GRASP = "verify_grasp"
+    PLACE = "place"
+    VERIFY_PLACE = "verify_place"
+    DONE = "done"
+
+
+@dataclass(frozen=True)
+class SortOptions:
+    """Options of the sorting loop.
+
+    Attributes:
+        max_attempts: Grasp attempts per cube before it is skipped.
+        empty_captures: Consecutive empty captures that end the run.
+        empty_wait_s: Simulated wait between empty captures [s].
+        max_cycles: Bound on state transitions (a safety net against a loop that never ends).
+        planner: Options of the motion planner.
+    """
+
+    max_attempts: int = 3
+    empty_captures: int = 2
+    empty_wait_s: float = 0.2
+    max_cycles: int = 400
+    planner: PlannerOptions | None = None
+
+
+@dataclass(frozen=True)
+class Event:
+    """One state-machine step, as logged."""
+
+    t: float  # cell time [s]
+    state: str
+    message: str
+
+
+@dataclass
+class PickRecord:
+    color: str
+    xy: tuple[float, float]  # detected table position [m]
+    yaw_deg: float
+    attempt: int
+    held: bool
+    placed: bool
+    pick_move: Move | None = None
+    place_move: Move | None = None
+
+
+@dataclass
+class SortOutcome:
+    """What the controller did (its own view; scoring adds what physics says)."""
+
+    events: list[Event] = field(default_factory=list)
+    picks: list[PickRecord] = field(default_factory=list)
+    moves: list[Move] = field(default_factory=list)
+    skipped: list[str] = field(default_factory=list)
+    stops: list[np.ndarray] = field(default_factory=list)  # arm q at every gripper stop, from the first motion
+    first_motion_t: float | None = None
+    last_release_t: float | None = None
+    actuations: int = 0
+    planning_s: list[float] = field(default_factory=list)
+    detections: list[list[Detection]] = field(default_factory=list)
+
+    @property
+    def task_time_s(self) -> float:
+        if self.first_motion_t is None or self.last_release_t is None:
+            return 0.0
+        return self.last_release_t - self.first_motion_t
+
+
+class SortController:
+    """Runs the loop on a cell.
+
+    Args:
+        cell: The cell description (geometry, limits, pads).
+        iface: The cell to drive.
+        vision: HSV thresholds.
+        calibration: Pixel -> table map valid at the capture pose.
+        options: Loop options.
+        on_state: Called with every event (for a progress display).
+    """
+
+    def __init__(self, cell: Cell, iface: CellInterface, vision: VisionConfig, calibration: Calibration,
+                 options: SortOptions | None = None, on_state: Callable[[Event], None] | None = None) -> None:
+        self.cell = cell
+        self.iface = iface
+        self.vision = vision
+        self.calibration = calibration
+        self.options = options or SortOptions()
+        self.planner = MotionPlanner(cell, self.options.planner)
+        self.on_state = on_state
+        self.q_capture = np.array(calibration.capture_q) if calibration.capture_q else None
+        self.outcome = SortOutcome()
+        self._attempts: dict[tuple[str, int, int], int] = {}
+        self._skip: list[tuple[str, np.ndarray]] = []
+        self._picked: list[Detection] = []  # cubes taken off the table (they leave the view, as expected)
+        self._released: list[tuple[str, float, float, float]] = []  # cubes put on pads: (name, x, y, yaw)
+        self._last_release: tuple[float, float, float] | None = None
+
+    # ------------------------------------------------------------------ helpers
+    def _event(self, state: State, message: str) -> None:
+        ev = Event(self.iface.time, state.value, message)
+        self.outcome.events.append(ev)
+        log.info("[t=%6.2f s] %-12s %s", ev.t, ev.state, message)
+        if self.on_state:
+            self.on_state(ev)
+
+    def _key(self, d: Detection) -> tuple[str, int, int]:
+        assert d.table_xy is not None
+        return (d.color, round(d.table_xy[0] / SAME_CUBE_TOL), round(d.table_xy[1] / SAME_CUBE_TOL))
+
+    def _skipped(self, d: Detection) -> bool:
+        assert d.table_xy is not None
+        return any(c == d.color and np.linalg.norm(xy - d.table_xy) < 2 * SAME_CUBE_TOL for c, xy in self._skip)
+
+    def _obstacles(self, others: Sequence[Detection], margin: float | None = None) -> list[Obstacle]:
+        """Table, pads, the other cubes seen (inflated by ``margin`` [m], default the planner's) and the cubes
+        this run already released on pads."""
+        edge = self.cell.cube.edge
+        m = self.planner.options.inflation if margin is None else margin
+        cubes = [cube_obstacle(f"{d.color} cube at {_fmt(d.table_xy)}", d.table_xy[0], d.table_xy[1],
+                               math.radians(d.yaw_deg), edge, m) for d in others if d.table_xy is not None]
+        last = self._last_release
+        placed = [cube_obstacle(n, x, y, yaw, edge, PLACED_CUBE_MARGIN, z_bottom=self.cell.pad_thickness)
+                  for n, x, y, yaw in self._released if last is None or (x, y, yaw) != last]  # not the one in the fingers
+        return self.planner.obstacles((), extra=cubes + placed)
+
+    def _run_move(self, move: Move) -> None:
+        if self.outcome.first_motion_t is None:
+            self.outcome.first_motion_t = self.iface.time
+            self.outcome.stops.append(np.asarray(move.trajectory.start))
+        self.outcome.moves.append(move)
+        self.outcome.planning_s.append(move.planning_time_s)
+        self.iface.execute(move.trajectory)
+
+    def _gripper_stop(self, close: bool) -> None:
+        self.outcome.stops.append(self.iface.arm_q())
+        self.outcome.actuations += 1
+        if close:
+            self.iface.close_gripper()
+        else:
+            self.iface.open_gripper()
+
+    def _order(self, q: np.ndarray, dets: list[Detection]) -> list[Detection]:
+        """The pick order with the least total lower-bound time (every order up to MAX_ORDER_SEARCH cubes)."""
+        lim = self.cell.limits
+        kin, z = self.planner.kin, self.planner.options.grasp_height
+        grasp: dict[int, np.ndarray | None] = {}
+        for i, d in enumerate(dets):
+            try:
+                grasp[i] = kin.ik(top_down_pose(d.table_xy[0], d.table_xy[1], z, math.radians(d.yaw_deg)), q)
+            except UnreachableError:
+                grasp[i] = None
+        place = {}
+        for c in {d.color for d in dets}:
+            px, py = self.cell.pads[c].area.center
+            place[c] = kin.ik(top_down_pose(px, py, z, math.atan2(py, px)), q, target=f"{c} pad")
+        idx = [i for i in range(len(dets)) if grasp[i] is not None]
+
+        def cost(order: Sequence[int]) -> float:
+            t, cur = 0.0, q
+            for i in order:
+                t += lower_bound(cur, grasp[i], lim.velocity, lim.acceleration)
+                t += lower_bound(grasp[i], place[dets[i].color], lim.velocity, lim.acceleration)
+                cur = place[dets[i].color]
+            return t
+
+        if len(idx) <= MAX_ORDER_SEARCH:
+            best = min(itertools.permutations(idx), key=cost, default=())
+        else:  # greedy
+            best, cur_q, left = [], q, list(idx)
+            while left:
+                i = min(left, key=lambda j: lower_bound(cur_q, grasp[j], lim.velocity, lim.acceleration))
+                best.append(i)
+                left.remove(i)
+                cur_q = place[dets[i].color]
+        order = [dets[i] for i in best] + [d for i, d in enumerate(dets) if grasp[i] is None]
+        return order
+
+    def _take_release(self) -> tuple[float, float, float] | None:
+        """The cube just released between the open fingers (if the arm is still there), once."""
+        r, self._last_release = self._last_release, None
+        return r
+
+    def _plan_pick(self, q: np.ndarray, target: Detection, others: Sequence[Detection]) -> Move:
+        """A pick from where the arm is; straight from a pad, the arm first retreats off the released cube."""
+        x, y = target.table_xy
+        yaw = math.radians(target.yaw_deg)
+        margins = [None, *REPLAN_MARGINS]
+        obstacles = [self._obstacles(others, m) for m in margins]
+        released = self._take_release()
+        for i, (m, obs) in enumerate(zip(margins, obstacles, strict=True)):
+            try:
+                return self.planner.plan_pick(q, x, y, yaw, obs, released=released)
+            except PlanningError as exc:
+                if i == len(margins) - 1:
+                    raise
+                nxt = margins[i + 1]
+                self._event(State.PICK, f"no path with neighbours inflated by {self._margin_mm(m)} mm; "
+                            f"re-planning with {self._margin_mm(nxt)} mm ({str(exc)[:80]}…)")
+        raise AssertionError("unreachable")
+
+    def _margin_mm(self, m: float | None) -> str:
+        return f"{1000 * (self.planner.options.inflation if m is None else m):.0f}"
+
+    # ------------------------------------------------------------------ the loop
+    def run(self) -> SortOutcome:
+        o, opts, iface, area = self.outcome, self.options, self.iface, self.cell.recognition_area
+        state = State.CAPTURE
+        queue: list[Detection] = []
+        seen_last: list[Detection] = []
+        target: Detection | None = None
+        empty = 0
+        frame = None
+        for _ in range(opts.max_cycles):
+            if state is State.CAPTURE:
+                q = iface.arm_q()
+                if self.q_capture is None:
+                    self.q_capture = self.planner.capture_configuration(q)
+                if np.max(np.abs(q - self.q_capture)) > 1e-3:
+                    move = self.planner.plan_to(q, self.q_capture, self._obstacles(seen_last), name="to capture",
+                                                released=self._take_release())
+                    self._event(state, f"to the capture pose ({move.duration_s:.2f} s)")
+                    self._run_move(move)
+                frame = iface.capture()
+                self._event(state, "image taken")
+                state = State.DETECT
+            elif state is State.DETECT:
+                assert frame is not None
+                dets = detect(frame.image, self.vision, to_table=self.calibration.pixel_to_table)
+                o.detections.append(dets)
+                inside = [d for d in dets if d.table_xy is not None and area.contains(*d.table_xy, margin=-0.01)]
+                for d in dets:
+                    if d not in inside:
+                        self._event(state, f"{d.color} cube at {_fmt(d.table_xy)} is outside the recognition area: skipped")
+                for d in seen_last:
+                    if not any(_same(e, d) for e in dets) and not any(_same(p, d) for p in self._picked):
+                        self._event(state, f"{d.color} cube last seen at {_fmt(d.table_xy)} has disappeared")
+                todo = [d for d in inside if not self._skipped(d)]
+                seen_last = inside
+                self._event(state, f"{len(dets)} cubes seen, {len(todo)} to sort: " +
+                            ", ".join(f"{d.color} {_fmt(d.table_xy)}" for d in todo))
+                if not todo:
+                    empty += 1
+                    if empty >= opts.empty_captures:
+                        state = State.DONE
+                    else:
+                        iface.wait(opts.empty_wait_s)
+                        state = State.CAPTURE
+                    continue
+                empty = 0
+                state = State.CHOOSE
+                queue = todo
+            elif state is State.CHOOSE:
+                queue = self._order(iface.arm_q(), queue)
+                self._event(state, "order: " + " -> ".join(d.color for d in queue))
+                state = State.PICK
+            elif state is State.PICK:
+                if not queue:
+                    state = State.CAPTURE
+                    continue
+                target = queue.pop(0)
+                key = self._key(target)
+                self._attempts[key] = self._attempts.get(key, 0) + 1
+                x, y = target.table_xy
+                try:
+                    move = self._plan_pick(iface.arm_q(), target, queue)
+                except (UnreachableError, PlanningError) as exc:
+                    self._event(state, f"{target.color} cube at {_fmt(target.table_xy)}: {exc}; skipped")
+                    o.skipped.append(f"{target.color} at {_fmt(target.table_xy)}: {exc}")
+                    self._skip.append((target.color, np.asarray(target.table_xy)))
+                    continue
+                rec = PickRecord(target.color, (x, y), target.yaw_deg, self._attempts[key], False, False, pick_move=move)
+                o.picks.append(rec)
+                self._event(state, f"{target.color} cube at {_fmt(target.table_xy)}, yaw {target.yaw_deg:.1f} deg "
+                            f"(attempt {rec.attempt}, {move.duration_s:.2f} s, bound {move.lower_bound_s:.2f} s)")
+                self._run_move(move)
+                self._gripper_stop(close=True)
+                state = State.VERIFY_GRASP
+            elif state is State.VERIFY_GRASP:
+                rec = o.picks[-1]
+                rec.held = iface.grasp_holds()
+                if rec.held:
+                    self._picked.append(target)
+                    self._event(state, "holding the cube")
+                    state = State.PLACE
+                    continue
+                self._event(state, "grasp failed: nothing between the fingers")
+                self._gripper_stop(close=False)
+                # the open fingers straddle where the cube was believed to be: leave it like a released cube
+                self._last_release = (*target.table_xy, math.radians(target.yaw_deg))
+                seen_last = [d for d in seen_last if d is not target]
+                if self._attempts[self._key(target)] >= opts.max_attempts:
+                    self._event(state, f"{target.color} cube: {opts.max_attempts} attempts failed; skipped")
+                    o.skipped.append(f"{target.color} at {_fmt(target.table_xy)}: grasp failed {opts.max_attempts} times")
+                    self._skip.append((target.color, np.asarray(target.table_xy)))
+                queue = []
+                state = State.CAPTURE  # look again: the cube may have moved
+            elif state is State.PLACE:
+                rec = o.picks[-1]
+                try:
+                    move = self.planner.plan_place(iface.arm_q(), rec.color, self._obstacles(queue))
+                except (UnreachableError, PlanningError) as exc:
+                    self._event(state, f"cannot reach the {rec.color} pad: {exc}")
+                    raise
+                rec.place_move = move
+                tx, ty, _, tyaw = move.tool_target
+                self._pending_release = (f"{rec.color} cube released at ({tx:.3f}, {ty:.3f})", tx, ty, tyaw)
+                self._event(state, f"to the {rec.color} pad ({move.duration_s:.2f} s, bound {move.lower_bound_s:.2f} s)")
+                self._run_move(move)
+                state = State.VERIFY_PLACE
+            elif state is State.VERIFY_PLACE:
+                rec = o.picks[-1]
+                still = iface.grasp_holds()
+                self._gripper_stop(close=False)
+                o.last_release_t = iface.time
+                rec.placed = still
+                if still:
+                    name, tx, ty, tyaw = self._pending_release
+                    self._released.append(self._pending_release)
+                    self._last_release = (tx, ty, tyaw)
+                self._event(state, "released over the pad" if still else "the cube was lost on the way")
+                state = State.PICK if queue and still else State.CAPTURE
+                if not still:
+                    queue = []
+            elif state is State.DONE:
+                break
+        else:
+            self._event(state, f"stopped after {opts.max_cycles} steps")
+        self._event(State.DONE, f"{sum(r.placed for r in o.picks)} cubes placed, {len(o.skipped)} skipped")
+        return o
+
+    def lower_bound_s(self) -> float:
+        """Sum over moves between gripper stops of the slowest joint's bang-bang time, plus actuation times."""
+        lim, stops = self.cell.limits, self.outcome.stops
+        moves = sum(lower_bound(a, b, lim.velocity, lim.acceleration) for a, b in itertools.pairwise(stops))
+        return moves + self.outcome.actuations * self.cell.gripper.actuation_time
+
+
+def _same(a: Detection, b: Detection) -> bool:
+    """The same cube: one colour, within 2 SAME_CUBE_TOL on the table."""
+    return a.color == b.color and float(np.linalg.norm(np.subtract(a.table_xy, b.table_xy))) < 2 * SAME_CUBE_TOL
+
+
+def _fmt(xy: Sequence[float] | None) -> str:
+    return "(?)" if xy is None else f"({xy[0]:.3f}, {xy[1]:.3f})"
+
+
+def wall_clock() -> float:
+    return _time.perf_counter()

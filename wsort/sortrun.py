@@ -1,0 +1,188 @@
+"""One sorting run in the simulated cell, scored from physics: what ``wsort sort`` and each bench trial do."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from wsort.config import Cell, get_scenario, write_yaml
+from wsort.scoring import ContactAudit, CubeScore
+
+
+@dataclass(frozen=True)
+class SortResult:
+    """The outcome of one run: the controller's account and physics' verdict.
+
+    Attributes:
+        success: Every cube ended on the pad of its colour (physics).
+        task_time_s: Simulated time from the first motion to the last release [s].
+        lower_bound_s: Sum over moves between gripper stops of the slowest joint's bang-bang time, plus the
+            gripper's actuation time at each stop [s].
+        wall_time_s: Real time of the run (world set-up to scoring) [s].
+        picks: Pick attempts, retries included.
+        detection_error_mm: Per cube of the first capture: detected table position vs ground truth [mm].
+        planning_ms: Planning time of every move [ms].
+    """
+
+    scenario: str
+    seed: int
+    lighting: str
+    success: bool
+    task_time_s: float
+    lower_bound_s: float
+    wall_time_s: float
+    sim_time_s: float
+    velocity_limits: tuple[float, ...]
+    acceleration_limits: tuple[float, ...]
+    picks: int
+    retries: int
+    cubes: tuple[CubeScore, ...]
+    detection_error_mm: tuple[float, ...]
+    planning_ms: tuple[float, ...]
+    skipped: tuple[str, ...] = ()
+    collisions: tuple[str, ...] = ()
+    max_velocity_ratio: float = 0.0
+    max_acceleration_ratio: float = 0.0
+    events: tuple[Any, ...] = field(default_factory=tuple, repr=False)
+
+    @property
+    def sorted_count(self) -> int:
+        return sum(c.sorted for c in self.cubes)
+
+    @property
+    def ratio(self) -> float:
+        return self.task_time_s / self.lower_bound_s if self.lower_bound_s > 0 else math.nan
+
+    @property
+    def real_time_factor(self) -> float:
+        return self.sim_time_s / self.wall_time_s if self.wall_time_s > 0 else math.nan
+
+    def to_yaml(self) -> dict[str, Any]:
+        return {
+            "version": 1,
+            "scenario": self.scenario,
+            "seed": self.seed,
+            "lighting": self.lighting,
+            "success": self.success,
+            "task_time_s": round(self.task_time_s, 4),
+            "lower_bound_s": round(self.lower_bound_s, 4),
+            "ratio": round(self.ratio, 4) if math.isfinite(self.ratio) else None,
+            "wall_time_s": round(self.wall_time_s, 3),
+            "limits": {"velocity": list(self.velocity_limits), "acceleration": list(self.acceleration_limits)},
+            "picks": self.picks,
+            "retries": self.retries,
+            "cubes": [{"color": c.color, "start": [round(v, 4) for v in c.start], "final": [round(v, 4) for v in c.final],
+                       "pad": c.pad, "sorted": c.sorted} for c in self.cubes],
+            "skipped": list(self.skipped),
+            "collisions": list(self.collisions),
+            # measured from the joint log (finite differences of measured positions), worst joint and sample
+            "max_velocity_ratio": round(self.max_velocity_ratio, 4),
+            "max_acceleration_ratio": round(self.max_acceleration_ratio, 4),
+            "detection_error_mm": [round(e, 3) for e in self.detection_error_mm],
+            "planning_ms": [round(t, 2) for t in self.planning_ms],
+            "events": [{"t": round(e.t, 3), "state": e.state, "message": e.message} for e in self.events],
+        }
+
+    def write(self, path: str | Path) -> Path:
+        return write_yaml(path, self.to_yaml(), header="wsort sort: results of one run (physics-scored)")
+
+
+def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | None = None, lighting: str = "neutral",
+             vision_path: str | Path | None = None, calibration_path: str | Path | None = None,
+             planner: Any = None, log_path: str | Path | None = None, video_path: str | Path | None = None,
+             on_event: Callable[[Any], None] | None = None, after_capture: Callable[[Any], None] | None = None) -> SortResult:
+    """Populate the cell with a scenario, run the sorting loop to the end and score it from physics.
+
+    Args:
+        planner: :class:`~wsort.motion.planner.PlannerOptions` (e.g. a baseline), or ``None``.
+        log_path: Write the joint log CSV there.
+        video_path: Record an MP4 of the run there (scene camera with a wrist-camera inset).
+        on_event: Called with every state-machine event.
+        after_capture: Test hook, called with the world after the first capture (e.g. to move a cube).
+    """
+    from wsort.calibration import load_calibration
+    from wsort.resources import calib_path
+    from wsort.scoring import score
+    from wsort.sim import SimWorld
+    from wsort.sim.cell import SimCell
+    from wsort.sorting import SortController, SortOptions
+    from wsort.vision import load_vision
+
+    t0 = time.perf_counter()
+    scn = get_scenario(cell, scenario)
+    vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
+    cal = load_calibration(calibration_path if calibration_path is not None else calib_path("calibration.yaml"))
+    with SimWorld(cell, lighting, scn, seed=seed, cubes=cubes) as world:
+        recorder = None
+        if video_path is not None:
+            from wsort.video import VideoRecorder
+
+            recorder = VideoRecorder(world, video_path)
+        audit = ContactAudit(world)
+        if recorder is not None:
+            def on_step(ev: Any) -> None:
+                audit(ev)
+                recorder.on_step(ev)
+        else:
+            on_step = audit
+        sim = SimCell(world, on_step=on_step)
+        q_capture = np.array(cal.capture_q) if cal.capture_q else world.capture_configuration()
+        world.set_arm(q_capture)  # the run starts at the capture pose (set-up, not timed)
+        world.set_gripper(cell.gripper.open_gap, instant=True)
+        t_start = world.time
+        starts = {id(c): world.cube_pose(c)[0] for c in world.cubes}
+        first_capture: list[Any] = []
+
+        def event_hook(ev: Any) -> None:
+            if ev.state == "capture" and ev.message == "image taken" and not first_capture:
+                first_capture.append(True)
+                if after_capture is not None:
+                    after_capture(world)
+            if on_event is not None:
+                on_event(ev)
+
+        ctl = SortController(cell, sim, vision, cal, SortOptions(planner=planner), on_state=event_hook)
+        try:
+            outcome = ctl.run()
+        finally:
+            if recorder is not None:
+                recorder.close()
+        scores = score(world)
+        sim_time = world.time - t_start
+        # detection error of the first capture: each detection against the nearest cube of its colour at the start
+        det_err: list[float] = []
+        if outcome.detections:
+            for d in outcome.detections[0]:
+                cands = [np.linalg.norm(starts[id(c)][:2] - np.asarray(d.table_xy)) for c in world.cubes
+                         if c.color == d.color and id(c) in starts and d.table_xy is not None]
+                if cands:
+                    det_err.append(1000 * float(min(cands)))
+        if log_path is not None:
+            sim.robot.log.write_csv(log_path)
+        v_ratio, a_ratio = _limit_ratios(sim.robot.log, cell)
+    lb = ctl.lower_bound_s()
+    picks = len(outcome.picks)
+    return SortResult(
+        scenario=scenario, seed=seed, lighting=lighting, success=bool(scores) and all(c.sorted for c in scores),
+        task_time_s=outcome.task_time_s, lower_bound_s=lb, wall_time_s=time.perf_counter() - t0, sim_time_s=sim_time,
+        velocity_limits=cell.limits.velocity, acceleration_limits=cell.limits.acceleration, picks=picks,
+        retries=sum(1 for r in outcome.picks if r.attempt > 1),
+        cubes=tuple(scores), detection_error_mm=tuple(det_err), planning_ms=tuple(1000 * t for t in outcome.planning_s),
+        skipped=tuple(outcome.skipped), collisions=tuple(audit.summary), max_velocity_ratio=v_ratio,
+        max_acceleration_ratio=a_ratio, events=tuple(outcome.events))
+
+
+def _limit_ratios(log: Any, cell: Cell) -> tuple[float, float]:
+    """Worst |qd| / vmax and |qdd| / amax over the executed log (measured positions, finite differences)."""
+    if len(log) < 3:
+        return 0.0, 0.0
+    qd, qdd = log.finite_differences()
+    v = float(np.max(np.abs(qd) / np.asarray(cell.limits.velocity)))
+    a = float(np.max(np.abs(qdd) / np.asarray(cell.limits.acceleration)))
+    return v, a
