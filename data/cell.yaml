@@ -52,4 +52,9 @@ gripper:
   force: 5.0                       # N, finger force limit
 simulation:
   rate_hz: 240
-  solver_iterations: 150            # see wsort/sim/world.py SOLVER_RESIDUAL_THRESHOLD (measured in tests/test_robot.py)
+  # Constraint-solver iterations per step (the residual threshold is ~0, so all of them run). The arm
+  # alone converges in a few; the closed contact loop finger-cube-finger does not: with 150 the wrist lags
+  # a step at lift-off and catches up (measured |qdd| up to 10x the limit in 100 random runs); with 500
+  # while gripping, within 2.5 %. See wsort/sim/world.py.
+  solver_iterations: 40
+  solver_iterations_gripping: 500

@@ -201,17 +201,19 @@ def _load(path: Path) -> dict:
 
 def test_cli_dry_run_same_yaml_for_jobs_1_and_2(tmp_path: Path, run_cli: Callable[..., object],
                                                 monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setenv(FAULT_ENV, "BCD:1")
+    monkeypatch.setenv(FAULT_ENV, "random:1")
     docs = []
     for jobs in (1, 2):
-        r = run_cli("bench", "--dry-run", "--scenarios", "ABC,BCD", "--seeds", "0-2", "--jobs", jobs,
+        r = run_cli("bench", "--dry-run", "--scenarios", "ABC,random", "--seeds", "0-2", "--jobs", jobs,
                     "--out", tmp_path / f"b{jobs}.yaml", "--report", tmp_path / f"b{jobs}.md")
         assert r.exit_code == 1, r.output  # type: ignore[attr-defined]
-        assert "failed: BCD seed 1 neutral wsort: InjectedFault" in r.output  # type: ignore[attr-defined]
+        assert "failed: random seed 1 neutral wsort: InjectedFault" in r.output  # type: ignore[attr-defined]
         docs.append(_load(tmp_path / f"b{jobs}.yaml"))
     assert docs[0]["wall"]["jobs"] == 1 and docs[1]["wall"]["jobs"] == 2
     assert strip_wall(docs[0]) == strip_wall(docs[1])
-    assert docs[0]["summary"] == {"trials": 14, "failed": 2, "errors": 2}  # BCD seed 1: wsort, stop-and-go
+    # ABC is fixed (the seed changes nothing): once per planner; random: 3 seeds x 2 planners + MoveIt on seed 0
+    assert docs[0]["summary"] == {"trials": 10, "failed": 2, "errors": 2}  # random seed 1: wsort, stop-and-go
+    assert [t["seed"] for t in docs[0]["trials"] if t["scenario"] == "ABC"] == [0, 0, 0]
     report = (tmp_path / "b2.md").read_text()
     assert "## Headline" in report and "InjectedFault" in report
 

@@ -332,7 +332,8 @@ class Cell:
     limits: Limits
     gripper: GripperSpec
     sim_rate_hz: float
-    solver_iterations: int
+    solver_iterations: int  # physics solver iterations per step, arm moving free
+    solver_iterations_gripping: int  # ... while the fingers close on or hold a cube
 
     def with_limits(self, velocity: float | Sequence[float] | None = None,
                     acceleration: float | Sequence[float] | None = None) -> Cell:
@@ -448,6 +449,7 @@ def load_cell(path: str | Path | None = None) -> Cell:
         gripper=GripperSpec(grip.float("open_gap", lo=0), grip.float("actuation_time", lo=0),
                             grip.float("force", lo=0)),
         sim_rate_hz=sim.float("rate_hz", lo=60), solver_iterations=sim.int("solver_iterations", 50, lo=1),
+        solver_iterations_gripping=sim.int("solver_iterations_gripping", 500, lo=1),
     )
 
 

@@ -10,6 +10,7 @@ and from the arm's and gripper's own readings. It never reads the simulator's gr
 from __future__ import annotations
 
 import enum
+import functools
 import itertools
 import logging
 import math
@@ -227,19 +228,24 @@ class SortController:
     def _plan_pick(self, q: np.ndarray, target: Detection, others: Sequence[Detection]) -> Move:
         """A pick from where the arm is; straight from a pad, the arm first retreats off the released cube."""
         x, y = target.table_xy
-        yaw = math.radians(target.yaw_deg)
-        margins = [None, *REPLAN_MARGINS]
-        obstacles = [self._obstacles(others, m) for m in margins]
         released = self._take_release()
-        for i, (m, obs) in enumerate(zip(margins, obstacles, strict=True)):
+        return self._with_margins(State.PICK, others, lambda obs: self.planner.plan_pick(
+            q, x, y, math.radians(target.yaw_deg), obs, released=released))
+
+    def _with_margins(self, state: State, others: Sequence[Detection],
+                      plan: Callable[[list[Obstacle]], Move]) -> Move:
+        """``plan(obstacles)`` with the neighbours inflated by the planner's margin, then by the smaller
+        :data:`REPLAN_MARGINS` when no path clears them (two cubes close together leave the open fingers
+        less room than 1 cm on every side)."""
+        margins = [None, *REPLAN_MARGINS]
+        for i, m in enumerate(margins):
             try:
-                return self.planner.plan_pick(q, x, y, yaw, obs, released=released)
+                return plan(self._obstacles(others, m))
             except PlanningError as exc:
                 if i == len(margins) - 1:
                     raise
-                nxt = margins[i + 1]
-                self._event(State.PICK, f"no path with neighbours inflated by {self._margin_mm(m)} mm; "
-                            f"re-planning with {self._margin_mm(nxt)} mm ({str(exc)[:80]}…)")
+                self._event(state, f"no path with neighbours inflated by {self._margin_mm(m)} mm; re-planning "
+                            f"with {self._margin_mm(margins[i + 1])} mm ({str(exc)[:80]}...)")
         raise AssertionError("unreachable")
 
     def _margin_mm(self, m: float | None) -> str:
@@ -260,8 +266,9 @@ class SortController:
                 if self.q_capture is None:
                     self.q_capture = self.planner.capture_configuration(q)
                 if np.max(np.abs(q - self.q_capture)) > 1e-3:
-                    move = self.planner.plan_to(q, self.q_capture, self._obstacles(seen_last), name="to capture",
-                                                released=self._take_release())
+                    released = self._take_release()
+                    move = self._with_margins(state, seen_last, functools.partial(
+                        self.planner.plan_to, q, self.q_capture, name="to capture", released=released))
                     self._event(state, f"to the capture pose ({move.duration_s:.2f} s)")
                     self._run_move(move)
                 frame = iface.capture()
@@ -341,7 +348,8 @@ class SortController:
             elif state is State.PLACE:
                 rec = o.picks[-1]
                 try:
-                    move = self.planner.plan_place(iface.arm_q(), rec.color, self._obstacles(queue))
+                    move = self._with_margins(state, queue, functools.partial(
+                        self.planner.plan_place, iface.arm_q(), rec.color))
                 except (UnreachableError, PlanningError) as exc:
                     self._event(state, f"cannot reach the {rec.color} pad: {exc}")
                     raise

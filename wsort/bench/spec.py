@@ -6,8 +6,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from wsort.errors import InputError
+from wsort.motion.baselines import PLANNERS  # the order of every table
 
-PLANNERS = ("wsort", "stop-and-go", "moveit-defaults")  # the order of every table; same names as ``wsort sort``
 MAX_SEED = 2**31 - 1
 
 
@@ -53,13 +53,19 @@ class BenchSpec:
     planners: tuple[str, ...] = PLANNERS
     moveit_seeds: tuple[int, ...] = ()
     cubes: int | None = None
+    fixed_scenarios: tuple[str, ...] = ()
 
     def trials(self) -> tuple[Trial, ...]:
-        """Every trial, in a fixed order: scenario, lighting, seed, planner (the order of every output)."""
+        """Every trial, in a fixed order: scenario, lighting, seed, planner (the order of every output).
+
+        A fixed scenario (its cubes from data, not drawn from the seed) gives the same run for every seed,
+        so it runs with the first seed only.
+        """
         out = []
         for scenario in self.scenarios:
+            seeds = self.seeds[:1] if scenario in self.fixed_scenarios else self.seeds
             for lighting in self.lighting:
-                for seed in self.seeds:
+                for seed in seeds:
                     for planner in self.planners:
                         if planner == "moveit-defaults" and seed not in self.moveit_seeds:
                             continue
@@ -68,7 +74,8 @@ class BenchSpec:
 
     def to_yaml(self) -> dict[str, object]:
         return {"scenarios": list(self.scenarios), "seeds": format_seeds(self.seeds), "lighting": list(self.lighting),
-                "planners": list(self.planners), "moveit_seeds": format_seeds(self.moveit_seeds), "cubes": self.cubes}
+                "planners": list(self.planners), "moveit_seeds": format_seeds(self.moveit_seeds), "cubes": self.cubes,
+                "fixed_scenarios_run_once": list(self.fixed_scenarios)}
 
 
 def parse_seeds(text: str, option: str = "--seeds") -> tuple[int, ...]:
@@ -133,7 +140,7 @@ def parse_names(text: str, option: str, known: Sequence[str]) -> tuple[str, ...]
 
 def make_spec(*, scenarios: str, seeds: str, lighting: str = "neutral", planners: str = ",".join(PLANNERS),
               moveit_seeds: str | None = None, cubes: int | None = None, known_scenarios: Sequence[str],
-              known_lighting: Sequence[str]) -> BenchSpec:
+              known_lighting: Sequence[str], fixed_scenarios: Sequence[str] = ()) -> BenchSpec:
     """Validate the command-line options of a bench into a :class:`BenchSpec`.
 
     Args:
@@ -146,6 +153,7 @@ def make_spec(*, scenarios: str, seeds: str, lighting: str = "neutral", planners
         cubes: Cube count of the random scenario.
         known_scenarios: Valid scenario names.
         known_lighting: Valid lighting presets.
+        fixed_scenarios: Scenarios whose placement does not depend on the seed (run with one seed).
 
     Raises:
         InputError: Any option is invalid; the message names it.
@@ -163,11 +171,13 @@ def make_spec(*, scenarios: str, seeds: str, lighting: str = "neutral", planners
             raise InputError(f"--moveit-seeds: {format_seeds(extra)} not in --seeds {format_seeds(seed_list)}")
     if cubes is not None and cubes < 1:
         raise InputError(f"--cubes: expected a count >= 1, got {cubes}")
+    chosen_scenarios = parse_names(scenarios, "--scenarios", known_scenarios)
     return BenchSpec(
-        scenarios=parse_names(scenarios, "--scenarios", known_scenarios),
+        scenarios=chosen_scenarios,
         seeds=seed_list,
         lighting=parse_names(lighting, "--lighting", known_lighting),
         planners=tuple(p for p in PLANNERS if p in chosen),
         moveit_seeds=mseeds if "moveit-defaults" in chosen else (),
         cubes=cubes,
+        fixed_scenarios=tuple(n for n in chosen_scenarios if n in fixed_scenarios),
     )

@@ -70,6 +70,9 @@ class TrialResult:
         retries: Pick attempts after the first at a cube.
         detection_error_mm: Per cube of the first capture: detected table position vs ground truth [mm].
         sim_time_s: Simulated time of the whole run [s].
+        collisions: Contacts of the arm with anything but the gripped cube (physics audit).
+        max_velocity_ratio: Worst measured |qd| / vmax over the joint log.
+        max_acceleration_ratio: Worst measured |qdd| / amax over the joint log.
         error: ``"ExceptionType: message"`` if the trial crashed, else ``None``.
         wall_time_s: Real time of the trial [s] (wall clock).
         planning_ms: Planning time of every move [ms] (wall clock).
@@ -87,6 +90,9 @@ class TrialResult:
     detection_error_mm: tuple[float, ...] = ()
     sim_time_s: float = 0.0
     skipped: tuple[str, ...] = ()
+    collisions: tuple[str, ...] = ()
+    max_velocity_ratio: float = 0.0  # 0 when the trial kept no joint log (synthetic)
+    max_acceleration_ratio: float = 0.0
     error: str | None = None
     wall_time_s: float = field(default=0.0, compare=False)
     planning_ms: tuple[float, ...] = field(default=(), compare=False)
@@ -133,7 +139,9 @@ class TrialResult:
         return cls(trial=trial, success=bool(res.success), sorted_count=res.sorted_count, cube_count=len(res.cubes),
                    task_time_s=float(res.task_time_s), lower_bound_s=float(res.lower_bound_s), picks=res.picks,
                    retries=res.retries, detection_error_mm=tuple(float(e) for e in res.detection_error_mm),
-                   sim_time_s=float(res.sim_time_s), skipped=tuple(res.skipped), wall_time_s=float(res.wall_time_s),
+                   sim_time_s=float(res.sim_time_s), skipped=tuple(res.skipped), collisions=tuple(res.collisions),
+                   max_velocity_ratio=float(res.max_velocity_ratio),
+                   max_acceleration_ratio=float(res.max_acceleration_ratio), wall_time_s=float(res.wall_time_s),
                    planning_ms=tuple(float(t) for t in res.planning_ms))
 
     def to_yaml(self) -> dict[str, Any]:
@@ -144,7 +152,9 @@ class TrialResult:
             "cubes": self.cube_count, "task_time_s": rounded(self.task_time_s, 4), "lower_bound_s": rounded(self.lower_bound_s, 4),
             "ratio": rounded(self.ratio, 4), "picks": self.picks, "retries": self.retries,
             "detection_error_mm": {"mean": rounded(self.detection_error_mean_mm, 3), "max": rounded(self.detection_error_max_mm, 3)},
-            "sim_time_s": rounded(self.sim_time_s, 4), "skipped": list(self.skipped), "error": self.error,
+            "sim_time_s": rounded(self.sim_time_s, 4), "skipped": list(self.skipped),
+            "collisions": list(self.collisions), "max_velocity_ratio": rounded(self.max_velocity_ratio, 4),
+            "max_acceleration_ratio": rounded(self.max_acceleration_ratio, 4), "error": self.error,
             "wall": {"wall_time_s": rounded(self.wall_time_s, 3), "real_time_factor": rounded(self.real_time_factor, 3),
                      "planning_ms_per_pick": rounded(self.planning_ms_per_pick, 2),
                      "planning_ms_max": rounded(max(self.planning_ms), 2) if self.planning_ms else None},
@@ -156,8 +166,8 @@ TrialFn = Callable[[Trial, TrialSettings], TrialResult]
 
 def run_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
     """The real trial: :func:`~wsort.sortrun.run_sort` in this process's own headless PyBullet client."""
-    from wsort.cli.sort import planner_options  # the baselines' definitions, shared with ``wsort sort``
     from wsort.config import load_cell
+    from wsort.motion.baselines import planner_options
     from wsort.sortrun import run_sort
 
     log = settings.joint_log

@@ -61,8 +61,10 @@ def bench(
     from wsort.errors import InputError
 
     cell = load_cell(cell_file)
+    scns = load_scenarios(cell)
     spec = make_spec(scenarios=scenarios, seeds=seeds, lighting=lighting, planners=planners, moveit_seeds=moveit_seeds,
-                     cubes=cubes, known_scenarios=list(load_scenarios(cell)), known_lighting=lighting_names())
+                     cubes=cubes, known_scenarios=list(scns), known_lighting=lighting_names(),
+                     fixed_scenarios=[n for n, sc in scns.items() if sc.mode != "random"])
     if plots is not None:
         if plots.exists() and not plots.is_dir():
             raise InputError(f"--plots: {plots} is not a folder")

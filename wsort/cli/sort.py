@@ -15,23 +15,6 @@ from wsort.cli.app import app, console
 from wsort.cli.options import CellFile, Cubes, Lighting, Seed
 
 COURSE_TASKS = ("ABC", "E", "BCD", "random")  # --scenario all, in the course's order
-PLANNERS = ("wsort", "stop-and-go", "moveit-defaults")
-
-
-def planner_options(name: str) -> Any:
-    """PlannerOptions of a named planner: wsort's, or one of the baselines."""
-    from wsort.errors import InputError
-    from wsort.motion.planner import PlannerOptions
-
-    if name == "wsort":
-        return PlannerOptions()
-    if name == "stop-and-go":
-        return PlannerOptions(stop_at_waypoints=True)
-    if name == "moveit-defaults":
-        return PlannerOptions(stop_at_waypoints=True, velocity_scale=0.1, acceleration_scale=0.1)
-    raise InputError(f"--planner: {name!r} is not one of: {', '.join(PLANNERS)}")
-
-
 def parse_limit(text: str | None, option: str) -> float | list[float] | None:
     from wsort.config import parse_float_list
 
@@ -69,6 +52,8 @@ def sort(
     names = list(COURSE_TASKS) if scenario == "all" else [scenario]
     for n in names:
         get_scenario(cell, n)  # fail early, before anything runs
+    from wsort.motion.baselines import planner_options
+
     opts = planner_options(planner)
     results = []
     for n in names:

@@ -12,6 +12,7 @@ COLLINEAR_TOL = 1e-9  # corners whose unit directions differ by less than this (
 GRID_POINTS = 50  # TOPP-RA gridpoints spread over a path in proportion to length (blend pieces get more)
 GRID_POINTS_PER_BLEND = 10  # minimum gridpoints inside one corner blend
 GRID_POINTS_PER_LINE = 4  # minimum gridpoints on one straight piece
+GENTLE_TURN = 0.1  # |u_out - u_in| below which a blend gets only the straight piece's minimum of gridpoints
 LIMIT_REL_TOL = 1e-3  # relative tolerance of the after-sampling check: |qd| <= v (1 + tol), |qdd| <= a (1 + tol)
 LIMIT_ABS_TOL = 1e-6  # [rad/s] or [rad/s^2] absolute slack of the same check (numeric noise near zero)
 LIMIT_RETRY_SCALES = (1.0, 0.97, 0.92, 0.85)  # limits are scaled by these in turn until the sampled trajectory fits

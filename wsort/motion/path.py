@@ -29,6 +29,7 @@ from wsort.motion._toppra import AbstractGeometricPath
 from wsort.motion.constants import (
     COLLINEAR_TOL,
     DEFAULT_BLEND,
+    GENTLE_TURN,
     GRID_POINTS,
     GRID_POINTS_PER_BLEND,
     GRID_POINTS_PER_LINE,
@@ -122,6 +123,17 @@ class BlendedPath(AbstractGeometricPath):
         if self._s_nodes[-1] > s_cursor:
             self._pieces.append((s_cursor, float(self._s_nodes[-1]), "line", ()))
         self._starts = np.array([p[0] for p in self._pieces])
+        # per-piece arrays for the vectorised evaluation (lines get harmless placeholders)
+        n = len(self._pieces)
+        self._is_blend = np.array([kind == "blend" for _, _, kind, _ in self._pieces])
+        self._blend_q0 = np.zeros((n, self._dof))
+        self._blend_uin = np.zeros((n, self._dof))
+        self._blend_du = np.zeros((n, self._dof))
+        self._blend_b = np.ones(n)
+        for i, (_, _, kind, data) in enumerate(self._pieces):
+            if kind == "blend":
+                q0, u_in, u_out, bk = data
+                self._blend_q0[i], self._blend_uin[i], self._blend_du[i], self._blend_b[i] = q0, u_in, u_out - u_in, bk
 
     # ---------------------------------------------------------------- toppra interface
     @property
@@ -143,19 +155,35 @@ class BlendedPath(AbstractGeometricPath):
         return [(a, b, kind) for a, b, kind, _ in self._pieces]
 
     def __call__(self, path_positions: float | np.ndarray, order: int = 0) -> np.ndarray:
-        """Position [rad], dq/ds or d2q/ds2 at path positions ``s``; shape (N, n), or (n,) for a scalar."""
+        """Position [rad], dq/ds or d2q/ds2 at path positions ``s``; shape (N, n), or (n,) for a scalar.
+
+        Vectorised over ``s``: every sample's piece is found once, then the line and blend formulas are
+        evaluated on gathered per-piece arrays (no loop over pieces).
+        """
         scalar = np.isscalar(path_positions)
         s = np.clip(np.atleast_1d(np.asarray(path_positions, dtype=float)), 0.0, self.length)
-        out = np.zeros((s.shape[0], self._dof))
         idx = np.clip(np.searchsorted(self._starts, s, side="right") - 1, 0, len(self._pieces) - 1)
-        for i, (_s0, _s1, kind, data) in enumerate(self._pieces):
-            mask = idx == i
-            if not np.any(mask):
-                continue
-            if kind == "line":
-                out[mask] = self._eval_line(s[mask], order)
+        is_blend = self._is_blend[idx]
+        k = np.clip(np.searchsorted(self._s_nodes, s, side="right") - 1, 0, len(self._L) - 1)
+        if order == 0:
+            line = self._W[k] + self._u[k] * (s - self._s_nodes[k])[:, None]
+        elif order == 1:
+            line = self._u[k]
+        else:
+            line = np.zeros((s.shape[0], self._dof))
+        if not np.any(is_blend):
+            out = line
+        else:
+            b = self._blend_b[idx][:, None]
+            u_in, du = self._blend_uin[idx], self._blend_du[idx]
+            sig = np.clip(s - self._starts[idx], 0.0, 2.0 * self._blend_b[idx])[:, None]
+            if order == 0:
+                blend = self._blend_q0[idx] + u_in * sig + du * sig**2 / (4.0 * b)
+            elif order == 1:
+                blend = u_in + du * sig / (2.0 * b)
             else:
-                out[mask] = _eval_blend(s[mask] - _s0, data, order)
+                blend = du / (2.0 * b)
+            out = np.where(is_blend[:, None], blend, line)
         return out[0] if scalar else out
 
     def _eval_line(self, s: np.ndarray, order: int) -> np.ndarray:
@@ -174,8 +202,11 @@ class BlendedPath(AbstractGeometricPath):
         ``GRID_POINTS_PER_LINE`` for a straight piece.
         """
         pts = [np.zeros(1)]
-        for s0, s1, kind, _ in self._pieces:
-            least = GRID_POINTS_PER_BLEND if kind == "blend" else GRID_POINTS_PER_LINE
+        for i, (s0, s1, kind, _) in enumerate(self._pieces):
+            least = GRID_POINTS_PER_LINE
+            if kind == "blend":  # a blend that barely turns (inside a vertical chain) needs few points
+                turn = float(np.linalg.norm(self._blend_du[i]))
+                least = GRID_POINTS_PER_BLEND if turn > GENTLE_TURN else GRID_POINTS_PER_LINE
             k = max(least, int(round(n_total * (s1 - s0) / self.length)))
             pts.append(np.linspace(s0, s1, k + 1)[1:])
         g = np.concatenate(pts)

@@ -188,6 +188,10 @@ class SimWorld:
             speed: Finger speed limit [m/s] per finger.
         """
         self.gripper_gap = gap
+        # the finger-cube-finger contact loop needs far more solver iterations than the free arm
+        gripping = gap < self.cell.cube.edge
+        iterations = self.cell.solver_iterations_gripping if gripping else self.cell.solver_iterations
+        p.setPhysicsEngineParameter(numSolverIterations=iterations, physicsClientId=self.client)
         targets = self.cell.robot.finger_positions(gap)
         for j, t in zip(self.finger_ids, targets, strict=True):
             if instant:
