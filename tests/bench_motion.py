@@ -52,9 +52,11 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--vmax", type=float, default=None)
     ap.add_argument("--amax", type=float, default=None)
+    ap.add_argument("--candidates", type=int, default=None, help="grasp/place candidates fully timed (default 2)")
     args = ap.parse_args()
     cell = load_cell().with_limits(args.vmax, args.amax)
-    fast, base = MotionPlanner(cell), MotionPlanner(cell, PlannerOptions(stop_at_waypoints=True))
+    opts = PlannerOptions() if args.candidates is None else PlannerOptions(candidates_timed=args.candidates)
+    fast, base = MotionPlanner(cell, opts), MotionPlanner(cell, PlannerOptions(stop_at_waypoints=True))
     run(fast)  # warm-up (URDF parsing, caches)
     times: list[float] = []
     for _ in range(args.repeat):

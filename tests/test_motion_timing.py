@@ -103,11 +103,19 @@ def test_failed_parametrization_is_not_silent(monkeypatch: pytest.MonkeyPatch) -
         time_path(np.array([[0.0] * 6, [1.0] * 6]), np.full(6, 1.5), np.full(6, 3.0), RATE)
 
 
-def test_violating_parametrization_is_rejected(monkeypatch: pytest.MonkeyPatch) -> None:
-    """A parametrization over the limits (here: TOPP-RA's speeds doubled) is rejected, not returned."""
+def test_violating_parametrization_is_retimed_within_limits_or_rejected(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A parametrization over the limits is never returned: it is re-timed to fit, or rejected."""
     import wsort.motion.timing as timing
+    from wsort.motion.limits import check_limits
 
     real = timing._toppra_speeds
+    W = np.array([[0.0] * 6, [1.0] * 6])
+    vmax, amax = np.full(6, 1.5), np.full(6, 3.0)
+    # speeds doubled: the excess scales with the limits, so the retry asks for lower ones and fits
     monkeypatch.setattr(timing, "_toppra_speeds", lambda *a, **k: 2.0 * real(*a, **k))
+    traj = time_path(W, vmax, amax, RATE)
+    assert check_limits(traj, vmax, amax).ok
+    # never starting from rest (a speed offset at every gridpoint): no scaling fixes it
+    monkeypatch.setattr(timing, "_toppra_speeds", lambda *a, **k: real(*a, **k) + 0.5)
     with pytest.raises(PlanningError, match="exceeds its limits"):
-        time_path(np.array([[0.0] * 6, [1.0] * 6]), np.full(6, 1.5), np.full(6, 3.0), RATE)
+        time_path(W, vmax, amax, RATE)

@@ -15,7 +15,10 @@ GRID_POINTS_PER_LINE = 4  # minimum gridpoints on one straight piece
 GENTLE_TURN = 0.1  # |u_out - u_in| below which a blend gets only the straight piece's minimum of gridpoints
 LIMIT_REL_TOL = 1e-3  # relative tolerance of the after-sampling check: |qd| <= v (1 + tol), |qdd| <= a (1 + tol)
 LIMIT_ABS_TOL = 1e-6  # [rad/s] or [rad/s^2] absolute slack of the same check (numeric noise near zero)
-LIMIT_RETRY_SCALES = (1.0, 0.97, 0.92, 0.85)  # limits are scaled by these in turn until the sampled trajectory fits
+LIMIT_RETRY_SCALES = (1.0, 0.97, 0.92, 0.85)  # attempts; after the first exact correction, further back-offs
+TOPPRA_ACCEL_HEADROOM = 0.995  # acceleration limits handed to TOPP-RA first: between its gridpoints the sampled
+# trajectory exceeds them by up to ~0.6 %, and a retry costs a whole parametrization
+LIMIT_RETRY_ROOM = 2e-4  # relative room left below a limit when re-timing a path that exceeded it
 DEFAULT_BLEND = 0.5  # default corner blend: this fraction of each adjacent segment
 
 # ------------------------------------------------------------------ kinematics / paths

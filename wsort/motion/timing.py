@@ -29,7 +29,7 @@ import numpy as np
 
 from wsort.errors import PlanningError
 from wsort.motion._toppra import toppra
-from wsort.motion.constants import LIMIT_RETRY_SCALES, MIN_PATH_LENGTH
+from wsort.motion.constants import LIMIT_RETRY_ROOM, LIMIT_RETRY_SCALES, MIN_PATH_LENGTH, TOPPRA_ACCEL_HEADROOM
 from wsort.motion.limits import LimitReport, check_limits
 from wsort.motion.path import Blend, BlendedPath, merge_waypoints
 from wsort.motion.trajectory import Trajectory
@@ -72,16 +72,25 @@ def time_geometric_path(path: BlendedPath, vmax: np.ndarray, amax: np.ndarray, r
     """Time an already built :class:`BlendedPath` (see :func:`time_path`)."""
     grid = path.gridpoints()
     report: LimitReport | None = None
-    for scale in LIMIT_RETRY_SCALES:
-        sd = _toppra_speeds(path, grid, scale * vmax, scale * amax)
-        if sd is None:
+    sv, sa = 1.0, TOPPRA_ACCEL_HEADROOM  # scales of the velocity and acceleration limits handed to TOPP-RA
+    for attempt in range(len(LIMIT_RETRY_SCALES)):
+        sd = _toppra_speeds(path, grid, sv * vmax, sa * amax)
+        if sd is None:  # no parametrization at all: back off bluntly
+            sv = sa = LIMIT_RETRY_SCALES[min(attempt + 1, len(LIMIT_RETRY_SCALES) - 1)]
             continue
         traj = _sample(path, grid, sd, rate_hz)
         report = check_limits(traj, vmax, amax)
         if report.ok:
-            if scale != 1.0:
-                logger.debug("limits met after scaling them by %.2f", scale)
+            if (sv, sa) != (1.0, TOPPRA_ACCEL_HEADROOM):
+                logger.debug("limits met with TOPP-RA limits scaled by %.4f (v), %.4f (a)", sv, sa)
             return traj
+        # TOPP-RA enforces the limits at its gridpoints; between them the path's curvature can add a few
+        # tenths of a percent. The excess scales with the limits: ask for what is missing plus a little room
+        # rather than a blunt fraction (which would give away several percent of speed); back off further
+        # if that was not enough.
+        extra = 1.0 if attempt == 0 else LIMIT_RETRY_SCALES[min(attempt + 1, len(LIMIT_RETRY_SCALES) - 1)]
+        sv *= extra * min(1.0, (1.0 - LIMIT_RETRY_ROOM) / max(report.velocity_ratio, 1e-9))
+        sa *= extra * min(1.0, (1.0 - LIMIT_RETRY_ROOM) / max(report.acceleration_ratio, 1e-9))
     if report is None:
         raise PlanningError(f"TOPP-RA found no parametrization of a {path.length:.4f} rad path "
                             f"({len(grid)} gridpoints)")
