@@ -23,7 +23,7 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	mkdir -p bench
-	$(BIN)/wsort bench --scenarios ABC,BCD,E,random --seeds 0-9 --jobs 2 --out bench/bench.yaml --report bench/bench.md --plots bench/
+	$(BIN)/wsort bench --scenarios ABC,BCD,E,random --seeds 0-19 --jobs 2 --out bench/bench.yaml --report bench/bench.md --plots bench/
 
 lint: $(STAMP)
 	$(BIN)/ruff check wsort tests
