@@ -185,9 +185,9 @@ def load_frame(path: str | Path) -> Frame:
         return Frame(image, PinholeCamera(w, h, K), source="file")
     n = Node.load(side)
     n.version()
-    K = np.array(n.raw("K"), dtype=float) if _is_matrix(n.raw("K"), 3, 3) else None
-    if K is None:
+    if not _is_matrix(n.raw("K"), 3, 3):
         raise ConfigError(side, "K", "expected a 3x3 matrix")
+    K = np.array(n.raw("K"), dtype=float)
     dist = n.vec("distortion", 2, (0.0, 0.0))
     T = None
     if n.has("T_camera_to_base"):

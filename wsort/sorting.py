@@ -9,13 +9,14 @@ and from the arm's and gripper's own readings. It never reads the simulator's gr
 
 from __future__ import annotations
 
+import contextlib
 import enum
 import functools
 import itertools
 import logging
 import math
 import time as _time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -185,40 +186,42 @@ class SortController:
             self.iface.open_gripper()
 
     def _order(self, q: np.ndarray, dets: list[Detection]) -> list[Detection]:
-        """The pick order with the least total lower-bound time (every order up to MAX_ORDER_SEARCH cubes)."""
-        lim = self.cell.limits
+        """The pick order with the least total lower-bound time (every order up to MAX_ORDER_SEARCH cubes).
+
+        The cost of an order is the sum of the bang-bang bounds start -> grasp -> pad centre -> next grasp ...,
+        with one IK solution per grasp and pad (cheap, and what the real moves are close to).
+        """
+        vmax, amax = np.asarray(self.cell.limits.velocity), np.asarray(self.cell.limits.acceleration)
         kin, z = self.planner.kin, self.planner.options.grasp_height
-        grasp: dict[int, np.ndarray | None] = {}
+        grasp: dict[int, np.ndarray] = {}
         for i, d in enumerate(dets):
-            try:
-                grasp[i] = kin.ik(top_down_pose(d.table_xy[0], d.table_xy[1], z, math.radians(d.yaw_deg)), q)
-            except UnreachableError:
-                grasp[i] = None
+            x, y = _xy(d)
+            with contextlib.suppress(UnreachableError):  # unreachable: tried last, its pick plan reports it
+                grasp[i] = kin.ik(top_down_pose(x, y, z, math.radians(d.yaw_deg)), q)
         place = {}
         for c in {d.color for d in dets}:
             px, py = self.cell.pads[c].area.center
             place[c] = kin.ik(top_down_pose(px, py, z, math.atan2(py, px)), q, target=f"{c} pad")
-        idx = [i for i in range(len(dets)) if grasp[i] is not None]
+        idx = sorted(grasp)
 
-        def cost(order: Sequence[int]) -> float:
+        def cost(order: Iterable[int]) -> float:
             t, cur = 0.0, q
             for i in order:
-                t += lower_bound(cur, grasp[i], lim.velocity, lim.acceleration)
-                t += lower_bound(grasp[i], place[dets[i].color], lim.velocity, lim.acceleration)
+                t += lower_bound(cur, grasp[i], vmax, amax) + lower_bound(grasp[i], place[dets[i].color], vmax, amax)
                 cur = place[dets[i].color]
             return t
 
+        best: list[int]
         if len(idx) <= MAX_ORDER_SEARCH:
-            best = min(itertools.permutations(idx), key=cost, default=())
+            best = list(min(itertools.permutations(idx), key=cost, default=()))
         else:  # greedy
             best, cur_q, left = [], q, list(idx)
             while left:
-                i = min(left, key=lambda j: lower_bound(cur_q, grasp[j], lim.velocity, lim.acceleration))
+                i = min(left, key=lambda j: lower_bound(cur_q, grasp[j], vmax, amax))
                 best.append(i)
                 left.remove(i)
                 cur_q = place[dets[i].color]
-        order = [dets[i] for i in best] + [d for i, d in enumerate(dets) if grasp[i] is None]
-        return order
+        return [dets[i] for i in best] + [d for i, d in enumerate(dets) if i not in grasp]
 
     def _take_release(self) -> tuple[float, float, float] | None:
         """The cube just released between the open fingers (if the arm is still there), once."""
@@ -227,7 +230,7 @@ class SortController:
 
     def _plan_pick(self, q: np.ndarray, target: Detection, others: Sequence[Detection]) -> Move:
         """A pick from where the arm is; straight from a pad, the arm first retreats off the released cube."""
-        x, y = target.table_xy
+        x, y = _xy(target)
         released = self._take_release()
         return self._with_margins(State.PICK, others, lambda obs: self.planner.plan_pick(
             q, x, y, math.radians(target.yaw_deg), obs, released=released))
@@ -311,7 +314,7 @@ class SortController:
                 target = queue.pop(0)
                 key = self._key(target)
                 self._attempts[key] = self._attempts.get(key, 0) + 1
-                x, y = target.table_xy
+                x, y = _xy(target)
                 try:
                     move = self._plan_pick(iface.arm_q(), target, queue)
                 except (UnreachableError, PlanningError) as exc:
@@ -328,6 +331,7 @@ class SortController:
                 state = State.VERIFY_GRASP
             elif state is State.VERIFY_GRASP:
                 rec = o.picks[-1]
+                assert target is not None  # set by PICK, which always precedes this state
                 rec.held = iface.grasp_holds()
                 if rec.held:
                     self._picked.append(target)
@@ -337,7 +341,7 @@ class SortController:
                 self._event(state, "grasp failed: nothing between the fingers")
                 self._gripper_stop(close=False)
                 # the open fingers straddle where the cube was believed to be: leave it like a released cube
-                self._last_release = (*target.table_xy, math.radians(target.yaw_deg))
+                self._last_release = (*_xy(target), math.radians(target.yaw_deg))
                 seen_last = [d for d in seen_last if d is not target]
                 if self._attempts[self._key(target)] >= opts.max_attempts:
                     self._event(state, f"{target.color} cube: {opts.max_attempts} attempts failed; skipped")
@@ -382,14 +386,21 @@ class SortController:
 
     def lower_bound_s(self) -> float:
         """Sum over moves between gripper stops of the slowest joint's bang-bang time, plus actuation times."""
-        lim, stops = self.cell.limits, self.outcome.stops
-        moves = sum(lower_bound(a, b, lim.velocity, lim.acceleration) for a, b in itertools.pairwise(stops))
+        vmax, amax = np.asarray(self.cell.limits.velocity), np.asarray(self.cell.limits.acceleration)
+        moves = sum((lower_bound(a, b, vmax, amax) for a, b in itertools.pairwise(self.outcome.stops)), 0.0)
         return moves + self.outcome.actuations * self.cell.gripper.actuation_time
+
+
+def _xy(d: Detection) -> tuple[float, float]:
+    """The table position of a detection (the loop only keeps detections that have one)."""
+    if d.table_xy is None:
+        raise ValueError(f"{d.color} detection at pixel ({d.u:.1f}, {d.v:.1f}) has no table position")
+    return d.table_xy
 
 
 def _same(a: Detection, b: Detection) -> bool:
     """The same cube: one colour, within 2 SAME_CUBE_TOL on the table."""
-    return a.color == b.color and float(np.linalg.norm(np.subtract(a.table_xy, b.table_xy))) < 2 * SAME_CUBE_TOL
+    return a.color == b.color and float(np.linalg.norm(np.subtract(_xy(a), _xy(b)))) < 2 * SAME_CUBE_TOL
 
 
 def _fmt(xy: Sequence[float] | None) -> str:

@@ -125,12 +125,12 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
 
             recorder = VideoRecorder(world, video_path)
         audit = ContactAudit(world)
-        if recorder is not None:
-            def on_step(ev: Any) -> None:
-                audit(ev)
+
+        def on_step(ev: Any) -> None:
+            audit(ev)
+            if recorder is not None:
                 recorder.on_step(ev)
-        else:
-            on_step = audit
+
         sim = SimCell(world, on_step=on_step)
         q_capture = np.array(cal.capture_q) if cal.capture_q else world.capture_configuration()
         world.set_arm(q_capture)  # the run starts at the capture pose (set-up, not timed)

@@ -29,7 +29,7 @@ class VideoRecorder:
         if not self.path.parent.is_dir():
             raise InputError(f"--video: folder {self.path.parent} does not exist")
         self._tmp = self.path.with_name(f".{self.path.stem}.tmp{self.path.suffix}")
-        fourcc = cv2.VideoWriter_fourcc(*("mp4v" if self.path.suffix.lower() == ".mp4" else "MJPG"))
+        fourcc = cv2.VideoWriter.fourcc(*("mp4v" if self.path.suffix.lower() == ".mp4" else "MJPG"))
         self._writer = cv2.VideoWriter(str(self._tmp), fourcc, fps, SIZE)
         if not self._writer.isOpened():
             raise InputError(f"--video: cannot write {self.path}")

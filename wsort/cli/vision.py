@@ -5,7 +5,7 @@ from __future__ import annotations
 import dataclasses
 import json
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.table import Table
@@ -107,9 +107,9 @@ def tune_hsv(
                 raise InputError(f"--color {color}: a new colour needs both --hmin and --hmax "
                                  f"(known: {', '.join(cfg.colors) or 'none'})")
             base = old if old is not None else ColorRange(0.0, 0.0)
-            rng = dataclasses.replace(base, **{k: v for k, v in (("hmin_deg", hmin), ("hmax_deg", hmax),
-                                                                 ("smin", smin), ("smax", smax), ("vmin", vmin),
-                                                                 ("vmax", vmax)) if v is not None})
+            changes: dict[str, Any] = {k: v for k, v in (("hmin_deg", hmin), ("hmax_deg", hmax), ("smin", smin),
+                                                          ("smax", smax), ("vmin", vmin), ("vmax", vmax)) if v is not None}
+            rng = dataclasses.replace(base, **changes)
             if rng.smin > rng.smax or rng.vmin > rng.vmax:
                 raise InputError(f"--color {color}: need smin <= smax and vmin <= vmax, got S {rng.smin}-{rng.smax}, "
                                  f"V {rng.vmin}-{rng.vmax}")
