@@ -129,6 +129,18 @@ def test_wrong_calibration_fails_with_exit_code_1(run_cli, tmp_path: Path) -> No
     assert any("grasp failed 3 times" in s for s in res["skipped"])
 
 
+def test_calibration_made_at_another_capture_pose_is_refused(run_cli, tmp_path: Path) -> None:
+    from wsort.resources import calib_path
+
+    doc = yaml.safe_load(calib_path("calibration.yaml").read_text())
+    doc["capture_pose"]["q"][0] += 0.1  # made with the waist turned: its map does not hold here
+    bad = tmp_path / "cal.yaml"
+    bad.write_text(yaml.safe_dump(doc))
+    r = run_cli("sort", "--scenario", "ABC", "--calib", bad, "--out", tmp_path / "r.yaml")
+    assert r.exit_code == 2 and "capture_pose.q" in r.err and "wsort calibrate" in r.err, r.err
+    assert not (tmp_path / "r.yaml").exists()
+
+
 def test_bad_input_is_one_line_and_exit_2(run_cli, tmp_path: Path) -> None:
     for args, needle in ((["--scenario", "XYZ"], "--scenario"), (["--vmax", "fast"], "--vmax"),
                          (["--vmax", "1,2"], "--vmax"), (["--planner", "magic"], "--planner"),

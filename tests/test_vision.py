@@ -428,7 +428,8 @@ def test_cli_detect_capture(run_cli, tmp_path: Path) -> None:
 def test_cli_detect_with_calibration(run_cli, neutral_png: Path, tmp_path: Path,
                                      monkeypatch: pytest.MonkeyPatch) -> None:
     """--calib feeds the calibration's pixel_to_table (a stand-in with the exact mapping here)."""
-    calibration = pytest.importorskip("wsort.calibration")
+    import wsort.calibration as calibration
+
     f = capture("ABC", 0, "neutral")
 
     class Exact:

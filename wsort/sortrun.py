@@ -106,7 +106,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         on_event: Called with every state-machine event.
         after_capture: Test hook, called with the world after the first capture (e.g. to move a cube).
     """
-    from wsort.calibration import load_calibration
+    from wsort.calibration import check_valid_for, load_calibration
     from wsort.resources import calib_path
     from wsort.scoring import score
     from wsort.sim import SimWorld
@@ -117,7 +117,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
     t0 = time.perf_counter()
     scn = get_scenario(cell, scenario)
     vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
-    cal = load_calibration(calibration_path if calibration_path is not None else calib_path("calibration.yaml"))
+    cal_path = calibration_path if calibration_path is not None else calib_path("calibration.yaml")
+    cal = load_calibration(cal_path)
     with SimWorld(cell, lighting, scn, seed=seed, cubes=cubes) as world:
         recorder = None
         if video_path is not None:
@@ -132,7 +133,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
                 recorder.on_step(ev)
 
         sim = SimCell(world, on_step=on_step)
-        q_capture = np.array(cal.capture_q) if cal.capture_q else world.capture_configuration()
+        q_capture = world.capture_configuration()
+        check_valid_for(cal, q_capture, cal_path)  # a pixel -> table map holds only at its capture pose
         world.set_arm(q_capture)  # the run starts at the capture pose (set-up, not timed)
         world.set_gripper(cell.gripper.open_gap, instant=True)
         t_start = world.time

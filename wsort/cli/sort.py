@@ -56,6 +56,7 @@ def sort(
 
     opts = planner_options(planner)
     results = []
+    written: list[Path] = []
     for n in names:
         suffix = f"-{n}" if len(names) > 1 else ""
         log_path = log.with_name(f"{log.stem}{suffix}{log.suffix}") if log else None
@@ -71,6 +72,7 @@ def sort(
             res = run_sort(cell, n, seed=seed, cubes=cubes, lighting=lighting, vision_path=vision, calibration_path=calib,
                            planner=opts, log_path=log_path, video_path=video_path, on_event=on_event)
         results.append(res)
+        written += [p for p in (log_path, video_path) if p is not None]
         if not as_json:
             _summary(res, planner)
     doc: dict[str, Any] = results[0].to_yaml() if len(results) == 1 else {
@@ -79,7 +81,8 @@ def sort(
     if as_json:
         console.print_json(json.dumps(doc))
     else:
-        console.print(f"wrote [bold]{out}[/]" + (f", {log}" if log else "") + (f", {video}" if video else ""))
+        extra = [str(p) for p in written]
+        console.print(f"wrote [bold]{out}[/]" + "".join(f", {p}" for p in extra))
     raise typer.Exit(0 if all(r.success for r in results) else 1)
 
 
