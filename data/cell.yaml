@@ -49,12 +49,13 @@ limits:                            # the competition's "same maximum joint speed
 gripper:
   open_gap: 0.040                  # m, pad-to-pad, while approaching a cube
   actuation_time: 0.25             # s, to close on a cube or open to release it
-  force: 5.0                       # N, finger force limit
+  force: 1.0                       # N, finger force limit: 2.4 N of friction hold a 10 g cube with >15x margin,
+                                   # and a gentle squeeze keeps the contact solver converging (see simulation:)
 simulation:
   rate_hz: 240
   # Constraint-solver iterations per step (the residual threshold is ~0, so all of them run). The arm
-  # alone converges in a few; the closed contact loop finger-cube-finger does not: with 150 the wrist lags
-  # a step at lift-off and catches up (measured |qdd| up to 10x the limit in 100 random runs); with 500
-  # while gripping, within 2.5 %. See wsort/sim/world.py.
+  # alone converges in a few; the closed contact loop finger-cube-finger does not: with 150 the wrist lagged
+  # a step at lift-off and caught up (measured |qdd| up to 10x the limit over 100 random runs). 500 while
+  # gripping, with the gentle 1 N squeeze above, keeps it within a few percent. See wsort/sim/world.py.
   solver_iterations: 40
   solver_iterations_gripping: 500

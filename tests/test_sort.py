@@ -77,8 +77,8 @@ def test_lower_limits_from_the_command_line_are_obeyed(run_cli, tmp_path: Path) 
     assert r.exit_code == 0, r.output
     qd, _ = JointLog.read_csv(log).finite_differences()
     assert np.abs(qd).max() <= 0.8 * VEL_TOL  # the arm keeps to the new limit (and is slower: below)
-    # (the measured acceleration is checked at the competition limits: at half of them, the contact solver
-    # still lets the wrist lag a step at lift-off now and then, ~0.3 rad/s^2, i.e. 10-30 % of a 1.5 limit)
+    # (the measured acceleration is checked at the competition limits: at half of them the contact solver
+    # still lets the wrist lag a step at lift-off now and then, ~0.2 rad/s^2, i.e. up to ~14 % of a 1.5 limit)
     doc = yaml.safe_load((tmp_path / "r.yaml").read_text())
     assert doc["limits"] == {"velocity": [0.8] * 6, "acceleration": [1.5] * 6}
     fast = run_cli("sort", "--scenario", "random", "--cubes", "1", "--seed", "2", "--out", tmp_path / "f.yaml")
