@@ -18,9 +18,10 @@ import numpy as np
 import pytest
 
 from wsort.config import Cell, CubePlacement, load_cell
+from wsort.errors import ExecutionError
 from wsort.motion.kinematics import top_down_pose
 from wsort.motion.trajectory import Trajectory
-from wsort.robot import ExecutionError, ExecutionResult, JointLog, Robot, StepEvent
+from wsort.robot import ExecutionResult, JointLog, Robot, StepEvent
 from wsort.scoring import contacts, cube_in_tool, cube_on_pad, inside_margin
 from wsort.sim.world import SimWorld
 

@@ -49,3 +49,20 @@ class PlanningError(WsortError):
 
 class DetectionError(WsortError):
     """Vision could not find what a stage needs (e.g. the calibration cube)."""
+
+
+class ExecutionError(WsortError):
+    """A trajectory cannot be executed from the arm's present state.
+
+    Attributes:
+        joint: Name of the offending joint.
+        expected: The trajectory's start position [rad].
+        actual: The measured position [rad].
+    """
+
+    def __init__(self, joint: str, expected: float, actual: float, tolerance: float) -> None:
+        self.joint = joint
+        self.expected = expected
+        self.actual = actual
+        super().__init__(f"trajectory starts at {joint} = {expected:.4f} rad but the arm is at {actual:.4f} rad "
+                         f"(tolerance {tolerance} rad)")

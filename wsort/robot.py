@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from wsort.config import atomic_write_text
-from wsort.errors import WsortError
+from wsort.errors import ExecutionError
 from wsort.motion.trajectory import Trajectory
 from wsort.sim.world import SimWorld
 
@@ -43,23 +43,6 @@ START_TOLERANCE = 1e-3  # [rad] a trajectory must start this close (max-norm) to
 TIME_EPS = 1e-9  # [s] slack when comparing sample times
 EMPTY_GAP_TOLERANCE = 0.003  # [m] a measured gap this close to the fully closed gap holds nothing
 HOLD_GAP_TOLERANCE = 0.004  # [m] a measured gap this close to the cube edge holds a cube
-
-
-class ExecutionError(WsortError):
-    """A trajectory cannot be executed from the arm's present state.
-
-    Attributes:
-        joint: Name of the offending joint.
-        expected: The trajectory's start position [rad].
-        actual: The measured position [rad].
-    """
-
-    def __init__(self, joint: str, expected: float, actual: float) -> None:
-        self.joint = joint
-        self.expected = expected
-        self.actual = actual
-        super().__init__(f"trajectory starts at {joint} = {expected:.4f} rad but the arm is at {actual:.4f} rad "
-                         f"(tolerance {START_TOLERANCE} rad)")
 
 
 @dataclass(frozen=True)
@@ -217,7 +200,7 @@ class Robot:
         dev = np.abs(traj.start - q_now)
         if dev.max() > START_TOLERANCE:
             j = int(dev.argmax())
-            raise ExecutionError(names[j], float(traj.start[j]), float(q_now[j]))
+            raise ExecutionError(names[j], float(traj.start[j]), float(q_now[j]), START_TOLERANCE)
         dt, t0 = w.dt, w.time
         n_steps = max(1, math.ceil(traj.duration / dt - TIME_EPS))
         err = np.zeros(len(names))

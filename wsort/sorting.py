@@ -15,7 +15,6 @@ import functools
 import itertools
 import logging
 import math
-import time as _time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
@@ -406,6 +405,3 @@ def _same(a: Detection, b: Detection) -> bool:
 def _fmt(xy: Sequence[float] | None) -> str:
     return "(?)" if xy is None else f"({xy[0]:.3f}, {xy[1]:.3f})"
 
-
-def wall_clock() -> float:
-    return _time.perf_counter()
