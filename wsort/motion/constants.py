@@ -45,7 +45,6 @@ TRANSFER_HEIGHTS = (0.08, 0.12, 0.17, 0.24)  # [m] tool heights of the up-over-d
 NEAR_TABLE_Z = 0.06  # [m] a start whose tool is lower than this and pointing down retreats vertically first
 RETREAT_HEIGHT = 0.03  # [m] vertical retreat from such a start
 CANDIDATES_TIMED = 2  # grasp/place candidates (ranked by lower bound) that are fully planned and timed
-CANDIDATE_LB_SLACK = 0.02  # a runner-up is timed only if its lower bound is within this of the best one's
 PAD_SLOT_OFFSETS = (0.0, 0.03, -0.03)  # [m] place positions tried on a pad, around its centre, per axis
 PAD_SLOTS_SOLVED = 4  # pad slots (ranked by waist turn) whose IK is solved and planned
 RRT_MAX_ITERATIONS = 1500

@@ -435,8 +435,6 @@ class MotionPlanner:
                     break
                 if timed and cand.lb >= min(d for d, _, _ in timed):
                     break  # its lower bound already exceeds a found duration: it cannot win
-                if timed and cand.lb > cands[0].lb * (1.0 + K.CANDIDATE_LB_SLACK):
-                    break  # its bound is clearly worse than the best one's: not worth a parametrization
                 try:
                     plan = self._timed(q_start, cand, straight_start, straight_end, extra, transfer, route)
                 except (PlanningError, UnreachableError) as exc:
