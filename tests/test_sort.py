@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import csv
-import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -105,10 +105,9 @@ def test_the_loop_decides_from_the_camera_not_from_ground_truth(cell: Cell) -> N
     # the first attempt went where the camera had seen it (B), not where the cube had been moved to
     assert "(0.270, 0.100)" in red_picks[0].message
     assert any(e.state == "verify_grasp" and "grasp failed" in e.message for e in res.events)
-    # it looked again and found the cube at its new place
-    assert any(f"({moved['to'][0]:.3f}, {moved['to'][1]:.3f})"[:12] in e.message or "attempt 1" in e.message
-               for e in red_picks[1:])
-    assert res.retries == 0 or res.picks > 3
+    # it looked again and found the cube at its new place: a later pick goes there (within 5 mm)
+    later = [tuple(map(float, re.search(r"\((-?[0-9.]+), (-?[0-9.]+)\)", e.message).groups())) for e in red_picks[1:]]
+    assert any(np.hypot(x - moved["to"][0], y - moved["to"][1]) < 0.005 for x, y in later), (later, moved)
     assert res.picks == 4 and res.success
 
 
@@ -163,7 +162,6 @@ def test_json_output_is_machine_readable(run_cli, tmp_path: Path) -> None:
 def test_video_records_scene_and_wrist_inset(cell: Cell, tmp_path: Path) -> None:
     import cv2
 
-    from wsort.motion.trajectory import Trajectory
     from wsort.robot import Robot
     from wsort.sim import SimWorld
     from wsort.video import FPS, VideoRecorder
@@ -181,4 +179,3 @@ def test_video_records_scene_and_wrist_inset(cell: Cell, tmp_path: Path) -> None
     cap.release()
     assert ok and img.shape == (480, 640, 3)
     assert abs(frames - (FPS * 1.0 + 2)) <= 2
-    assert Trajectory is not None and math.isfinite(frames)

@@ -43,18 +43,6 @@ class Trajectory:
     def end(self) -> np.ndarray:
         return self.q[-1]
 
-    def sample(self, time: float) -> tuple[np.ndarray, np.ndarray]:
-        """Position [rad] and velocity [rad/s] at ``time`` [s] (clamped to the ends; linear between samples)."""
-        if time <= self.t[0]:
-            return self.q[0].copy(), self.qd[0].copy()
-        if time >= self.t[-1]:
-            return self.q[-1].copy(), np.zeros_like(self.qd[-1])
-        i = int(np.searchsorted(self.t, time) - 1)
-        a = (time - self.t[i]) / (self.t[i + 1] - self.t[i])
-        q = (1 - a) * self.q[i] + a * self.q[i + 1]
-        qd = (1 - a) * self.qd[i] + a * self.qd[i + 1]
-        return q, qd
-
     @classmethod
     def hold(cls, q: np.ndarray, duration: float = 0.0) -> Trajectory:
         """Standing still at ``q`` for ``duration`` [s]."""
