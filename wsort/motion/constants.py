@@ -19,6 +19,7 @@ LIMIT_RETRY_SCALES = (1.0, 0.97, 0.92, 0.85)  # attempts; after the first exact 
 TOPPRA_ACCEL_HEADROOM = 0.995  # acceleration limits handed to TOPP-RA first: between its gridpoints the sampled
 # trajectory exceeds them by up to ~0.6 %, and a retry costs a whole parametrization
 LIMIT_RETRY_ROOM = 2e-4  # relative room left below a limit when re-timing a path that exceeded it
+REST_TANGENT_TOL = 1e-9  # [rad per unit s] a path whose tangent is below this at an end starts/ends at rest itself
 DEFAULT_BLEND = 0.5  # default corner blend: this fraction of each adjacent segment
 
 # ------------------------------------------------------------------ kinematics / paths
@@ -38,7 +39,15 @@ CARRIED_SHRINK = 0.001  # [m] the carried cube is shrunk by this per side (it re
 # ------------------------------------------------------------------ pick and place
 GRASP_HEIGHT = 0.0115  # [m] tool frame above the table top at a grasp (pad tips ~3.5 mm above the table)
 RELEASE_CLEARANCE = 0.002  # [m] cube bottom above the pad top at the release
-STRAIGHT_HEIGHTS = (0.008, 0.012, 0.02, 0.03, 0.05)  # [m] straight vertical parts tried in turn, shortest first
+LIFT_STRAIGHT = 0.003  # [m] straight vertical lift of a gripped cube: it leaves the table before moving sideways
+RELEASE_STRAIGHT = 0.003  # [m] straight vertical descent of a carried cube onto a pad
+RETREAT_STRAIGHT = 0.008  # [m] straight vertical retreat of open fingers from a released cube
+STRAIGHT_HEIGHTS = (0.008, 0.012, 0.02, 0.03, 0.05)  # [m] longer straight vertical parts tried in turn on a collision
+VIA_FRACTIONS = (0.5,)  # where in a shaped transfer (fraction of its time) the tool is raised to the transfer height
+ROUTE_END_SHARE = 0.3  # a contact in this first / last share of a shaped path lengthens that end's straight part
+ROUTE_CHANGES = 8  # route changes per candidate before it is dropped
+SHAPED_TRIES = 60  # shaped (candidate, route) pairs per move before the search gives up (then RRT-Connect)
+CLEAR_HEIGHT = 0.05  # [m] least tool height at the middle of a shaped transfer (carried cube over inflated cubes)
 APPROACH_STRAIGHT_MIN = 0.012  # [m] straight descent onto a cube (above it the collision check guards the 10 mm finger clearance)
 BLEND_HEIGHT = 0.02  # [m] extra vertical travel above the straight part in which the corner blend may turn
 TRANSFER_HEIGHTS = (0.08, 0.12, 0.17, 0.24)  # [m] tool heights of the up-over-down detours, tried in turn

@@ -30,6 +30,9 @@ joint space with shortcutting; only if all fail is :class:`~wsort.errors.Plannin
 
 from __future__ import annotations
 
+import dataclasses
+import heapq
+import itertools
 import logging
 import math
 import time
@@ -54,6 +57,7 @@ from wsort.motion.kinematics import arm_kinematics, top_down_pose
 from wsort.motion.limits import lower_bound, lower_bound_many
 from wsort.motion.path import BlendedPath, merge_waypoints
 from wsort.motion.rrt import rrt_connect
+from wsort.motion.shaping import ShapedPath, VerticalPart, ruckig_segment, vertical_part
 from wsort.motion.timing import rest_to_rest, time_geometric_path
 from wsort.motion.trajectory import Trajectory
 
@@ -71,7 +75,10 @@ class PlannerOptions:
         acceleration_scale: Factor on every joint acceleration limit.
         stop_at_waypoints: The stop-and-go baseline: time each segment rest to rest, no blends.
         approach_straight: Straight vertical descent onto a cube [m] (pad tips clear its top above it).
-        lift_straight: Straight vertical lift of a gripped cube, and descent onto a pad [m].
+        lift_straight: Straight vertical lift of a gripped cube off the table [m].
+        release_straight: Straight vertical descent of a carried cube onto a pad [m].
+        retreat_straight: Straight vertical retreat of open fingers from a released cube [m].
+        clear_height: Least tool height [m] at the middle of a shaped transfer (over the table's cubes).
         blend_height: Vertical travel above a straight part in which a corner blend may turn [m].
         grasp_height: Tool frame above the table top at a grasp [m].
         inflation: Margin by which :meth:`MotionPlanner.obstacles` inflates cubes [m].
@@ -84,7 +91,10 @@ class PlannerOptions:
     acceleration_scale: float = 1.0
     stop_at_waypoints: bool = False
     approach_straight: float = K.APPROACH_STRAIGHT_MIN
-    lift_straight: float = K.STRAIGHT_HEIGHTS[0]
+    lift_straight: float = K.LIFT_STRAIGHT
+    release_straight: float = K.RELEASE_STRAIGHT
+    retreat_straight: float = K.RETREAT_STRAIGHT
+    clear_height: float = K.CLEAR_HEIGHT
     blend_height: float = K.BLEND_HEIGHT
     grasp_height: float = K.GRASP_HEIGHT
     inflation: float = K.CUBE_INFLATION
@@ -146,9 +156,41 @@ class _Candidate:
 class _Plan:
     waypoints: np.ndarray
     blends: tuple[float, ...]
-    path: BlendedPath
+    path: BlendedPath | ShapedPath
     trajectory: Trajectory
     route: str
+
+
+@dataclass(frozen=True)
+class _Route:
+    """How a shaped move gets past obstacles: its straight vertical parts [m] (``None``: that end is not a
+    stop near the table) and the least tool height [m] of its transfer's via states."""
+
+    start: float | None
+    end: float | None
+    transfer_z: float
+    changes: int = 0
+
+    @property
+    def name(self) -> str:
+        if self.changes == 0:
+            return "direct"
+        parts = [f"{k} {h * 1e3:.0f} mm" for k, h in (("start", self.start), ("end", self.end)) if h is not None]
+        return f"straight {', '.join(parts)}, over {self.transfer_z:.2f} m"
+
+    def changed(self, where: str, transfer_heights: Sequence[float]) -> _Route | None:
+        """The next route after a contact ``where`` ("start", "end", "middle"), or ``None`` if none is left."""
+        if self.changes >= K.ROUTE_CHANGES:
+            return None
+        h = self.start if where == "start" else self.end if where == "end" else None
+        if h is not None:
+            longer = [x for x in K.STRAIGHT_HEIGHTS if x > h + 1e-9]
+            if longer:
+                return dataclasses.replace(self, changes=self.changes + 1, **{where: longer[0]})
+        higher = [x for x in transfer_heights if x > self.transfer_z + 1e-9]
+        if higher:
+            return dataclasses.replace(self, transfer_z=higher[0], changes=self.changes + 1)
+        return None
 
 
 class MotionPlanner:
@@ -220,7 +262,7 @@ class MotionPlanner:
                                  f"grasp of cube at ({x:.3f}, {y:.3f}) m", None)
         move = self._plan_best(name, q_start, cands, scene, x, y, self.z_grasp,
                                straight_end=self.options.approach_straight,
-                               straight_start=self.options.lift_straight if self._near_table(q_start) else None)
+                               straight_start=self.options.retreat_straight if self._near_table(q_start) else None)
         return self._finish(move, t0, "close")
 
     def plan_place(self, q_start: np.ndarray, pad_color: str, obstacles: Sequence[Obstacle] | None = None,
@@ -269,7 +311,7 @@ class MotionPlanner:
         T = self.kin.T_tool_to_base(q_start)
         lift = (T[0, 3], T[1, 3], T[2, 3]) if _points_down(T) else None
         move = self._plan_best(f"place on {pad_color}", q_start, cands, scene, None, None, self.z_release,
-                               straight_end=self.options.lift_straight,
+                               straight_end=self.options.release_straight,
                                straight_start=self.options.lift_straight if lift is not None else None)
         return self._finish(move, t0, "open")
 
@@ -296,7 +338,7 @@ class MotionPlanner:
         cand = _Candidate(q_goal, lower_bound(q_start, q_goal, self.vmax, self.amax), _yaw_of(Tg))
         near = self._near_table(q_start)
         move = self._plan_best(name, q_start, [cand], scene, None, None, float(Tg[2, 3]), straight_end=None,
-                               straight_start=self.options.lift_straight if near else None)
+                               straight_start=self.options.retreat_straight if near else None)
         return self._finish(move, t0, None)
 
     def _released_obstacle(self, released: tuple[float, float, float]) -> Obstacle:
@@ -426,6 +468,136 @@ class MotionPlanner:
     def _plan_best(self, name: str, q_start: np.ndarray, cands: list[_Candidate], scene: CollisionScene,
                    x: float | None, y: float | None, z: float, straight_end: float | None,
                    straight_start: float | None) -> Move:
+        """The fastest collision-free move to one of ``cands`` (ranked by lower bound), route by route."""
+        if self.options.stop_at_waypoints:
+            return self._plan_best_blended(name, q_start, cands, scene, straight_end, straight_start)
+        contacts: list[str] = []
+        skipped: list[str] = []
+        found = self._best_shaped(q_start, cands, scene, straight_start, straight_end, contacts, skipped)
+        if found is not None:
+            cand, plan = found
+            return self._move(name, q_start, cand, plan, len(cands))
+        if self.options.rrt:
+            plan_rrt = self._rrt(q_start, cands[0], scene, straight_start, straight_end)
+            if plan_rrt is not None:
+                return self._move(name, q_start, cands[0], plan_rrt, len(cands))
+            contacts.append("rrt: no path")
+        why = "; ".join((contacts + skipped)[:6])
+        raise PlanningError(f"{name}: no collision-free path ({why})")
+
+    def _best_shaped(self, q_start: np.ndarray, cands: list[_Candidate], scene: CollisionScene,
+                     straight_start: float | None, straight_end: float | None, contacts: list[str],
+                     skipped: list[str]) -> tuple[_Candidate, _Plan] | None:
+        """Best-first search over (candidate, route): the collision-free shaped path of least design time.
+
+        Every candidate starts on the direct route (the default straight parts, the transfer at least
+        ``clear_height`` high in its middle). When its path collides, the route is changed where the contact
+        was: near the start (the first ``ROUTE_END_SHARE`` of the path) the start's straight part gets longer,
+        near the goal the goal's, in between the transfer goes higher (``STRAIGHT_HEIGHTS``,
+        ``transfer_heights``); a candidate that has run out of changes is dropped. A (candidate, route) is
+        shaped (IK of its vertical parts, ruckig) only while the candidate's lower bound is below the least
+        design time shaped but not yet checked (it could not be faster otherwise); shaped ones are
+        collision-checked in order of design time. So no candidate is given up for a slower one, yet
+        usually one or two are shaped and only the winner is timed by TOPP-RA.
+        """
+        starts: dict[float, VerticalPart] = {}  # the start's vertical part per height, shared by candidates
+        seq = itertools.count()
+        first = _Route(straight_start, straight_end, self.options.clear_height)
+        waiting = [(c.lb, next(seq), i, first) for i, c in enumerate(cands)]  # (lower bound, tie, cand, route)
+        heapq.heapify(waiting)
+        shaped: list[tuple[float, int, int, _Route, ShapedPath]] = []  # (design time, tie, cand, route, path)
+        tried = 0
+        while (waiting or shaped) and tried < K.SHAPED_TRIES:
+            if waiting and (not shaped or waiting[0][0] < shaped[0][0]):
+                _lb, _t, i, route = heapq.heappop(waiting)
+                tried += 1
+                try:
+                    path = self._shape(q_start, cands[i], route, starts)
+                except (PlanningError, UnreachableError) as exc:
+                    skipped.append(f"{route.name}: {exc}")
+                    continue
+                heapq.heappush(shaped, (path.duration, next(seq), i, route, path))
+                continue
+            _dur, _t, i, route, path = heapq.heappop(shaped)
+            check = scene.check_path(path, path.length)
+            if not check.free:
+                contacts.append(f"{route.name}: {check.contact}")
+                where = check.s / path.length
+                part = "start" if where < K.ROUTE_END_SHARE else "end" if where > 1 - K.ROUTE_END_SHARE else "middle"
+                nxt = route.changed(part, self.options.transfer_heights)
+                if nxt is not None:
+                    heapq.heappush(waiting, (cands[i].lb, next(seq), i, nxt))
+                continue
+            try:
+                self._check_vertical_shaped(path)
+                traj = time_geometric_path(path, self.vmax, self.amax, self.rate_hz)
+            except PlanningError as exc:
+                skipped.append(f"{route.name}: {exc}")
+                continue
+            return cands[i], _Plan(path.key_configurations(), (), path, traj, route.name)
+        return None
+
+    def _shape(self, q_start: np.ndarray, cand: _Candidate, route: _Route, starts: dict[float, VerticalPart]
+               ) -> ShapedPath:
+        """The shaped path (see :mod:`wsort.motion.shaping`) from ``q_start`` to ``cand`` on ``route``: its
+        vertical parts, a ruckig transfer between their tops, raised through via states (at
+        ``VIA_FRACTIONS`` of the transfer) where the tool would be lower than the route's transfer height."""
+        start = end = None
+        via_z = route.transfer_z
+        if route.start is not None:
+            hs = round(route.start, 6)
+            if hs not in starts:
+                starts[hs] = self._vertical(q_start, hs, {})
+            start = starts[hs]
+        if route.end is not None:
+            end = self._vertical(cand.q_goal, round(route.end, 6), cand.tops)
+        zero = np.zeros_like(q_start)
+        p0, v0 = (start.q_top, start.qd_top) if start is not None else (q_start, zero)
+        p1, v1 = (end.q_top, -end.qd_top) if end is not None else (cand.q_goal, zero)
+        seg = ruckig_segment(p0, v0, p1, v1, self.vmax, self.amax)
+        states = [(p0, v0)]
+        for f in K.VIA_FRACTIONS:
+            t = np.array([seg.duration * f])
+            q, qd = seg.evaluate(t, 0)[0], seg.evaluate(t, 1)[0]
+            T = self.kin.T_tool_to_base(q)
+            if T[2, 3] >= via_z:
+                continue
+            T[2, 3] = via_z
+            sol = self.kin.solve(T, q)
+            if sol is None:
+                raise PlanningError(f"no IK for a transfer via point at {via_z:.3f} m")
+            states.append((sol.q, qd))
+        if len(states) == 1:
+            return ShapedPath([seg], start, end)
+        states.append((p1, v1))
+        return ShapedPath([ruckig_segment(*a_, *b_, self.vmax, self.amax)
+                           for a_, b_ in itertools.pairwise(states)], start, end)
+
+    def _vertical(self, q_stop: np.ndarray, height: float, cache: dict[float, np.ndarray]) -> VerticalPart:
+        """The straight vertical part of ``height`` [m] above the stop ``q_stop`` (IK at its middle and top,
+        cached in ``cache`` by height)."""
+        qs = []
+        for h in (height / 2, height):
+            key = round(h, 6)
+            if key not in cache:
+                cache[key] = self._above(q_stop, h)
+            qs.append(cache[key])
+        return vertical_part(q_stop, qs[0], qs[1], height, self.vmax, self.amax)
+
+    def _check_vertical_shaped(self, path: ShapedPath) -> None:
+        """Every point of each vertical part lies within VERTICAL_TOL of the vertical line through its stop."""
+        for s_from, s_to in path.vertical_intervals:
+            p_stop = self.kin.T_tool_to_base(path(s_from))[:3, 3]
+            for s in np.linspace(s_from, s_to, K.VERTICAL_CHECK_POINTS)[1:]:
+                p = self.kin.T_tool_to_base(path(s))[:3, 3]
+                dev = math.hypot(p[0] - p_stop[0], p[1] - p_stop[1])
+                if dev > K.VERTICAL_TOL:
+                    raise PlanningError(f"vertical part deviates {dev * 1e3:.2f} mm from its line at "
+                                        f"{(p[2] - p_stop[2]) * 1e3:.1f} mm above the stop")
+
+    def _plan_best_blended(self, name: str, q_start: np.ndarray, cands: list[_Candidate], scene: CollisionScene,
+                           straight_end: float | None, straight_start: float | None) -> Move:
+        """The stop-and-go baseline's search: blended (here: stop-at-every-waypoint) paths, route by route."""
         contacts: list[str] = []
         skipped: list[str] = []
         for route, extra, transfer in self._routes(straight_start, straight_end):

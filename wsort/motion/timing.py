@@ -24,12 +24,19 @@ import functools
 import itertools
 import logging
 from collections.abc import Sequence
+from typing import Protocol
 
 import numpy as np
 
 from wsort.errors import PlanningError
 from wsort.motion._toppra import toppra
-from wsort.motion.constants import LIMIT_RETRY_ROOM, LIMIT_RETRY_SCALES, MIN_PATH_LENGTH, TOPPRA_ACCEL_HEADROOM
+from wsort.motion.constants import (
+    LIMIT_RETRY_ROOM,
+    LIMIT_RETRY_SCALES,
+    MIN_PATH_LENGTH,
+    REST_TANGENT_TOL,
+    TOPPRA_ACCEL_HEADROOM,
+)
 from wsort.motion.limits import LimitReport, check_limits
 from wsort.motion.path import Blend, BlendedPath, merge_waypoints
 from wsort.motion.trajectory import Trajectory
@@ -68,13 +75,32 @@ def time_path(waypoints: np.ndarray, vmax: np.ndarray, amax: np.ndarray, rate_hz
     return time_geometric_path(path, vmax, amax, rate_hz)
 
 
-def time_geometric_path(path: BlendedPath, vmax: np.ndarray, amax: np.ndarray, rate_hz: float) -> Trajectory:
-    """Time an already built :class:`BlendedPath` (see :func:`time_path`)."""
+class TimablePath(Protocol):
+    """A geometric path TOPP-RA can time: toppra's path interface plus its own gridpoints."""
+
+    @property
+    def dof(self) -> int: ...
+
+    @property
+    def length(self) -> float: ...
+
+    @property
+    def path_interval(self) -> np.ndarray: ...
+
+    def __call__(self, path_positions: float | np.ndarray, order: int = 0) -> np.ndarray: ...
+
+    def gridpoints(self) -> np.ndarray: ...
+
+
+def time_geometric_path(path: TimablePath, vmax: np.ndarray, amax: np.ndarray, rate_hz: float) -> Trajectory:
+    """Time an already built path (a :class:`BlendedPath` or a shaped path) from rest to rest (see
+    :func:`time_path`)."""
     grid = path.gridpoints()
     report: LimitReport | None = None
     sv, sa = 1.0, TOPPRA_ACCEL_HEADROOM  # scales of the velocity and acceleration limits handed to TOPP-RA
     for attempt in range(len(LIMIT_RETRY_SCALES)):
-        sd = _toppra_speeds(path, grid, sv * vmax, sa * amax)
+        sd = _toppra_speeds(path, grid, sv * vmax, sa * amax, _rest_speed(path, grid[0], sa * amax),
+                            _rest_speed(path, grid[-1], sa * amax))
         if sd is None:  # no parametrization at all: back off bluntly
             sv = sa = LIMIT_RETRY_SCALES[min(attempt + 1, len(LIMIT_RETRY_SCALES) - 1)]
             continue
@@ -154,13 +180,32 @@ def _constraints(vmax: tuple[float, ...], amax: tuple[float, ...]) -> tuple[topp
     return vel, acc
 
 
-def _toppra_speeds(path: BlendedPath, grid: np.ndarray, vmax: np.ndarray, amax: np.ndarray) -> np.ndarray | None:
-    """Path speeds ``sd`` [1/s] at ``grid`` from TOPP-RA, starting and ending at rest; None on failure."""
+def _rest_speed(path: TimablePath, s: float, amax: np.ndarray) -> float:
+    """The path speed at an end ``s`` of the path at which the arm is at rest.
+
+    0 for a path whose tangent ``q'(s)`` is not zero there (a blended path); for a path that itself
+    starts at rest (``q'(s) = 0``: a shaped path, parametrized by its design time) any path speed leaves
+    the joints at rest, and the largest one the acceleration limits allow, ``|q''(s)| sd^2 <= amax``, is
+    the one that does not waste time (starting from ``sd = 0`` would add a needless speed-up).
+    """
+    d1, d2 = path(s, 1), path(s, 2)
+    if np.max(np.abs(d1)) > REST_TANGENT_TOL:
+        return 0.0
+    need = np.abs(d2)
+    if not np.any(need > 0):
+        return 0.0
+    return float(np.sqrt(np.min(amax[need > 0] / need[need > 0])) * (1.0 - LIMIT_RETRY_ROOM))
+
+
+def _toppra_speeds(path: TimablePath, grid: np.ndarray, vmax: np.ndarray, amax: np.ndarray,
+                   sd_start: float = 0.0, sd_end: float = 0.0) -> np.ndarray | None:
+    """Path speeds ``sd`` [1/s] at ``grid`` from TOPP-RA between the given end speeds (0: at rest);
+    None on failure."""
     vel, acc = _constraints(tuple(vmax.tolist()), tuple(amax.tolist()))
     algo = toppra.algorithm.TOPPRA([vel, acc], path, gridpoints=grid, solver_wrapper="seidel",
                                    parametrizer="ParametrizeConstAccel")
     try:
-        algo.compute_parameterization(0.0, 0.0)
+        algo.compute_parameterization(sd_start, sd_end)
     except Exception as exc:  # toppra raises bare exceptions from its solvers
         logger.debug("TOPP-RA raised %s: %s", type(exc).__name__, exc)
         return None
@@ -173,7 +218,7 @@ def _toppra_speeds(path: BlendedPath, grid: np.ndarray, vmax: np.ndarray, amax: 
     return np.maximum(sd, 0.0)
 
 
-def _sample(path: BlendedPath, ss: np.ndarray, sd: np.ndarray, rate_hz: float) -> Trajectory:
+def _sample(path: TimablePath, ss: np.ndarray, sd: np.ndarray, rate_hz: float) -> Trajectory:
     """Evaluate the constant-path-acceleration parametrization every ``1 / rate_hz`` s (see module doc)."""
     ds = np.diff(ss)
     x = sd**2

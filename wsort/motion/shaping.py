@@ -1,0 +1,302 @@
+"""Path shaping: a move's geometry from time-optimal per-joint profiles (ruckig), before TOPP-RA times it.
+
+A pick or place starts or ends with a straight vertical part near the table, during which the waist (and
+so the whole transfer) must wait. A joint-space polyline with corner blends turns every joint over the same
+stretch of path, so at the top of a vertical part the waist starts slowly while the other joints reverse;
+its best timing stays well above the slowest joint's bang-bang bound. Here the geometry comes from a design
+trajectory instead:
+
+1. each vertical part is a curve ``q(z) = q0 + b z + c z^2`` through three IK solutions (stop, middle, top
+   of the part; the quadratic term follows the joint-space bow of a Cartesian line), travelled from or to
+   rest at the constant vertical acceleration the joint limits allow;
+2. between the tops of the two vertical parts, ruckig's time-optimal, time-synchronised profile with
+   velocity and acceleration limits (infinite jerk) joins their states exactly, optionally through a
+   raised via state (height over the table's cubes) at its middle.
+
+The design is itself within the limits, so it is one feasible timing of the path; the path is then timed by
+TOPP-RA (:mod:`wsort.motion.timing`) like any other, which can only match or shorten it. The path parameter
+``s`` is the design's time [s].
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+from ruckig import InputParameter, Result, Ruckig, RuckigError
+from ruckig import Trajectory as RuckigTrajectory
+
+from wsort.errors import PlanningError
+from wsort.motion._toppra import AbstractGeometricPath
+from wsort.motion.constants import GRID_POINTS, GRID_POINTS_PER_LINE
+
+
+@dataclass(frozen=True)
+class VerticalPart:
+    """A straight vertical part, from its stop (at rest) up to its top: ``q(z) = q_stop + b z + c z^2``.
+
+    Attributes:
+        q_stop: Configuration at the stop [rad], shape (n,).
+        b: dq/dz at the stop [rad/m]; c: half of d2q/dz2 [rad/m^2].
+        height: Height of the part [m].
+        accel: Vertical acceleration of the design [m/s^2] (constant from the stop).
+    """
+
+    q_stop: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    height: float
+    accel: float
+
+    @property
+    def duration(self) -> float:
+        """Design time from the stop to the top [s]."""
+        return math.sqrt(2.0 * self.height / self.accel)
+
+    @property
+    def q_top(self) -> np.ndarray:
+        return self.q_stop + self.b * self.height + self.c * self.height**2
+
+    @property
+    def qd_top(self) -> np.ndarray:
+        """Joint velocity at the top, moving up [rad/s]."""
+        return (self.b + 2.0 * self.c * self.height) * self.accel * self.duration
+
+    def evaluate(self, t: np.ndarray, order: int) -> np.ndarray:
+        """q, dq/dt or d2q/dt2 at design times ``t`` [s] from the stop, shape (N, n)."""
+        t = np.asarray(t, dtype=float)[:, None]
+        a = self.accel
+        z = 0.5 * a * t**2
+        if order == 0:
+            return self.q_stop + self.b * z + self.c * z**2
+        zd = a * t
+        if order == 1:
+            return (self.b + 2.0 * self.c * z) * zd
+        return (self.b + 2.0 * self.c * z) * a + 2.0 * self.c * zd**2
+
+
+def vertical_part(q_stop: np.ndarray, q_mid: np.ndarray, q_top: np.ndarray, height: float,
+                  vmax: np.ndarray, amax: np.ndarray) -> VerticalPart:
+    """The vertical part through ``q_stop`` (z = 0), ``q_mid`` (z = h/2) and ``q_top`` (z = h), timed at
+    the largest constant vertical acceleration within the joint limits.
+
+    With ``z = a t^2 / 2``: ``q'' = (b + 2 c z) a + 4 c a z``, so ``|q''_j| <= a (|b_j| + 6 |c_j| h)``; and
+    ``|q'_j| <= (|b_j| + 2 |c_j| h) sqrt(2 a h)`` bounds the velocity.
+    """
+    h = float(height)
+    if h <= 0:
+        raise PlanningError(f"a vertical part needs a positive height, got {h}")
+    q0, qm, q1 = (np.asarray(q, dtype=float) for q in (q_stop, q_mid, q_top))
+    # q(z) = q0 + b z + c z^2 through (h/2, qm) and (h, q1)
+    c = 2.0 * (q1 - 2.0 * qm + q0) / h**2
+    b = (q1 - q0) / h - c * h
+    acc_need = np.abs(b) + 6.0 * np.abs(c) * h  # [rad/m] per unit vertical acceleration
+    vel_need = np.abs(b) + 2.0 * np.abs(c) * h  # [rad/m] per unit vertical speed
+    moving = acc_need > 1e-12
+    if not np.any(moving):
+        raise PlanningError("a vertical part must move some joint")
+    a = float(np.min(amax[moving] / acc_need[moving]))
+    vel_moving = vel_need > 1e-12
+    if np.any(vel_moving):  # top speed sqrt(2 a h) within every joint's velocity limit
+        a = min(a, float(np.min((vmax[vel_moving] / vel_need[vel_moving]) ** 2)) / (2.0 * h))
+    return VerticalPart(q0, b, c, h, a)
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One ruckig profile: piecewise-constant acceleration per joint, evaluated in closed form.
+
+    Attributes:
+        t_knots: Phase boundaries [s] per joint, shape (n, K + 1), from 0 to the duration.
+        p, v, a: Position [rad], velocity [rad/s] at each phase start, and its acceleration [rad/s^2],
+            shape (n, K).
+    """
+
+    t_knots: np.ndarray
+    p: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+
+    @property
+    def duration(self) -> float:
+        return float(self.t_knots[0, -1])
+
+    def evaluate(self, t: np.ndarray, order: int) -> np.ndarray:
+        """q, dq/dt or d2q/dt2 at times ``t`` [s] in [0, duration], shape (N, n)."""
+        t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
+        n = self.p.shape[0]
+        out = np.empty((t.shape[0], n))
+        for j in range(n):
+            k = np.clip(np.searchsorted(self.t_knots[j], t, side="right") - 1, 0, self.p.shape[1] - 1)
+            tau = t - self.t_knots[j, k]
+            if order == 0:
+                out[:, j] = self.p[j, k] + self.v[j, k] * tau + 0.5 * self.a[j, k] * tau**2
+            elif order == 1:
+                out[:, j] = self.v[j, k] + self.a[j, k] * tau
+            else:
+                out[:, j] = self.a[j, k]
+        return out
+
+    def knots(self) -> np.ndarray:
+        """Every joint's phase boundaries [s], merged and sorted."""
+        return np.unique(self.t_knots)
+
+
+def ruckig_segment(p0: np.ndarray, v0: np.ndarray, p1: np.ndarray, v1: np.ndarray,
+                   vmax: np.ndarray, amax: np.ndarray) -> Segment:
+    """Ruckig's time-optimal, time-synchronised profile from state (p0, v0) to (p1, v1) [rad, rad/s] under
+    velocity and acceleration limits (infinite jerk: accelerations change in steps)."""
+    n = len(p0)
+    vmax, amax = np.asarray(vmax, dtype=float), np.asarray(amax, dtype=float)
+    # boundary speeds exactly at a limit (a cruise state) come back a rounding error above it
+    v0 = np.clip(v0, -vmax * (1.0 - 1e-12), vmax * (1.0 - 1e-12))
+    v1 = np.clip(v1, -vmax * (1.0 - 1e-12), vmax * (1.0 - 1e-12))
+    inp = InputParameter(n)
+    inp.current_position = [float(x) for x in p0]
+    inp.current_velocity = [float(x) for x in v0]
+    inp.current_acceleration = [0.0] * n
+    inp.target_position = [float(x) for x in p1]
+    inp.target_velocity = [float(x) for x in v1]
+    inp.target_acceleration = [0.0] * n
+    inp.max_velocity = [float(x) for x in vmax]
+    inp.max_acceleration = [float(x) for x in amax]
+    inp.max_jerk = [math.inf] * n
+    traj = RuckigTrajectory(n)
+    try:
+        result = Ruckig(n).calculate(inp, traj)
+    except RuckigError as exc:
+        raise PlanningError(f"ruckig rejected the move: {str(exc).strip()}") from exc
+    if result not in (Result.Working, Result.Finished):
+        raise PlanningError(f"ruckig found no profile between the two states ({result.name})")
+    profiles = traj.profiles
+    if len(profiles) != 1:
+        raise PlanningError(f"ruckig returned {len(profiles)} sections, expected one")
+    T = float(traj.duration)
+    t_knots, pp, vv, aa = [], [], [], []
+    for prof in profiles[0]:
+        if prof.brake.duration > 0 or prof.accel.duration > 0:
+            raise PlanningError("ruckig needed a braking pre-profile: a boundary state exceeds the limits")
+        dt = np.asarray(prof.t, dtype=float)
+        knots = np.concatenate([[0.0], np.cumsum(dt)])
+        knots[-1] = T  # the synchronised duration (rounding)
+        t_knots.append(knots)
+        pp.append(np.asarray(prof.p, dtype=float)[:-1])
+        vv.append(np.asarray(prof.v, dtype=float)[:-1])
+        aa.append(np.asarray(prof.a, dtype=float)[:-1])
+    return Segment(np.array(t_knots), np.array(pp), np.array(vv), np.array(aa))
+
+
+class ShapedPath(AbstractGeometricPath):
+    """[start vertical part, upwards] -> ruckig segments -> [end vertical part, downwards to its stop].
+
+    The parameter ``s`` is the design time [s]; ``path(s, 1)`` is then the design velocity and
+    ``path(s, 2)`` its acceleration, both within the limits the parts were made with.
+
+    Args:
+        segments: Consecutive ruckig segments (each starts in the state the previous ends in).
+        start: The vertical part leaving the start stop, or ``None`` (the first segment starts at rest).
+        end: The vertical part arriving at the goal stop, or ``None``.
+    """
+
+    def __init__(self, segments: Sequence[Segment], start: VerticalPart | None = None,
+                 end: VerticalPart | None = None) -> None:
+        if not segments:
+            raise PlanningError("a shaped path needs at least one segment")
+        self.start, self.end, self.segments = start, end, list(segments)
+        edges = [0.0]
+        if start is not None:
+            edges.append(start.duration)
+        for seg in self.segments:
+            edges.append(edges[-1] + seg.duration)
+        if end is not None:
+            edges.append(edges[-1] + end.duration)
+        self._edges = np.array(edges)
+        self._dof = len(segments[0].p)
+        self._t_start = start.duration if start is not None else 0.0
+        self._t_end_part = end.duration if end is not None else 0.0
+
+    @property
+    def dof(self) -> int:
+        return self._dof
+
+    @property
+    def duration(self) -> float:
+        """Design duration [s] (an upper bound of the TOPP-RA timing along this path)."""
+        return float(self._edges[-1])
+
+    @property
+    def length(self) -> float:
+        """Path parameter range [s of design time]."""
+        return self.duration
+
+    @property
+    def path_interval(self) -> np.ndarray:
+        return np.array([0.0, self.duration])
+
+    @property
+    def vertical_intervals(self) -> list[tuple[float, float]]:
+        """(s_from, s_to) of the vertical parts, each starting at its stop."""
+        out = []
+        if self.start is not None:
+            out.append((0.0, self._t_start))
+        if self.end is not None:
+            out.append((self.duration, self.duration - self._t_end_part))
+        return out
+
+    def key_configurations(self) -> np.ndarray:
+        """Start, the tops of the vertical parts, the via states, the goal [rad], shape (M, n)."""
+        qs = [self(0.0)] + [self(float(e)) for e in self._edges[1:-1]] + [self(self.duration)]
+        return np.array(qs)
+
+    def __call__(self, path_positions: float | np.ndarray, order: int = 0) -> np.ndarray:
+        scalar = np.isscalar(path_positions)
+        s = np.clip(np.atleast_1d(np.asarray(path_positions, dtype=float)), 0.0, self.duration)
+        out = np.empty((s.shape[0], self._dof))
+        done = np.zeros(s.shape[0], dtype=bool)
+        if self.start is not None:
+            m = s <= self._t_start
+            out[m] = self.start.evaluate(s[m], order)
+            done |= m
+        if self.end is not None:
+            m = ~done & (s >= self.duration - self._t_end_part)
+            tau = self.duration - s[m]  # time back from the goal stop: the part is travelled downwards
+            vals = self.end.evaluate(tau, order)
+            out[m] = -vals if order == 1 else vals
+            done |= m
+        offset = self._t_start
+        for i, seg in enumerate(self.segments):
+            last = i == len(self.segments) - 1
+            m = ~done & ((s <= offset + seg.duration) | last)
+            out[m] = seg.evaluate(s[m] - offset, order)
+            done |= m
+            offset += seg.duration
+        return out[0] if scalar else out
+
+    def gridpoints(self, n_total: int = GRID_POINTS) -> np.ndarray:
+        """TOPP-RA gridpoints [s]: every part boundary and every phase boundary of the segments (where
+        accelerations step), with points in between in proportion to time."""
+        marks = [self._edges]
+        offset = self._t_start
+        for seg in self.segments:
+            marks.append(offset + seg.knots())
+            offset += seg.duration
+        knots = np.unique(np.concatenate(marks))
+        knots = knots[(knots >= 0) & (knots <= self.duration)]
+        pts = [knots[:1]]
+        for a, b in zip(knots[:-1], knots[1:], strict=True):
+            if b - a < 1e-9:
+                continue
+            k = max(2 if b - a < 0.05 * self.duration else GRID_POINTS_PER_LINE,
+                    int(round(n_total * (b - a) / self.duration)))
+            pts.append(np.linspace(a, b, k + 1)[1:])
+        g = np.concatenate(pts)
+        g[0], g[-1] = 0.0, self.duration
+        keep = np.concatenate([[True], np.diff(g) > 1e-9])
+        g = g[keep]
+        g[-1] = self.duration
+        return g
+
+
+__all__ = ["Segment", "ShapedPath", "VerticalPart", "ruckig_segment", "vertical_part"]
