@@ -23,7 +23,7 @@ PLACED_MARGIN = 0.003  # [m] cubes the arm placed itself are known exactly: a sm
 YAWS_DEG = {"A": 37.0, "B": 0.0, "C": -20.0, "D": 45.0, "E": 10.0}
 
 
-def run(planner: MotionPlanner) -> tuple[list[tuple[str, str, float, float, float]], list[float]]:
+def run(planner: MotionPlanner) -> tuple[list[tuple[str, str, float, float, float, str]], list[float]]:
     cell = planner.cell
     q_cap = planner.capture_configuration()
     on_table = {p: (*cell.points[p], math.radians(YAWS_DEG[p])) for p in "ABCDE"}
@@ -42,7 +42,7 @@ def run(planner: MotionPlanner) -> tuple[list[tuple[str, str, float, float, floa
         back = planner.plan_to(place.trajectory.end, q_cap, obs, name="to capture", released=released)
         placed.append(cube_obstacle(f"placed {p}", *released, cell.cube.edge, PLACED_MARGIN, cell.pad_thickness))
         for label, m in (("pick", pick), ("place", place), ("return", back)):
-            rows.append((p, label, m.duration_s, m.lower_bound_s, m.ratio))
+            rows.append((p, label, m.duration_s, m.lower_bound_s, m.ratio, f"{m.route} ({m.timing})"))
         q = back.trajectory.end
     return rows, pp_times
 
@@ -68,9 +68,10 @@ def main() -> None:
     print(f"planning time per pick-and-place (IK + path + collision check + TOPP-RA), {len(times)} runs: "
           f"median {statistics.median(times) * 1e3:.1f} ms, max {max(times) * 1e3:.1f} ms "
           f"(baseline median {statistics.median(base_t) * 1e3:.1f} ms)")
-    print(f"{'cube':4} {'move':7} {'LB [s]':>7} | {'wsort [s]':>9} {'ratio':>6} | {'stop-go [s]':>11} {'ratio':>6}")
-    for (p, label, d, lb, r), (_, _, bd, _blb, br) in zip(rows, base_rows, strict=True):
-        print(f"{p:4} {label:7} {lb:7.3f} | {d:9.3f} {r:6.3f} | {bd:11.3f} {br:6.3f}")
+    print(f"{'cube':4} {'move':7} {'LB [s]':>7} | {'wsort [s]':>9} {'ratio':>6} | {'stop-go [s]':>11} {'ratio':>6} | "
+          "wsort route (timing)")
+    for (p, label, d, lb, r, how), (_, _, bd, _blb, br, _) in zip(rows, base_rows, strict=True):
+        print(f"{p:4} {label:7} {lb:7.3f} | {d:9.3f} {r:6.3f} | {bd:11.3f} {br:6.3f} | {how}")
     tot = sum(r[2] for r in rows)
     btot = sum(r[2] for r in base_rows)
     print(f"total arm time: wsort {tot:.2f} s, stop-and-go {btot:.2f} s (gripper: "

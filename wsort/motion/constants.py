@@ -5,6 +5,8 @@ Units are in each comment: [rad] for joint quantities, [m] for Cartesian ones, [
 
 from __future__ import annotations
 
+import math
+
 # ------------------------------------------------------------------ timing (TOPP-RA)
 WAYPOINT_MERGE_TOL = 1e-6  # [rad] consecutive waypoints closer than this (max-norm) are one waypoint
 MIN_PATH_LENGTH = 1e-7  # [rad] a path shorter than this is a hold, not a motion
@@ -20,6 +22,7 @@ TOPPRA_ACCEL_HEADROOM = 0.995  # acceleration limits handed to TOPP-RA first: be
 # trajectory exceeds them by up to ~0.6 %, and a retry costs a whole parametrization
 LIMIT_RETRY_ROOM = 2e-4  # relative room left below a limit when re-timing a path that exceeded it
 REST_TANGENT_TOL = 1e-9  # [rad per unit s] a path whose tangent is below this at an end starts/ends at rest itself
+KNOT_MERGE_S = 0.002  # [s] profile phase boundaries closer than this share one TOPP-RA gridpoint
 DEFAULT_BLEND = 0.5  # default corner blend: this fraction of each adjacent segment
 
 # ------------------------------------------------------------------ kinematics / paths
@@ -27,6 +30,7 @@ VERTICAL_TOL = 1e-3  # [m] lateral deviation allowed from the vertical line on t
 VERTICAL_CHECK_POINTS = 6  # FK samples per straight vertical segment when checking that it is straight
 VERTICAL_PIECES = 2  # IK waypoints per straight vertical part (a joint-space line bows off the vertical)
 VERTICAL_BLEND = 0.25  # blend of the nearly collinear corners inside a vertical part
+ABOVE_CACHE_SIZE = 4096  # remembered IK solutions of points straight above a stop
 IK_FAST_SEEDS = 2  # nearest-neighbour seeds tried before the robot's full seed set
 
 # ------------------------------------------------------------------ collision checking
@@ -42,8 +46,10 @@ RELEASE_CLEARANCE = 0.002  # [m] cube bottom above the pad top at the release
 LIFT_STRAIGHT = 0.003  # [m] straight vertical lift of a gripped cube: it leaves the table before moving sideways
 RELEASE_STRAIGHT = 0.003  # [m] straight vertical descent of a carried cube onto a pad
 RETREAT_STRAIGHT = 0.008  # [m] straight vertical retreat of open fingers from a released cube
-STRAIGHT_HEIGHTS = (0.008, 0.012, 0.02, 0.03, 0.05)  # [m] longer straight vertical parts tried in turn on a collision
-VIA_FRACTIONS = (0.5,)  # where in a shaped transfer (fraction of its time) the tool is raised to the transfer height
+STRAIGHT_HEIGHTS = (0.005, 0.008, 0.012, 0.016, 0.02, 0.03, 0.05)  # [m] longer straight vertical parts tried in turn on a collision
+VIA_AT = 0.5  # where in a shaped transfer (fraction of its time) the tool is raised to the transfer height
+VIA_SHIFT = 0.1  # step by which a contact near an end moves the via toward that end
+VIA_RANGE = (0.2, 0.8)  # fractions the via may move to
 ROUTE_END_SHARE = 0.3  # a contact in this first / last share of a shaped path lengthens that end's straight part
 ROUTE_CHANGES = 8  # route changes per candidate before it is dropped
 SHAPED_TRIES = 60  # shaped (candidate, route) pairs per move before the search gives up (then RRT-Connect)
@@ -55,6 +61,9 @@ NEAR_TABLE_Z = 0.06  # [m] a start whose tool is lower than this and pointing do
 RETREAT_HEIGHT = 0.03  # [m] vertical retreat from such a start
 CANDIDATES_TIMED = 2  # grasp/place candidates (ranked by lower bound) that are fully planned and timed
 PAD_SLOT_OFFSETS = (0.0, 0.03, -0.03)  # [m] place positions tried on a pad, around its centre, per axis
+PLACE_WRIST_TURNS = (0.0, math.pi / 8, -math.pi / 8, math.pi / 4, -math.pi / 4, math.pi / 2, -math.pi / 2, math.pi)
+# [rad] wrist turns tried at a release: the yaw on a pad is free, and beside placed cubes the open fingers may
+# fit only turned (the cube's 90 deg symmetry makes the last three the same fingers for the joint limits)
 PAD_SLOTS_SOLVED = 4  # pad slots (ranked by waist turn) whose IK is solved and planned
 RRT_MAX_ITERATIONS = 1500
 RRT_STEP = 0.15  # [rad] RRT-Connect extension step (max-norm)

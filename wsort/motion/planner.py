@@ -54,7 +54,7 @@ from wsort.motion.collision import (
     cube_obstacle,
 )
 from wsort.motion.kinematics import arm_kinematics, top_down_pose
-from wsort.motion.limits import lower_bound, lower_bound_many
+from wsort.motion.limits import check_limits, lower_bound, lower_bound_many
 from wsort.motion.path import BlendedPath, merge_waypoints
 from wsort.motion.rrt import rrt_connect
 from wsort.motion.shaping import ShapedPath, VerticalPart, ruckig_segment, vertical_part
@@ -64,6 +64,7 @@ from wsort.motion.trajectory import Trajectory
 logger = logging.getLogger(__name__)
 
 GripperAction = Literal["close", "open"]
+Timing = Literal["toppra", "design", "rest-to-rest"]
 
 
 @dataclass(frozen=True)
@@ -117,8 +118,11 @@ class Move:
         tool_target: Tool pose at the end (x [m], y [m], z [m], yaw [rad]).
         gripper_after: Gripper action at the end, or ``None``.
         gripper_s: Modelled gripper actuation time after the motion [s].
-        route: How the path was found: ``"direct"``, ``"straight 0.03 m"``, ``"over 0.12 m"``, ``"rrt"``.
+        route: How the path was found: ``"direct"``, e.g. ``"straight start 3 mm, end 20 mm, over 0.05 m"``
+            after a collision, ``"rrt"``.
         candidates: Grasp/place candidates considered.
+        timing: What timed the path: ``"toppra"``, ``"design"`` (the shaped path's own ruckig timing, when
+            TOPP-RA finds no parametrization) or ``"rest-to-rest"`` (the stop-and-go baseline).
     """
 
     name: str
@@ -132,6 +136,7 @@ class Move:
     gripper_s: float = 0.0
     route: str = "direct"
     candidates: int = 1
+    timing: Timing = "toppra"
 
     @property
     def ratio(self) -> float:
@@ -159,16 +164,19 @@ class _Plan:
     path: BlendedPath | ShapedPath
     trajectory: Trajectory
     route: str
+    timing: Timing = "toppra"
 
 
 @dataclass(frozen=True)
 class _Route:
     """How a shaped move gets past obstacles: its straight vertical parts [m] (``None``: that end is not a
-    stop near the table) and the least tool height [m] of its transfer's via states."""
+    stop near the table), the least tool height [m] of its transfer's via state and where in the transfer
+    (fraction of its time) that via state is."""
 
     start: float | None
     end: float | None
     transfer_z: float
+    via_at: float = K.VIA_AT
     changes: int = 0
 
     @property
@@ -176,21 +184,30 @@ class _Route:
         if self.changes == 0:
             return "direct"
         parts = [f"{k} {h * 1e3:.0f} mm" for k, h in (("start", self.start), ("end", self.end)) if h is not None]
-        return f"straight {', '.join(parts)}, over {self.transfer_z:.2f} m"
+        return f"straight {', '.join(parts)}, over {self.transfer_z:.2f} m at {self.via_at:.2f}"
 
-    def changed(self, where: str, transfer_heights: Sequence[float]) -> _Route | None:
-        """The next route after a contact ``where`` ("start", "end", "middle"), or ``None`` if none is left."""
+    def successors(self, where: str, transfer_heights: Sequence[float]) -> list[_Route]:
+        """The routes to try after a contact ``where`` ("start", "end", "middle") on this one: near an end,
+        a longer straight part there, or the via state moved toward that end (the transfer stays high for
+        longer); in the middle, a higher transfer. Empty when no change is left."""
         if self.changes >= K.ROUTE_CHANGES:
-            return None
+            return []
+        out = []
         h = self.start if where == "start" else self.end if where == "end" else None
         if h is not None:
             longer = [x for x in K.STRAIGHT_HEIGHTS if x > h + 1e-9]
             if longer:
-                return dataclasses.replace(self, changes=self.changes + 1, **{where: longer[0]})
-        higher = [x for x in transfer_heights if x > self.transfer_z + 1e-9]
-        if higher:
-            return dataclasses.replace(self, transfer_z=higher[0], changes=self.changes + 1)
-        return None
+                out.append(dataclasses.replace(self, changes=self.changes + 1, **{where: longer[0]}))
+        if where in ("start", "end"):
+            step = -K.VIA_SHIFT if where == "start" else K.VIA_SHIFT
+            at = round(self.via_at + step, 6)
+            if K.VIA_RANGE[0] - 1e-9 <= at <= K.VIA_RANGE[1] + 1e-9:
+                out.append(dataclasses.replace(self, via_at=at, changes=self.changes + 1))
+        if not out:
+            higher = [x for x in transfer_heights if x > self.transfer_z + 1e-9]
+            if higher:
+                out.append(dataclasses.replace(self, transfer_z=higher[0], changes=self.changes + 1))
+        return out
 
 
 class MotionPlanner:
@@ -214,6 +231,7 @@ class MotionPlanner:
         self.z_release = cell.pad_thickness + K.RELEASE_CLEARANCE + o.grasp_height  # [m]
         self._carried = carried_cube(cell.cube.edge, o.grasp_height)
         self._rng = np.random.default_rng(K.RRT_SEED)
+        self._above_memo: dict[tuple[tuple[float, ...], float], np.ndarray] = {}  # see _above_cached
         # IK waypoints per vertical part: the baseline stops only at the key waypoints
         self._pieces = 1 if o.stop_at_waypoints else K.VERTICAL_PIECES
 
@@ -296,7 +314,7 @@ class MotionPlanner:
             if n_free >= K.PAD_SLOTS_SOLVED:
                 break
             try:
-                wrists = [_wrap(q_start[5] + k * math.pi / 2) for k in (0, 1, -1, 2)]  # the cube's 4 symmetries
+                wrists = [_wrap(q_start[5] + d) for d in K.PLACE_WRIST_TURNS]
                 got = self._candidates(q_start, sx, sy, self.z_release, None, f"{pad_color} pad at ({sx:.3f}, "
                                        f"{sy:.3f}) m", wrists)
             except UnreachableError:
@@ -505,7 +523,8 @@ class MotionPlanner:
         first = _Route(straight_start, straight_end, self.options.clear_height)
         waiting = [(c.lb, next(seq), i, first) for i, c in enumerate(cands)]  # (lower bound, tie, cand, route)
         heapq.heapify(waiting)
-        shaped: list[tuple[float, int, int, _Route, ShapedPath]] = []  # (design time, tie, cand, route, path)
+        seen: set[tuple[int, _Route]] = set()
+        shaped: list[tuple[float, float, int, int, _Route, ShapedPath]] = []  # (time, wrist turn, tie, cand, ..)
         tried = 0
         while (waiting or shaped) and tried < K.SHAPED_TRIES:
             if waiting and (not shaped or waiting[0][0] < shaped[0][0]):
@@ -516,73 +535,90 @@ class MotionPlanner:
                 except (PlanningError, UnreachableError) as exc:
                     skipped.append(f"{route.name}: {exc}")
                     continue
-                heapq.heappush(shaped, (path.duration, next(seq), i, route, path))
+                # equal times (a wrist turn that does not limit the move): the least turn, not rounding noise
+                heapq.heappush(shaped, (round(path.duration, 6), _wrist_turn(cands[i], q_start), next(seq), i,
+                                        route, path))
                 continue
-            _dur, _t, i, route, path = heapq.heappop(shaped)
+            _dur, _sq, _t, i, route, path = heapq.heappop(shaped)
             check = scene.check_path(path, path.length)
             if not check.free:
                 contacts.append(f"{route.name}: {check.contact}")
                 where = check.s / path.length
                 part = "start" if where < K.ROUTE_END_SHARE else "end" if where > 1 - K.ROUTE_END_SHARE else "middle"
-                nxt = route.changed(part, self.options.transfer_heights)
-                if nxt is not None:
-                    heapq.heappush(waiting, (cands[i].lb, next(seq), i, nxt))
+                for nxt in route.successors(part, self.options.transfer_heights):
+                    if (i, nxt) not in seen:
+                        seen.add((i, nxt))
+                        # a changed route is rarely faster than the one it changes: rank it by that one's time
+                        heapq.heappush(waiting, (path.duration, next(seq), i, nxt))
                 continue
             try:
                 self._check_vertical_shaped(path)
-                traj = time_geometric_path(path, self.vmax, self.amax, self.rate_hz)
             except PlanningError as exc:
                 skipped.append(f"{route.name}: {exc}")
                 continue
-            return cands[i], _Plan(path.key_configurations(), (), path, traj, route.name)
+            timing: Timing = "toppra"
+            try:
+                traj = time_geometric_path(path, self.vmax, self.amax, self.rate_hz)
+            except PlanningError as exc:  # the design is a timing too: use it, checked like TOPP-RA's
+                logger.debug("TOPP-RA failed on a shaped path (%s); timed by its design", exc)
+                traj = path.design_trajectory(self.rate_hz)
+                report = check_limits(traj, self.vmax, self.amax)
+                if not report.ok:
+                    skipped.append(f"{route.name}: design timing off the limits ({report})")
+                    continue
+                timing = "design"
+            return cands[i], _Plan(path.key_configurations(), (), path, traj, route.name, timing)
         return None
 
     def _shape(self, q_start: np.ndarray, cand: _Candidate, route: _Route, starts: dict[float, VerticalPart]
                ) -> ShapedPath:
         """The shaped path (see :mod:`wsort.motion.shaping`) from ``q_start`` to ``cand`` on ``route``: its
-        vertical parts, a ruckig transfer between their tops, raised through via states (at
-        ``VIA_FRACTIONS`` of the transfer) where the tool would be lower than the route's transfer height."""
+        vertical parts, a ruckig transfer between their tops, raised through a via state (at the route's
+        fraction of the transfer's time) where the tool would be lower than the route's transfer height."""
         start = end = None
         via_z = route.transfer_z
         if route.start is not None:
             hs = round(route.start, 6)
             if hs not in starts:
-                starts[hs] = self._vertical(q_start, hs, {})
+                starts[hs] = self._vertical(q_start, hs)
             start = starts[hs]
         if route.end is not None:
-            end = self._vertical(cand.q_goal, round(route.end, 6), cand.tops)
+            end = self._vertical(cand.q_goal, round(route.end, 6))
         zero = np.zeros_like(q_start)
         p0, v0 = (start.q_top, start.qd_top) if start is not None else (q_start, zero)
         p1, v1 = (end.q_top, -end.qd_top) if end is not None else (cand.q_goal, zero)
         seg = ruckig_segment(p0, v0, p1, v1, self.vmax, self.amax)
-        states = [(p0, v0)]
-        for f in K.VIA_FRACTIONS:
-            t = np.array([seg.duration * f])
-            q, qd = seg.evaluate(t, 0)[0], seg.evaluate(t, 1)[0]
-            T = self.kin.T_tool_to_base(q)
-            if T[2, 3] >= via_z:
-                continue
-            T[2, 3] = via_z
-            sol = self.kin.solve(T, q)
-            if sol is None:
-                raise PlanningError(f"no IK for a transfer via point at {via_z:.3f} m")
-            states.append((sol.q, qd))
-        if len(states) == 1:
+        q_via, qd_via = seg.state_at(seg.duration * route.via_at)
+        T = self.kin.T_tool_to_base(q_via)
+        if T[2, 3] >= via_z:
             return ShapedPath([seg], start, end)
-        states.append((p1, v1))
-        return ShapedPath([ruckig_segment(*a_, *b_, self.vmax, self.amax)
-                           for a_, b_ in itertools.pairwise(states)], start, end)
+        T[2, 3] = via_z  # the same state, with the tool raised (the joints keep their velocities there)
+        sol = self.kin.solve(T, q_via)
+        if sol is None:
+            raise PlanningError(f"no IK for the transfer's via point at {via_z:.3f} m")
+        return ShapedPath([ruckig_segment(p0, v0, sol.q, qd_via, self.vmax, self.amax),
+                           ruckig_segment(sol.q, qd_via, p1, v1, self.vmax, self.amax)], start, end)
 
-    def _vertical(self, q_stop: np.ndarray, height: float, cache: dict[float, np.ndarray]) -> VerticalPart:
-        """The straight vertical part of ``height`` [m] above the stop ``q_stop`` (IK at its middle and top,
-        cached in ``cache`` by height)."""
-        qs = []
-        for h in (height / 2, height):
-            key = round(h, 6)
-            if key not in cache:
-                cache[key] = self._above(q_stop, h)
-            qs.append(cache[key])
-        return vertical_part(q_stop, qs[0], qs[1], height, self.vmax, self.amax)
+    def _vertical(self, q_stop: np.ndarray, height: float) -> VerticalPart:
+        """The straight vertical part of ``height`` [m] above the stop ``q_stop`` (IK at its middle and top)."""
+        q_mid, q_top = self._above_cached(q_stop, height / 2), self._above_cached(q_stop, height)
+        return vertical_part(q_stop, q_mid, q_top, height, self.vmax, self.amax)
+
+    def _above_cached(self, q: np.ndarray, height: float) -> np.ndarray:
+        """:meth:`_above`, remembered. The wrist rotation turns the tool about its vertical approach axis, so
+        configurations differing only in it share one IK solve: the cache is keyed by the other joints and
+        the result carries the wrist rotation's offset."""
+        key = (tuple(np.round(q[:5], 10).tolist()), round(height, 6))
+        hit = self._above_memo.get(key)
+        if hit is None:
+            hit = self._above(q, height)
+            hit = hit - np.eye(len(q))[5] * q[5]  # stored relative to the wrist rotation of the stop
+            if len(self._above_memo) >= K.ABOVE_CACHE_SIZE:
+                self._above_memo.pop(next(iter(self._above_memo)))
+            self._above_memo[key] = hit
+        out = hit.copy()
+        out[5] += q[5]
+        return out
 
     def _check_vertical_shaped(self, path: ShapedPath) -> None:
         """Every point of each vertical part lies within VERTICAL_TOL of the vertical line through its stop."""
@@ -701,7 +737,8 @@ class MotionPlanner:
                     lower_bound_s=lower_bound(q_start, cand.q_goal, self.vmax, self.amax), planning_time_s=0.0,
                     waypoints=plan.waypoints, tool_target=(float(T[0, 3]), float(T[1, 3]), float(T[2, 3]),
                                                            _yaw_of(T)),
-                    route=plan.route, candidates=n_cands)
+                    route=plan.route, candidates=n_cands,
+                    timing="rest-to-rest" if self.options.stop_at_waypoints else plan.timing)
 
     def _finish(self, move: Move, t0: float, gripper: GripperAction | None) -> Move:
         import dataclasses
@@ -715,6 +752,11 @@ class MotionPlanner:
 
 def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def _wrist_turn(cand: _Candidate, q_start: np.ndarray) -> float:
+    """|wrist rotation| [rad] of a candidate from the start: among equally fast moves the least turn wins."""
+    return abs(_wrap(float(cand.q_goal[5] - q_start[5])))
 
 
 def _yaw_of(T: np.ndarray) -> float:

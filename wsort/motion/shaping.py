@@ -14,12 +14,16 @@ trajectory instead:
    raised via state (height over the table's cubes) at its middle.
 
 The design is itself within the limits, so it is one feasible timing of the path; the path is then timed by
-TOPP-RA (:mod:`wsort.motion.timing`) like any other, which can only match or shorten it. The path parameter
-``s`` is the design's time [s].
+TOPP-RA (:mod:`wsort.motion.timing`) like any other, which can match or shorten it (in practice it keeps the
+design's time within its 0.5 % acceleration headroom). When TOPP-RA finds no parametrization (its seidel
+solver fails on a few of these paths, at the step of the accelerations where a vertical part meets a
+profile), the design's own timing is used (:meth:`ShapedPath.design_trajectory`), checked like any other.
+The path parameter ``s`` is the design's time [s].
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -30,7 +34,8 @@ from ruckig import Trajectory as RuckigTrajectory
 
 from wsort.errors import PlanningError
 from wsort.motion._toppra import AbstractGeometricPath
-from wsort.motion.constants import GRID_POINTS, GRID_POINTS_PER_LINE
+from wsort.motion.constants import GRID_POINTS, GRID_POINTS_PER_LINE, KNOT_MERGE_S
+from wsort.motion.trajectory import Trajectory
 
 
 @dataclass(frozen=True)
@@ -104,44 +109,74 @@ def vertical_part(q_stop: np.ndarray, q_mid: np.ndarray, q_top: np.ndarray, heig
     return VerticalPart(q0, b, c, h, a)
 
 
-@dataclass(frozen=True)
 class Segment:
     """One ruckig profile: piecewise-constant acceleration per joint, evaluated in closed form.
 
-    Attributes:
-        t_knots: Phase boundaries [s] per joint, shape (n, K + 1), from 0 to the duration.
-        p, v, a: Position [rad], velocity [rad/s] at each phase start, and its acceleration [rad/s^2],
-            shape (n, K).
+    Every joint's phases are merged onto one set of knots, so that on each interval between knots every
+    joint has a constant acceleration and evaluation is one lookup for all joints. The merged tables are
+    built on first use: a search shapes many candidates but evaluates few.
+
+    Args:
+        traj: A calculated ruckig trajectory of one section, without braking pre-profiles.
     """
 
-    t_knots: np.ndarray
-    p: np.ndarray
-    v: np.ndarray
-    a: np.ndarray
+    def __init__(self, traj: RuckigTrajectory) -> None:
+        self._traj = traj
+        self._duration = float(traj.duration)
+        self._dof = int(traj.degrees_of_freedom)
+        self._tables: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
 
     @property
     def duration(self) -> float:
-        return float(self.t_knots[0, -1])
+        return self._duration
+
+    @property
+    def dof(self) -> int:
+        return self._dof
+
+    def state_at(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Position [rad] and velocity [rad/s] at one time ``t`` [s]."""
+        p, v, _a = self._traj.at_time(min(max(float(t), 0.0), self._duration))
+        return np.asarray(p, dtype=float), np.asarray(v, dtype=float)
+
+    def _table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        if self._tables is None:
+            T = self._duration
+            per_joint = []
+            for prof in self._traj.profiles[0]:
+                knots = np.concatenate([[0.0], np.cumsum(np.asarray(prof.t, dtype=float))])
+                knots[-1] = T  # the synchronised duration (rounding)
+                per_joint.append((knots, np.asarray(prof.p, dtype=float)[:-1], np.asarray(prof.v, dtype=float)[:-1],
+                                  np.asarray(prof.a, dtype=float)[:-1]))
+            knots = np.unique(np.clip(np.concatenate([k for k, *_ in per_joint]), 0.0, T))
+            starts = knots[:-1] if len(knots) > 1 else knots
+            P = np.empty((len(starts), self._dof))
+            V = np.empty_like(P)
+            A = np.empty_like(P)
+            for j, (tk, pj, vj, aj) in enumerate(per_joint):  # each joint's state at every merged start
+                k = np.clip(np.searchsorted(tk, starts, side="right") - 1, 0, len(pj) - 1)
+                tau = starts - tk[k]
+                A[:, j] = aj[k]
+                V[:, j] = vj[k] + aj[k] * tau
+                P[:, j] = pj[k] + vj[k] * tau + 0.5 * aj[k] * tau**2
+            self._tables = (knots, starts, P, V, A)
+        return self._tables
 
     def evaluate(self, t: np.ndarray, order: int) -> np.ndarray:
         """q, dq/dt or d2q/dt2 at times ``t`` [s] in [0, duration], shape (N, n)."""
-        t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
-        n = self.p.shape[0]
-        out = np.empty((t.shape[0], n))
-        for j in range(n):
-            k = np.clip(np.searchsorted(self.t_knots[j], t, side="right") - 1, 0, self.p.shape[1] - 1)
-            tau = t - self.t_knots[j, k]
-            if order == 0:
-                out[:, j] = self.p[j, k] + self.v[j, k] * tau + 0.5 * self.a[j, k] * tau**2
-            elif order == 1:
-                out[:, j] = self.v[j, k] + self.a[j, k] * tau
-            else:
-                out[:, j] = self.a[j, k]
-        return out
+        _knots, starts, P, V, A = self._table()
+        t = np.minimum(np.maximum(np.asarray(t, dtype=float), 0.0), self._duration)
+        k = np.maximum(np.searchsorted(starts, t, side="right") - 1, 0)
+        tau = (t - starts[k])[:, None]
+        if order == 0:
+            return P[k] + V[k] * tau + 0.5 * A[k] * tau**2
+        if order == 1:
+            return V[k] + A[k] * tau
+        return A[k].copy()
 
     def knots(self) -> np.ndarray:
         """Every joint's phase boundaries [s], merged and sorted."""
-        return np.unique(self.t_knots)
+        return self._table()[0]
 
 
 def ruckig_segment(p0: np.ndarray, v0: np.ndarray, p1: np.ndarray, v1: np.ndarray,
@@ -150,22 +185,25 @@ def ruckig_segment(p0: np.ndarray, v0: np.ndarray, p1: np.ndarray, v1: np.ndarra
     velocity and acceleration limits (infinite jerk: accelerations change in steps)."""
     n = len(p0)
     vmax, amax = np.asarray(vmax, dtype=float), np.asarray(amax, dtype=float)
-    # boundary speeds exactly at a limit (a cruise state) come back a rounding error above it
+    for name, v in (("start", v0), ("end", v1)):
+        if np.any(np.abs(v) > vmax * (1.0 + 1e-9)):
+            raise PlanningError(f"the {name} velocity {np.round(v, 3).tolist()} rad/s exceeds the limits")
+    # a boundary speed exactly at a limit (a cruise state) comes back a rounding error above it
     v0 = np.clip(v0, -vmax * (1.0 - 1e-12), vmax * (1.0 - 1e-12))
     v1 = np.clip(v1, -vmax * (1.0 - 1e-12), vmax * (1.0 - 1e-12))
     inp = InputParameter(n)
-    inp.current_position = [float(x) for x in p0]
-    inp.current_velocity = [float(x) for x in v0]
+    inp.current_position = p0.tolist()
+    inp.current_velocity = v0.tolist()
     inp.current_acceleration = [0.0] * n
-    inp.target_position = [float(x) for x in p1]
-    inp.target_velocity = [float(x) for x in v1]
+    inp.target_position = p1.tolist()
+    inp.target_velocity = v1.tolist()
     inp.target_acceleration = [0.0] * n
-    inp.max_velocity = [float(x) for x in vmax]
-    inp.max_acceleration = [float(x) for x in amax]
+    inp.max_velocity = vmax.tolist()
+    inp.max_acceleration = amax.tolist()
     inp.max_jerk = [math.inf] * n
     traj = RuckigTrajectory(n)
     try:
-        result = Ruckig(n).calculate(inp, traj)
+        result = _otg(n).calculate(inp, traj)
     except RuckigError as exc:
         raise PlanningError(f"ruckig rejected the move: {str(exc).strip()}") from exc
     if result not in (Result.Working, Result.Finished):
@@ -173,19 +211,15 @@ def ruckig_segment(p0: np.ndarray, v0: np.ndarray, p1: np.ndarray, v1: np.ndarra
     profiles = traj.profiles
     if len(profiles) != 1:
         raise PlanningError(f"ruckig returned {len(profiles)} sections, expected one")
-    T = float(traj.duration)
-    t_knots, pp, vv, aa = [], [], [], []
-    for prof in profiles[0]:
-        if prof.brake.duration > 0 or prof.accel.duration > 0:
-            raise PlanningError("ruckig needed a braking pre-profile: a boundary state exceeds the limits")
-        dt = np.asarray(prof.t, dtype=float)
-        knots = np.concatenate([[0.0], np.cumsum(dt)])
-        knots[-1] = T  # the synchronised duration (rounding)
-        t_knots.append(knots)
-        pp.append(np.asarray(prof.p, dtype=float)[:-1])
-        vv.append(np.asarray(prof.v, dtype=float)[:-1])
-        aa.append(np.asarray(prof.a, dtype=float)[:-1])
-    return Segment(np.array(t_knots), np.array(pp), np.array(vv), np.array(aa))
+    if any(prof.brake.duration > 0 or prof.accel.duration > 0 for prof in profiles[0]):
+        raise PlanningError("ruckig needed a braking pre-profile: a boundary state exceeds the limits")
+    return Segment(traj)
+
+
+@functools.lru_cache(maxsize=8)
+def _otg(n: int) -> Ruckig:
+    """One ruckig solver per number of joints (it keeps no state between offline calculations)."""
+    return Ruckig(n)
 
 
 class ShapedPath(AbstractGeometricPath):
@@ -213,7 +247,7 @@ class ShapedPath(AbstractGeometricPath):
         if end is not None:
             edges.append(edges[-1] + end.duration)
         self._edges = np.array(edges)
-        self._dof = len(segments[0].p)
+        self._dof = segments[0].dof
         self._t_start = start.duration if start is not None else 0.0
         self._t_end_part = end.duration if end is not None else 0.0
 
@@ -274,6 +308,18 @@ class ShapedPath(AbstractGeometricPath):
             offset += seg.duration
         return out[0] if scalar else out
 
+    def design_trajectory(self, rate_hz: float) -> Trajectory:
+        """The design itself as a trajectory, sampled every ``1 / rate_hz`` s plus its exact end (time is the
+        path parameter). Within the limits the parts were made with, at rest at both ends."""
+        T = self.duration
+        n = int(np.floor(T * rate_hz - 1e-9)) + 1
+        t = np.arange(n) / rate_hz
+        if T - t[-1] > 1e-9:
+            t = np.append(t, T)
+        q, qd, qdd = self(t, 0), self(t, 1), self(t, 2)
+        qd[0], qd[-1] = 0.0, 0.0
+        return Trajectory(t, q, qd, qdd)
+
     def gridpoints(self, n_total: int = GRID_POINTS) -> np.ndarray:
         """TOPP-RA gridpoints [s]: every part boundary and every phase boundary of the segments (where
         accelerations step), with points in between in proportion to time."""
@@ -284,6 +330,18 @@ class ShapedPath(AbstractGeometricPath):
             offset += seg.duration
         knots = np.unique(np.concatenate(marks))
         knots = knots[(knots >= 0) & (knots <= self.duration)]
+        # phase boundaries of different joints can fall a rounding error apart: a tiny interval is one of
+        # TOPP-RA's failure modes, so boundaries closer than KNOT_MERGE_S are one gridpoint
+        kept = [0]
+        for i in range(1, len(knots)):
+            if knots[i] - knots[kept[-1]] >= KNOT_MERGE_S:
+                kept.append(i)
+        if knots[-1] - knots[kept[-1]] > 0:
+            if len(kept) > 1 and knots[-1] - knots[kept[-1]] < KNOT_MERGE_S:
+                kept[-1] = len(knots) - 1
+            else:
+                kept.append(len(knots) - 1)
+        knots = knots[kept]
         pts = [knots[:1]]
         for a, b in zip(knots[:-1], knots[1:], strict=True):
             if b - a < 1e-9:

@@ -99,8 +99,10 @@ def time_geometric_path(path: TimablePath, vmax: np.ndarray, amax: np.ndarray, r
     report: LimitReport | None = None
     sv, sa = 1.0, TOPPRA_ACCEL_HEADROOM  # scales of the velocity and acceleration limits handed to TOPP-RA
     for attempt in range(len(LIMIT_RETRY_SCALES)):
-        sd = _toppra_speeds(path, grid, sv * vmax, sa * amax, _rest_speed(path, grid[0], sa * amax),
-                            _rest_speed(path, grid[-1], sa * amax))
+        ends = (_rest_speed(path, grid[0], sa * amax), _rest_speed(path, grid[-1], sa * amax))
+        sd = _toppra_speeds(path, grid, sv * vmax, sa * amax, *ends)
+        if sd is None and ends != (0.0, 0.0):  # the largest end speed sits on the constraint: give it room
+            sd = _toppra_speeds(path, grid, sv * vmax, sa * amax, 0.0, 0.0)
         if sd is None:  # no parametrization at all: back off bluntly
             sv = sa = LIMIT_RETRY_SCALES[min(attempt + 1, len(LIMIT_RETRY_SCALES) - 1)]
             continue

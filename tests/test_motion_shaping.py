@@ -1,0 +1,119 @@
+"""Path shaping: ruckig profiles evaluated in closed form, vertical parts, shaped paths timed by TOPP-RA."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from ruckig import InputParameter, Ruckig
+from ruckig import Trajectory as RuckigTrajectory
+
+from wsort.config import load_cell
+from wsort.errors import PlanningError
+from wsort.motion.limits import check_limits
+from wsort.motion.planner import MotionPlanner
+from wsort.motion.shaping import ShapedPath, ruckig_segment, vertical_part
+from wsort.motion.timing import time_geometric_path
+
+V = np.full(6, 1.5)  # [rad/s]
+A = np.full(6, 3.0)  # [rad/s^2]
+
+
+def _random_state(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    return rng.uniform(-2, 2, 6), rng.uniform(-0.8, 0.8, 6)
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_segment_matches_ruckig_at_every_time(seed: int) -> None:
+    rng = np.random.default_rng(seed)
+    (p0, v0), (p1, v1) = _random_state(rng), _random_state(rng)
+    seg = ruckig_segment(p0, v0, p1, v1, V, A)
+    inp = InputParameter(6)
+    inp.current_position, inp.current_velocity, inp.current_acceleration = list(p0), list(v0), [0.0] * 6
+    inp.target_position, inp.target_velocity, inp.target_acceleration = list(p1), list(v1), [0.0] * 6
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = list(V), list(A), [math.inf] * 6
+    ref = RuckigTrajectory(6)
+    Ruckig(6).calculate(inp, ref)
+    assert seg.duration == pytest.approx(ref.duration, abs=1e-12)
+    ts = np.linspace(0.0, seg.duration, 97)
+    got = [seg.evaluate(ts, k) for k in range(3)]
+    for i, t in enumerate(ts):
+        p, v, a = ref.at_time(float(t))
+        np.testing.assert_allclose(got[0][i], p, atol=1e-9)
+        np.testing.assert_allclose(got[1][i], v, atol=1e-9)
+        if not np.any(np.isclose(t, seg.knots(), atol=1e-9)):  # accelerations step at the knots
+            np.testing.assert_allclose(got[2][i], a, atol=1e-9)
+    np.testing.assert_allclose(got[0][-1], p1, atol=1e-9)
+    np.testing.assert_allclose(got[1][0], v0, atol=1e-9)
+    assert np.all(np.abs(got[1]) <= V + 1e-9) and np.all(np.abs(got[2]) <= A + 1e-9)
+
+
+def test_a_boundary_state_beyond_the_limits_is_an_error() -> None:
+    with pytest.raises(PlanningError):
+        ruckig_segment(np.zeros(6), np.full(6, 3.0), np.ones(6), np.zeros(6), V, A)
+
+
+def test_vertical_part_through_its_three_configurations_within_limits() -> None:
+    q0 = np.array([0.1, -0.2, 0.9, 0.0, 0.7, 0.3])
+    qm = q0 + np.array([0.0, -0.010, -0.003, 0.0, 0.013, 0.0])
+    q1 = q0 + np.array([0.0, -0.021, -0.0055, 0.0, 0.0265, 0.0])
+    part = vertical_part(q0, qm, q1, 0.004, V, A)
+    t_mid = math.sqrt(2 * 0.002 / part.accel)  # z = h / 2
+    np.testing.assert_allclose(part.evaluate(np.array([0.0]), 0)[0], q0, atol=1e-12)
+    np.testing.assert_allclose(part.evaluate(np.array([t_mid]), 0)[0], qm, atol=1e-12)
+    np.testing.assert_allclose(part.evaluate(np.array([part.duration]), 0)[0], q1, atol=1e-12)
+    np.testing.assert_allclose(part.evaluate(np.array([part.duration]), 1)[0], part.qd_top, atol=1e-12)
+    ts = np.linspace(0.0, part.duration, 200)
+    qdd = part.evaluate(ts, 2)
+    assert np.all(np.abs(qdd) <= A * (1 + 1e-9))
+    assert np.max(np.abs(qdd) / A) > 0.95  # as fast as the limits allow (the bound is conservative)
+    np.testing.assert_allclose(part.evaluate(np.array([0.0]), 1)[0], 0.0)  # from rest
+
+
+@pytest.fixture(scope="module")
+def planner() -> MotionPlanner:
+    return MotionPlanner(load_cell())
+
+
+def _place_from(planner: MotionPlanner, point: str) -> tuple[np.ndarray, object]:
+    x, y = planner.cell.points[point]
+    pick = planner.plan_pick(planner.capture_configuration(), x, y, 0.0)
+    return pick.trajectory.end, planner.plan_place(pick.trajectory.end, "red")
+
+
+def test_shaped_path_is_c1_and_timed_by_toppra_no_slower_than_its_design(planner: MotionPlanner) -> None:
+    q_grasp, place = _place_from(planner, "C")
+    lift = planner._vertical(q_grasp, 0.003)
+    q_goal = place.trajectory.end
+    drop = planner._vertical(q_goal, 0.003)
+    path = ShapedPath([ruckig_segment(lift.q_top, lift.qd_top, drop.q_top, -drop.qd_top, planner.vmax,
+                                      planner.amax)], lift, drop)
+    edges = [lift.duration, path.duration - drop.duration]
+    for e in edges:
+        for order in (0, 1):
+            np.testing.assert_allclose(path(e - 1e-9, order), path(e + 1e-9, order), atol=1e-6)
+    np.testing.assert_allclose(path(0.0), q_grasp, atol=1e-12)
+    np.testing.assert_allclose(path(path.duration), q_goal, atol=1e-12)
+    traj = time_geometric_path(path, planner.vmax, planner.amax, planner.rate_hz)
+    assert check_limits(traj, planner.vmax, planner.amax).ok
+    assert traj.duration <= path.duration * 1.01  # TOPP-RA keeps (nearly) the design's time
+    assert np.all(traj.qd[0] == 0) and np.all(traj.qd[-1] == 0)
+
+
+def test_place_lifts_and_descends_straight_with_the_waist_still(planner: MotionPlanner) -> None:
+    """Measured on the timed samples: the lowest 3 mm at both ends stay on the vertical line (1 mm)."""
+    _q, place = _place_from(planner, "C")
+    traj = place.trajectory
+    kin = planner.kin
+    for samples in (traj.q, traj.q[::-1]):
+        p_stop = kin.T_tool_to_base(samples[0])[:3, 3]
+        checked = 0
+        for q in samples:
+            p = kin.T_tool_to_base(q)[:3, 3]
+            if p[2] - p_stop[2] > planner.options.lift_straight - 1e-6:
+                break
+            assert math.hypot(p[0] - p_stop[0], p[1] - p_stop[1]) <= 1e-3
+            checked += 1
+        assert checked >= 3
+    assert place.route == "direct"
