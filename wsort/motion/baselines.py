@@ -12,9 +12,10 @@ if TYPE_CHECKING:  # the planner (pinocchio, toppra) is imported only when optio
 MOVEIT_DEFAULT_SCALING = 0.1  # MoveIt's default velocity and acceleration scaling factors
 
 PLANNERS = ("wsort", "stop-and-go", "moveit-defaults")  # the order of every table
-"""``wsort``: blended, time-optimal paths. ``stop-and-go``: the same waypoints, every segment timed rest to
-rest at full limits (a straightforward MoveIt-style script). ``moveit-defaults``: the same with velocity and
-acceleration scaled by 0.1 (what a new MoveIt user gets)."""
+"""``wsort``: shaped, time-optimal paths (ruckig profiles timed by TOPP-RA). ``stop-and-go``: the key
+waypoints (above the cube, the vertical parts, the transfer), every segment timed rest to rest at full limits
+(a straightforward MoveIt-style script). ``moveit-defaults``: the same with velocity and acceleration scaled
+by 0.1 (what a new MoveIt user gets)."""
 
 
 def planner_options(name: str) -> PlannerOptions:

@@ -1,31 +1,35 @@
-"""Pick-and-place motion planning: grasp and place poses, blended paths, collision checks, TOPP-RA timing.
+"""Pick-and-place motion planning: grasp and place poses, shaped paths, collision checks, TOPP-RA timing.
 
 A *move* runs between two stops, where the gripper acts (or the arm waits for a capture). Each move is one
-joint-space path through a few waypoints, blended at every corner (:mod:`wsort.motion.path`) so the arm
-does not stop at them, and timed by TOPP-RA (:mod:`wsort.motion.timing`):
+joint-space path, so the arm does not stop on the way, timed by TOPP-RA (:mod:`wsort.motion.timing`):
 
 * pick: ``q_start`` -> [vertical retreat if the start is a pose near the table] -> above the cube ->
   straight vertical descent -> grasp (fingers open, ready to close);
-* place: grasp -> straight vertical lift -> above the pad slot -> straight vertical descent -> release;
+* place: grasp -> straight vertical lift -> over a pad slot -> straight vertical descent -> release;
 * to: ``q_start`` -> [vertical retreat] -> ``q_goal``.
 
-The point above a cube is ``straight + blend`` high: the corner blend there may turn over the upper
-``blend`` part, the lower ``straight`` part stays on the vertical line within ``VERTICAL_TOL`` (checked by
-forward kinematics). Between the vertical parts the path is one straight joint-space segment, which is
-already time-optimal for the slowest joint; the figure of merit is the duration over
-:func:`~wsort.motion.limits.lower_bound`, the slowest joint's rest-to-rest bang-bang time.
+The path is *shaped* (:mod:`wsort.motion.shaping`): the straight vertical parts near the table are curves
+through IK solutions (within ``VERTICAL_TOL`` of the vertical line, checked by forward kinematics), and
+between their tops ruckig's time-optimal, time-synchronised joint profile joins their states, through a via
+state whose tool is raised to the transfer height. The waist, which usually limits a transfer, thus turns
+bang-bang from the moment the vertical part ends. The figure of merit is the duration over
+:func:`~wsort.motion.limits.lower_bound`, the slowest joint's rest-to-rest bang-bang time between the stops.
 
 Grasp and place poses: a cube looks the same every 90 deg, so every tool yaw ``yaw + k 90 deg`` and every
 IK branch (elbow-up with the wrist down, and the forearm rolled over with the wrist flipped) is a
 candidate. For a top-down tool these differ only in the forearm roll, the wrist angle's sign and the wrist
 rotation (the wrist rotation axis is the vertical approach axis), so one IK solve gives them all. On a
-pad the yaw is free: the wrist rotation is left where it is. Candidates are ranked by the lower bound
-(cheap), the best few are timed, and the fastest collision-free one wins (a candidate whose lower bound
-exceeds the best duration found cannot win and is not timed).
+pad the yaw is free: the wrist is turned by each of ``PLACE_WRIST_TURNS`` (beside placed cubes the open
+fingers may fit only turned), over the free slots the waist reaches soonest.
 
-When a path collides the planner re-plans: longer straight vertical parts (``STRAIGHT_HEIGHTS``), then
-up-over-down detours at rising transfer heights (``TRANSFER_HEIGHTS``), then an RRT-Connect search in
-joint space with shortcutting; only if all fail is :class:`~wsort.errors.PlanningError` raised.
+The search (:meth:`MotionPlanner._best_shaped`) is best-first over (candidate, route): candidates are
+shaped in order of lower bound while they could still beat the best design time found, and checked for
+collisions in order of design time. A path that collides is re-shaped where the contact was: a longer
+straight part at that end (``STRAIGHT_HEIGHTS``), the via state moved toward it, or a higher transfer
+(``TRANSFER_HEIGHTS``). Only the winner is timed by TOPP-RA. When no shaped path is free, an RRT-Connect
+search in joint space with shortcutting is the last resort (its path blended, :mod:`wsort.motion.path`);
+only if it fails too is :class:`~wsort.errors.PlanningError` raised. The stop-and-go baseline keeps the
+blended polyline search, each segment timed rest to rest.
 """
 
 from __future__ import annotations
@@ -486,22 +490,21 @@ class MotionPlanner:
     def _plan_best(self, name: str, q_start: np.ndarray, cands: list[_Candidate], scene: CollisionScene,
                    x: float | None, y: float | None, z: float, straight_end: float | None,
                    straight_start: float | None) -> Move:
-        """The fastest collision-free move to one of ``cands`` (ranked by lower bound), route by route."""
-        if self.options.stop_at_waypoints:
-            return self._plan_best_blended(name, q_start, cands, scene, straight_end, straight_start)
+        """The fastest collision-free move to one of ``cands`` (ranked by lower bound).
+
+        The shaped search first; when it finds nothing within ``SHAPED_CHECKS``, the blended polyline routes
+        (longer straight parts, up-over-down detours) and RRT-Connect (:meth:`_plan_best_blended`).
+        """
         contacts: list[str] = []
         skipped: list[str] = []
-        found = self._best_shaped(q_start, cands, scene, straight_start, straight_end, contacts, skipped)
-        if found is not None:
-            cand, plan = found
-            return self._move(name, q_start, cand, plan, len(cands))
-        if self.options.rrt:
-            plan_rrt = self._rrt(q_start, cands[0], scene, straight_start, straight_end)
-            if plan_rrt is not None:
-                return self._move(name, q_start, cands[0], plan_rrt, len(cands))
-            contacts.append("rrt: no path")
-        why = "; ".join((contacts + skipped)[:6])
-        raise PlanningError(f"{name}: no collision-free path ({why})")
+        if not self.options.stop_at_waypoints:
+            found = self._best_shaped(q_start, cands, scene, straight_start, straight_end, contacts, skipped)
+            if found is not None:
+                cand, plan = found
+                return self._move(name, q_start, cand, plan, len(cands))
+            logger.debug("%s: no free shaped path in %d checks; blended routes next", name, K.SHAPED_CHECKS)
+        return self._plan_best_blended(name, q_start, cands, scene, straight_end, straight_start, contacts,
+                                       skipped)
 
     def _best_shaped(self, q_start: np.ndarray, cands: list[_Candidate], scene: CollisionScene,
                      straight_start: float | None, straight_end: float | None, contacts: list[str],
@@ -525,11 +528,17 @@ class MotionPlanner:
         heapq.heapify(waiting)
         seen: set[tuple[int, _Route]] = set()
         shaped: list[tuple[float, float, int, int, _Route, ShapedPath]] = []  # (time, wrist turn, tie, cand, ..)
-        tried = 0
-        while (waiting or shaped) and tried < K.SHAPED_TRIES:
+        families = [tuple(np.round(c.q_goal[:5], 6).tolist()) for c in cands]  # all but the wrist rotation
+        collided: set[tuple[tuple[float, ...], _Route]] = set()
+        family_paths: dict[tuple[tuple[float, ...], _Route], tuple[str, float]] = {}
+        checks = shapes = 0
+        bad_starts: set[float | None] = set()  # start heights whose own vertical part collides (for every goal)
+        while (waiting or shaped) and checks < K.SHAPED_CHECKS and shapes < K.SHAPED_SHAPES:
             if waiting and (not shaped or waiting[0][0] < shaped[0][0]):
                 _lb, _t, i, route = heapq.heappop(waiting)
-                tried += 1
+                if route.start in bad_starts:
+                    continue
+                shapes += 1
                 try:
                     path = self._shape(q_start, cands[i], route, starts)
                 except (PlanningError, UnreachableError) as exc:
@@ -540,16 +549,24 @@ class MotionPlanner:
                                         route, path))
                 continue
             _dur, _sq, _t, i, route, path = heapq.heappop(shaped)
+            if route.start in bad_starts:
+                continue
+            family = (families[i], route)
+            if family in collided:  # a sibling (same slot and branch, another wrist turn) collided on this route:
+                part, dur = family_paths[family]  # it very likely does too; go on to its changed routes
+                self._push_successors(i, route, part, max(dur, path.duration), waiting, seen, seq)
+                continue
+            checks += 1
             check = scene.check_path(path, path.length)
             if not check.free:
                 contacts.append(f"{route.name}: {check.contact}")
+                if path.start is not None and check.s <= path.start.duration:
+                    bad_starts.add(route.start)  # the start's vertical part is the same for every candidate
                 where = check.s / path.length
                 part = "start" if where < K.ROUTE_END_SHARE else "end" if where > 1 - K.ROUTE_END_SHARE else "middle"
-                for nxt in route.successors(part, self.options.transfer_heights):
-                    if (i, nxt) not in seen:
-                        seen.add((i, nxt))
-                        # a changed route is rarely faster than the one it changes: rank it by that one's time
-                        heapq.heappush(waiting, (path.duration, next(seq), i, nxt))
+                collided.add(family)
+                family_paths[family] = (part, path.duration)
+                self._push_successors(i, route, part, path.duration, waiting, seen, seq)
                 continue
             try:
                 self._check_vertical_shaped(path)
@@ -569,6 +586,16 @@ class MotionPlanner:
                 timing = "design"
             return cands[i], _Plan(path.key_configurations(), (), path, traj, route.name, timing)
         return None
+
+    def _push_successors(self, i: int, route: _Route, part: str, duration: float,
+                         waiting: list[tuple[float, int, int, _Route]], seen: set[tuple[int, _Route]],
+                         seq: itertools.count) -> None:
+        """Queue candidate ``i`` on the routes that change ``route`` where it collided (``part``); a changed
+        route is rarely faster than the one it changes, so it is ranked by that one's ``duration``."""
+        for nxt in route.successors(part, self.options.transfer_heights):
+            if (i, nxt) not in seen:
+                seen.add((i, nxt))
+                heapq.heappush(waiting, (duration, next(seq), i, nxt))
 
     def _shape(self, q_start: np.ndarray, cand: _Candidate, route: _Route, starts: dict[float, VerticalPart]
                ) -> ShapedPath:
@@ -632,11 +659,13 @@ class MotionPlanner:
                                         f"{(p[2] - p_stop[2]) * 1e3:.1f} mm above the stop")
 
     def _plan_best_blended(self, name: str, q_start: np.ndarray, cands: list[_Candidate], scene: CollisionScene,
-                           straight_end: float | None, straight_start: float | None) -> Move:
-        """The stop-and-go baseline's search: blended (here: stop-at-every-waypoint) paths, route by route."""
-        contacts: list[str] = []
-        skipped: list[str] = []
-        for route, extra, transfer in self._routes(straight_start, straight_end):
+                           straight_end: float | None, straight_start: float | None, contacts: list[str],
+                           skipped: list[str]) -> Move:
+        """Blended polyline paths (for the stop-and-go baseline: stop at every waypoint), route by route —
+        direct, longer straight parts, up-over-down detours — then RRT-Connect."""
+        prefix = "" if self.options.stop_at_waypoints else "blended "
+        for route_name, extra, transfer in self._routes(straight_start, straight_end):
+            route = prefix + route_name
             timed: list[tuple[float, _Candidate, _Plan]] = []
             for cand in cands:
                 if len(timed) >= self.options.candidates_timed:
