@@ -17,9 +17,9 @@ import time
 
 from wsort.config import load_cell
 from wsort.motion.collision import Obstacle, cube_obstacle
+from wsort.motion.constants import PLACED_CUBE_MARGIN
 from wsort.motion.planner import MotionPlanner, PlannerOptions
 
-PLACED_MARGIN = 0.003  # [m] cubes the arm placed itself are known exactly: a small margin
 YAWS_DEG = {"A": 37.0, "B": 0.0, "C": -20.0, "D": 45.0, "E": 10.0}
 
 
@@ -40,7 +40,7 @@ def run(planner: MotionPlanner) -> tuple[list[tuple[str, str, float, float, floa
         released = (place.tool_target[0], place.tool_target[1], place.tool_target[3])
         obs = planner.obstacles([(f"cube {k}", *v) for k, v in on_table.items()], placed)
         back = planner.plan_to(place.trajectory.end, q_cap, obs, name="to capture", released=released)
-        placed.append(cube_obstacle(f"placed {p}", *released, cell.cube.edge, PLACED_MARGIN, cell.pad_thickness))
+        placed.append(cube_obstacle(f"placed {p}", *released, cell.cube.edge, PLACED_CUBE_MARGIN, cell.pad_thickness))
         for label, m in (("pick", pick), ("place", place), ("return", back)):
             rows.append((p, label, m.duration_s, m.lower_bound_s, m.ratio, f"{m.route} ({m.timing})"))
         q = back.trajectory.end

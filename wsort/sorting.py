@@ -24,6 +24,7 @@ from wsort.calibration import Calibration
 from wsort.cellapi import CellInterface
 from wsort.config import Cell
 from wsort.errors import PlanningError, UnreachableError
+from wsort.motion import constants as K
 from wsort.motion.collision import Obstacle, cube_obstacle
 from wsort.motion.kinematics import top_down_pose
 from wsort.motion.limits import lower_bound
@@ -35,7 +36,6 @@ log = logging.getLogger(__name__)
 SAME_CUBE_TOL = 0.015  # [m] two detections of one colour closer than this are the same cube
 MAX_ORDER_SEARCH = 6  # cubes up to which every pick order is evaluated (beyond: greedy)
 REPLAN_MARGINS = (0.005, 0.003)  # [m] smaller inflations of neighbour cubes tried when no pick path is found
-PLACED_CUBE_MARGIN = 0.003  # [m] inflation of cubes already released on a pad (1 cm leaves the fingers no room)
 
 
 class State(enum.Enum):
@@ -164,7 +164,7 @@ class SortController:
         cubes = [cube_obstacle(f"{d.color} cube at {_fmt(d.table_xy)}", d.table_xy[0], d.table_xy[1],
                                math.radians(d.yaw_deg), edge, m) for d in others if d.table_xy is not None]
         last = self._last_release
-        placed = [cube_obstacle(n, x, y, yaw, edge, PLACED_CUBE_MARGIN, z_bottom=self.cell.pad_thickness)
+        placed = [cube_obstacle(n, x, y, yaw, edge, K.PLACED_CUBE_MARGIN, z_bottom=self.cell.pad_thickness)
                   for n, x, y, yaw in self._released if last is None or (x, y, yaw) != last]  # not the one in the fingers
         return self.planner.obstacles((), extra=cubes + placed)
 

@@ -36,8 +36,11 @@ IK_FAST_SEEDS = 2  # nearest-neighbour seeds tried before the robot's full seed 
 # ------------------------------------------------------------------ collision checking
 CHECK_RESOLUTION = 0.001  # [m] least step of the path check: its resolution where clearances are smaller
 CUBE_INFLATION = 0.010  # [m] margin by which other cubes are inflated
+PLACED_CUBE_MARGIN = 0.005  # [m] margin of cubes the arm released on a pad: known from the release, but they settle
+# a little as they drop (with 3 mm a finger touched a neighbour, released 1 cm away at another yaw, in 1 of 100 runs)
 TABLE_MARGIN = 0.0005  # [m] margin of the table and the pads
 TARGET_SHRINK = 0.001  # [m] the cube being picked is shrunk by this per side (the open fingers straddle it)
+RELEASED_MARGIN = 0.003  # [m] sideways margin of a cube just released between the open fingers (1 cm each side)
 CARRIED_SHRINK = 0.001  # [m] the carried cube is shrunk by this per side (it rests on the table when gripped)
 
 # ------------------------------------------------------------------ pick and place
@@ -54,6 +57,9 @@ ROUTE_END_SHARE = 0.3  # a contact in this first / last share of a shaped path l
 ROUTE_CHANGES = 8  # route changes per candidate before it is dropped
 SHAPED_CHECKS = 40  # collision checks of shaped paths per move before the search gives up (then blended routes, RRT)
 SHAPED_SHAPES = 200  # shaped (candidate, route) pairs per move, likewise
+SHAPING_JERK = 300.0  # [rad/s^3] jerk limit of the shaping profiles: steps of acceleration on several joints at
+# once jolt the gripped cube, and PyBullet's contact solver answers with single-step blips of up to 12 % over the
+# acceleration limit in the joint log (3 of 100 random runs above 5 % with steps); 300 costs ~1 % of a move
 CLEAR_HEIGHT = 0.05  # [m] least tool height at the middle of a shaped transfer (carried cube over inflated cubes)
 APPROACH_STRAIGHT_MIN = 0.012  # [m] straight descent onto a cube (above it the collision check guards the 10 mm finger clearance)
 BLEND_HEIGHT = 0.02  # [m] extra vertical travel above the straight part in which the corner blend may turn

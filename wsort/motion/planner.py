@@ -84,6 +84,7 @@ class PlannerOptions:
         release_straight: Straight vertical descent of a carried cube onto a pad [m].
         retreat_straight: Straight vertical retreat of open fingers from a released cube [m].
         clear_height: Least tool height [m] at the middle of a shaped transfer (over the table's cubes).
+        jerk: Jerk limit of the shaping profiles [rad/s^3] (``math.inf``: accelerations change in steps).
         blend_height: Vertical travel above a straight part in which a corner blend may turn [m].
         grasp_height: Tool frame above the table top at a grasp [m].
         inflation: Margin by which :meth:`MotionPlanner.obstacles` inflates cubes [m].
@@ -100,6 +101,7 @@ class PlannerOptions:
     release_straight: float = K.RELEASE_STRAIGHT
     retreat_straight: float = K.RETREAT_STRAIGHT
     clear_height: float = K.CLEAR_HEIGHT
+    jerk: float = K.SHAPING_JERK
     blend_height: float = K.BLEND_HEIGHT
     grasp_height: float = K.GRASP_HEIGHT
     inflation: float = K.CUBE_INFLATION
@@ -364,9 +366,13 @@ class MotionPlanner:
         return self._finish(move, t0, None)
 
     def _released_obstacle(self, released: tuple[float, float, float]) -> Obstacle:
+        """The cube just released between the open fingers: grown sideways by ``RELEASED_MARGIN`` (it may
+        settle a little off where it was let go, and the fingers must not brush it as they leave), but
+        shrunk at its top like a pick's target (the palm is a few millimetres above it)."""
         rx, ry, ryaw = released
-        return cube_obstacle("released cube", rx, ry, ryaw, self.cell.cube.edge, -K.TARGET_SHRINK,
-                             z_bottom=self.cell.pad_thickness)
+        e, m, shrink = self.cell.cube.edge, K.RELEASED_MARGIN, K.TARGET_SHRINK
+        return Obstacle("released cube", (rx, ry, self.cell.pad_thickness + e / 2),
+                        (e + 2 * m, e + 2 * m, e - 2 * shrink), ryaw)
 
     def _near_table(self, q: np.ndarray) -> bool:
         """The tool points down close to the table: leave vertically."""
@@ -612,9 +618,10 @@ class MotionPlanner:
         if route.end is not None:
             end = self._vertical(cand.q_goal, round(route.end, 6))
         zero = np.zeros_like(q_start)
-        p0, v0 = (start.q_top, start.qd_top) if start is not None else (q_start, zero)
-        p1, v1 = (end.q_top, -end.qd_top) if end is not None else (cand.q_goal, zero)
-        seg = ruckig_segment(p0, v0, p1, v1, self.vmax, self.amax)
+        p0, v0, a0 = (start.q_top, start.qd_top, start.qdd_top) if start is not None else (q_start, zero, zero)
+        p1, v1, a1 = (end.q_top, -end.qd_top, end.qdd_top) if end is not None else (cand.q_goal, zero, zero)
+        jerk = self.options.jerk
+        seg = ruckig_segment(p0, v0, p1, v1, self.vmax, self.amax, jerk, a0, a1)
         q_via, qd_via = seg.state_at(seg.duration * route.via_at)
         T = self.kin.T_tool_to_base(q_via)
         if T[2, 3] >= via_z:
@@ -623,8 +630,8 @@ class MotionPlanner:
         sol = self.kin.solve(T, q_via)
         if sol is None:
             raise PlanningError(f"no IK for the transfer's via point at {via_z:.3f} m")
-        return ShapedPath([ruckig_segment(p0, v0, sol.q, qd_via, self.vmax, self.amax),
-                           ruckig_segment(sol.q, qd_via, p1, v1, self.vmax, self.amax)], start, end)
+        return ShapedPath([ruckig_segment(p0, v0, sol.q, qd_via, self.vmax, self.amax, jerk, a0, None),
+                           ruckig_segment(sol.q, qd_via, p1, v1, self.vmax, self.amax, jerk, None, a1)], start, end)
 
     def _vertical(self, q_stop: np.ndarray, height: float) -> VerticalPart:
         """The straight vertical part of ``height`` [m] above the stop ``q_stop`` (IK at its middle and top)."""

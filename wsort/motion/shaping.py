@@ -10,8 +10,9 @@ trajectory instead:
    of the part; the quadratic term follows the joint-space bow of a Cartesian line), travelled from or to
    rest at the constant vertical acceleration the joint limits allow;
 2. between the tops of the two vertical parts, ruckig's time-optimal, time-synchronised profile with
-   velocity and acceleration limits (infinite jerk) joins their states exactly, optionally through a
-   raised via state (height over the table's cubes) at its middle.
+   the velocity and acceleration limits (and a jerk limit, ``SHAPING_JERK``: steps of acceleration on
+   several joints at once jolt a gripped cube in physics) joins their states exactly, optionally through a
+   raised via state (height over the table's cubes).
 
 The design is itself within the limits, so it is one feasible timing of the path; the path is then timed by
 TOPP-RA (:mod:`wsort.motion.timing`) like any other, which can match or shorten it (in practice it keeps the
@@ -69,6 +70,11 @@ class VerticalPart:
         """Joint velocity at the top, moving up [rad/s]."""
         return (self.b + 2.0 * self.c * self.height) * self.accel * self.duration
 
+    @property
+    def qdd_top(self) -> np.ndarray:
+        """Joint acceleration at the top [rad/s^2] (the same travelling down: time reversal keeps it)."""
+        return self.evaluate(np.array([self.duration]), 2)[0]
+
     def evaluate(self, t: np.ndarray, order: int) -> np.ndarray:
         """q, dq/dt or d2q/dt2 at design times ``t`` [s] from the stop, shape (N, n)."""
         t = np.asarray(t, dtype=float)[:, None]
@@ -109,11 +115,14 @@ def vertical_part(q_stop: np.ndarray, q_mid: np.ndarray, q_top: np.ndarray, heig
     return VerticalPart(q0, b, c, h, a)
 
 
+_Tables = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]  # knots, starts, P, V, A, J
+
+
 class Segment:
-    """One ruckig profile: piecewise-constant acceleration per joint, evaluated in closed form.
+    """One ruckig profile: piecewise-constant jerk per joint, evaluated in closed form.
 
     Every joint's phases are merged onto one set of knots, so that on each interval between knots every
-    joint has a constant acceleration and evaluation is one lookup for all joints. The merged tables are
+    joint has a constant jerk and evaluation is one lookup for all joints. The merged tables are
     built on first use: a search shapes many candidates but evaluates few.
 
     Args:
@@ -124,7 +133,7 @@ class Segment:
         self._traj = traj
         self._duration = float(traj.duration)
         self._dof = int(traj.degrees_of_freedom)
-        self._tables: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
+        self._tables: _Tables | None = None
 
     @property
     def duration(self) -> float:
@@ -139,40 +148,40 @@ class Segment:
         p, v, _a = self._traj.at_time(min(max(float(t), 0.0), self._duration))
         return np.asarray(p, dtype=float), np.asarray(v, dtype=float)
 
-    def _table(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def _table(self) -> _Tables:
         if self._tables is None:
             T = self._duration
             per_joint = []
             for prof in self._traj.profiles[0]:
                 knots = np.concatenate([[0.0], np.cumsum(np.asarray(prof.t, dtype=float))])
                 knots[-1] = T  # the synchronised duration (rounding)
-                per_joint.append((knots, np.asarray(prof.p, dtype=float)[:-1], np.asarray(prof.v, dtype=float)[:-1],
-                                  np.asarray(prof.a, dtype=float)[:-1]))
+                per_joint.append((knots, *(np.asarray(x, dtype=float)[:-1] for x in (prof.p, prof.v, prof.a)),
+                                  np.asarray(prof.j, dtype=float)))
             knots = np.unique(np.clip(np.concatenate([k for k, *_ in per_joint]), 0.0, T))
             starts = knots[:-1] if len(knots) > 1 else knots
             P = np.empty((len(starts), self._dof))
-            V = np.empty_like(P)
-            A = np.empty_like(P)
-            for j, (tk, pj, vj, aj) in enumerate(per_joint):  # each joint's state at every merged start
+            V, A, J = np.empty_like(P), np.empty_like(P), np.empty_like(P)
+            for j, (tk, pj, vj, aj, jj) in enumerate(per_joint):  # each joint's state at every merged start
                 k = np.clip(np.searchsorted(tk, starts, side="right") - 1, 0, len(pj) - 1)
                 tau = starts - tk[k]
-                A[:, j] = aj[k]
-                V[:, j] = vj[k] + aj[k] * tau
-                P[:, j] = pj[k] + vj[k] * tau + 0.5 * aj[k] * tau**2
-            self._tables = (knots, starts, P, V, A)
+                J[:, j] = jj[k]
+                A[:, j] = aj[k] + jj[k] * tau
+                V[:, j] = vj[k] + aj[k] * tau + 0.5 * jj[k] * tau**2
+                P[:, j] = pj[k] + vj[k] * tau + 0.5 * aj[k] * tau**2 + jj[k] * tau**3 / 6.0
+            self._tables = (knots, starts, P, V, A, J)
         return self._tables
 
     def evaluate(self, t: np.ndarray, order: int) -> np.ndarray:
         """q, dq/dt or d2q/dt2 at times ``t`` [s] in [0, duration], shape (N, n)."""
-        _knots, starts, P, V, A = self._table()
+        _knots, starts, P, V, A, J = self._table()
         t = np.minimum(np.maximum(np.asarray(t, dtype=float), 0.0), self._duration)
         k = np.maximum(np.searchsorted(starts, t, side="right") - 1, 0)
         tau = (t - starts[k])[:, None]
         if order == 0:
-            return P[k] + V[k] * tau + 0.5 * A[k] * tau**2
+            return P[k] + V[k] * tau + 0.5 * A[k] * tau**2 + J[k] * tau**3 / 6.0
         if order == 1:
-            return V[k] + A[k] * tau
-        return A[k].copy()
+            return V[k] + A[k] * tau + 0.5 * J[k] * tau**2
+        return A[k] + J[k] * tau
 
     def knots(self) -> np.ndarray:
         """Every joint's phase boundaries [s], merged and sorted."""
@@ -180,9 +189,12 @@ class Segment:
 
 
 def ruckig_segment(p0: np.ndarray, v0: np.ndarray, p1: np.ndarray, v1: np.ndarray,
-                   vmax: np.ndarray, amax: np.ndarray) -> Segment:
+                   vmax: np.ndarray, amax: np.ndarray, jmax: float = math.inf,
+                   a0: np.ndarray | None = None, a1: np.ndarray | None = None) -> Segment:
     """Ruckig's time-optimal, time-synchronised profile from state (p0, v0) to (p1, v1) [rad, rad/s] under
-    velocity and acceleration limits (infinite jerk: accelerations change in steps)."""
+    velocity and acceleration limits and the jerk limit ``jmax`` [rad/s^3] (``inf``: accelerations change
+    in steps), starting and ending with accelerations ``a0`` and ``a1`` [rad/s^2] (default zero; ignored
+    without a jerk limit)."""
     n = len(p0)
     vmax, amax = np.asarray(vmax, dtype=float), np.asarray(amax, dtype=float)
     for name, v in (("start", v0), ("end", v1)):
@@ -194,13 +206,14 @@ def ruckig_segment(p0: np.ndarray, v0: np.ndarray, p1: np.ndarray, v1: np.ndarra
     inp = InputParameter(n)
     inp.current_position = p0.tolist()
     inp.current_velocity = v0.tolist()
-    inp.current_acceleration = [0.0] * n
+    finite = math.isfinite(jmax)
+    inp.current_acceleration = np.clip(a0, -amax, amax).tolist() if a0 is not None and finite else [0.0] * n
     inp.target_position = p1.tolist()
     inp.target_velocity = v1.tolist()
-    inp.target_acceleration = [0.0] * n
+    inp.target_acceleration = np.clip(a1, -amax, amax).tolist() if a1 is not None and finite else [0.0] * n
     inp.max_velocity = vmax.tolist()
     inp.max_acceleration = amax.tolist()
-    inp.max_jerk = [math.inf] * n
+    inp.max_jerk = [float(jmax)] * n
     traj = RuckigTrajectory(n)
     try:
         result = _otg(n).calculate(inp, traj)
