@@ -426,27 +426,46 @@ class MotionPlanner:
     def _plan_best(self, name: str, q_start: np.ndarray, cands: list[_Candidate], scene: CollisionScene,
                    x: float | None, y: float | None, z: float, straight_end: float | None,
                    straight_start: float | None) -> Move:
+        """The fastest collision-free move over the first route that has one.
+
+        On each route the candidates are taken in lower-bound order, and each is planned, timed and
+        collision-checked, up to ``candidates_timed`` of them; a candidate whose lower bound is no less
+        than a found duration cannot win and ends the route's search. Once one is collision-free, another
+        is tried only if its lower bound is within ``CANDIDATE_LB_SLACK`` of that one's (a clearly worse
+        bound rarely times faster, and a parametrization is the costly step). The slack never applies
+        while no candidate is free: a runner-up may be the only collision-free yaw.
+        """
         contacts: list[str] = []
         skipped: list[str] = []
         for route, extra, transfer in self._routes(straight_start, straight_end):
-            timed: list[tuple[float, _Candidate, _Plan]] = []
+            best: tuple[_Candidate, _Plan] | None = None
+            n_timed = 0
+            shortest = math.inf  # [s] least duration timed on this route, free or not
             for cand in cands:
-                if len(timed) >= self.options.candidates_timed:
-                    break
-                if timed and cand.lb >= min(d for d, _, _ in timed):
+                if n_timed >= self.options.candidates_timed or cand.lb >= shortest:
                     break  # its lower bound already exceeds a found duration: it cannot win
+                if best is not None and cand.lb > best[0].lb * (1.0 + K.CANDIDATE_LB_SLACK):
+                    break  # a free one is found and this bound is clearly worse: not worth a parametrization
                 try:
-                    plan = self._timed(q_start, cand, straight_start, straight_end, extra, transfer, route)
+                    W, blends, verticals = self._waypoints(q_start, cand, straight_start, straight_end, extra,
+                                                           transfer)
+                    path, Wm = self._path(W, blends, verticals)
+                    plan = self._time(W, blends, path, Wm, route)
                 except (PlanningError, UnreachableError) as exc:
                     logger.debug("%s: candidate skipped (%s)", name, exc)
                     skipped.append(f"{route}: {exc}")
                     continue
-                timed.append((plan.trajectory.duration, cand, plan))
-            for _dur, cand, plan in sorted(timed, key=lambda t: t[0]):
-                check = scene.check_path(plan.path, plan.path.length)
+                n_timed += 1
+                shortest = min(shortest, plan.trajectory.duration)
+                if best is not None and plan.trajectory.duration >= best[1].trajectory.duration:
+                    continue  # slower than a free one: no need to check it
+                check = scene.check_path(path, path.length)
                 if check.free:
-                    return self._move(name, q_start, cand, plan, len(cands))
-                contacts.append(f"{route}: {check.contact}")
+                    best = (cand, plan)
+                else:
+                    contacts.append(f"{route}: {check.contact}")
+            if best is not None:
+                return self._move(name, q_start, best[0], best[1], len(cands))
         if self.options.rrt:
             plan_rrt = self._rrt(q_start, cands[0], scene, straight_start, straight_end)
             if plan_rrt is not None:
@@ -455,26 +474,30 @@ class MotionPlanner:
         why = "; ".join((contacts + skipped)[:6])
         raise PlanningError(f"{name}: no collision-free path ({why})")
 
-    def _timed(self, q_start: np.ndarray, cand: _Candidate, straight_start: float | None,
-               straight_end: float | None, extra: float, transfer: float | None, route: str) -> _Plan:
-        W, blends, verticals = self._waypoints(q_start, cand, straight_start, straight_end, extra, transfer)
-        return self._time(W, blends, verticals, route)
-
-    def _time(self, W: np.ndarray, blends: list[float], verticals: list[tuple[int, int, float]], route: str) -> _Plan:
+    def _path(self, W: np.ndarray, blends: list[float], verticals: list[tuple[int, int, float]]
+              ) -> tuple[BlendedPath, np.ndarray]:
+        """The blended path through ``W`` (merged waypoints) and the merged waypoints; its vertical parts
+        checked (raises :class:`PlanningError` when one deviates)."""
         Wm, bm = merge_waypoints(W, blends)
         if Wm.shape[0] < 2:
-            traj = Trajectory.hold(W[-1])
-            return _Plan(W, tuple(blends), BlendedPath(np.stack([W[0], W[0] + 1e-9]), []), traj, route)
+            return BlendedPath(np.stack([W[0], W[0] + 1e-9]), []), Wm
         if self.options.stop_at_waypoints:
-            path = BlendedPath(Wm, [0.0] * len(bm))
-            traj = rest_to_rest(Wm, self.vmax, self.amax, self.rate_hz)
-        else:
-            path = BlendedPath(Wm, bm)
-            traj = time_geometric_path(path, self.vmax, self.amax, self.rate_hz)
-        if len(Wm) == len(W) and not self.options.stop_at_waypoints:
+            return BlendedPath(Wm, [0.0] * len(bm)), Wm
+        path = BlendedPath(Wm, bm)
+        if len(Wm) == len(W):
             # (the stop-and-go baseline moves on joint-space lines between its waypoints, as a simple
             # joint-space script does; they bow up to ~1 mm off the vertical near the base)
             self._check_vertical(path, Wm, verticals)
+        return path, Wm
+
+    def _time(self, W: np.ndarray, blends: list[float], path: BlendedPath, Wm: np.ndarray, route: str) -> _Plan:
+        """Time the path built by :meth:`_path` (``W``: the unmerged waypoints)."""
+        if Wm.shape[0] < 2:
+            traj = Trajectory.hold(W[-1])
+        elif self.options.stop_at_waypoints:
+            traj = rest_to_rest(Wm, self.vmax, self.amax, self.rate_hz)
+        else:
+            traj = time_geometric_path(path, self.vmax, self.amax, self.rate_hz)
         return _Plan(W, tuple(blends), path, traj, route)
 
     def _check_vertical(self, path: BlendedPath, W: np.ndarray, verticals: list[tuple[int, int, float]]) -> None:
@@ -517,10 +540,12 @@ class MotionPlanner:
         if straight_end is not None:
             vr.append((len(Wr) - 1, len(Wr) - 1 - pieces, verticals[-1][2]))
         try:
-            plan = self._time(Wr, br, vr, "rrt")
+            path, Wm = self._path(Wr, br, vr)
+            if not scene.check_path(path, path.length).free:
+                return None
+            return self._time(Wr, br, path, Wm, "rrt")
         except PlanningError:
             return None
-        return plan if scene.check_path(plan.path, plan.path.length).free else None
 
     # ------------------------------------------------------------------ results
     def _move(self, name: str, q_start: np.ndarray, cand: _Candidate, plan: _Plan, n_cands: int) -> Move:
