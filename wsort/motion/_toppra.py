@@ -5,6 +5,8 @@ calls; the import costs ~0.7 s of every planning command's start-up. Until somet
 ``matplotlib`` and ``matplotlib.pyplot`` are stand-ins that import the real modules on the first attribute
 access (any attribute: ``matplotlib.use``, ``plt.figure``, a submodule import needing ``__path__``) and
 from then on mirror them, so code that imports matplotlib later (``wsort bench --plots``) gets the real thing.
+
+It also caches toppra's check of which solver packages are installed, which every parametrization repeats.
 """
 
 from __future__ import annotations
@@ -43,9 +45,16 @@ def _defer() -> None:
 
 _defer()
 
+import functools  # noqa: E402
+
 import toppra  # noqa: E402
 import toppra.algorithm  # noqa: E402
 import toppra.constraint  # noqa: E402
+import toppra.solverwrapper  # noqa: E402
 from toppra.interpolator import AbstractGeometricPath  # noqa: E402
+
+# Every TOPPRA instance asks which solver packages are installed (``importlib.util.find_spec`` on each),
+# ~0.7 ms per parametrization; the answer cannot change within a process.
+toppra.solverwrapper.available_solvers = functools.cache(toppra.solverwrapper.available_solvers)
 
 __all__ = ["AbstractGeometricPath", "toppra"]

@@ -97,6 +97,18 @@ class ArmKinematics:
     def T_tool_to_base(self, q: np.ndarray) -> np.ndarray:
         return self.frame_pose(q, self.tool_frame)
 
+    def tool_positions(self, qs: np.ndarray) -> np.ndarray:
+        """Tool frame origins [m] in the base frame at configurations ``qs``, shape (K, n) -> (K, 3).
+
+        The same numbers as ``T_tool_to_base(q)[:3, 3]``, without computing every frame's placement.
+        """
+        model, data, fid = self.model, self.data, self.tool_frame
+        out = np.empty((len(qs), 3))
+        for k, q in enumerate(np.asarray(qs, dtype=float)):
+            pin.forwardKinematics(model, data, q)
+            out[k] = pin.updateFramePlacement(model, data, fid).translation
+        return out
+
     def T_camera_to_base(self, q: np.ndarray) -> np.ndarray:
         """Pose of the camera's optical frame (z forward, x right, y down) in the base frame."""
         return self.frame_pose(q, self.camera_frame)
@@ -113,7 +125,8 @@ class ArmKinematics:
         """
         target = pin.SE3(T_target_to_base[:3, :3], T_target_to_base[:3, 3])
         model, data, fid = self.model, self.data, self.tool_frame
-        q = np.clip(np.asarray(q_seed, dtype=float), self.lower, self.upper)
+        lower, upper = self.lower, self.upper
+        q = np.minimum(np.maximum(np.asarray(q_seed, dtype=float), lower), upper)  # np.clip, with less overhead
         for it in range(IK_MAX_ITERATIONS):
             pin.framesForwardKinematics(model, data, q)
             err_T = data.oMf[fid].actInv(target)  # target expressed in the current tool frame
@@ -126,7 +139,7 @@ class ArmKinematics:
             Jl = pin.Jlog6(err_T)
             Je = Jl @ J
             dq = Je.T @ np.linalg.solve(Je @ Je.T + IK_DAMPING * np.eye(6), err)
-            q = np.clip(q + dq, self.lower, self.upper)
+            q = np.minimum(np.maximum(q + dq, lower), upper)
         return None
 
     def solve_all(self, T_target_to_base: np.ndarray, seeds: list[np.ndarray] | None = None) -> list[IKSolution]:

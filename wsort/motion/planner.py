@@ -108,7 +108,7 @@ class Move:
         gripper_after: Gripper action at the end, or ``None``.
         gripper_s: Modelled gripper actuation time after the motion [s].
         route: How the path was found: ``"direct"``, ``"straight 0.03 m"``, ``"over 0.12 m"``, ``"rrt"``.
-        candidates: Grasp/place candidates considered.
+        candidates: Grasp/place candidates considered (for a place: not counting goals found colliding).
     """
 
     name: str
@@ -140,6 +140,9 @@ class _Candidate:
     lb: float
     yaw: float
     tops: dict[float, np.ndarray] = field(default_factory=dict)  # height above goal -> q
+    # False: the goal configuration collides; None: a place goal not checked yet (checked when the search
+    # reaches it); True: checked free, or not filtered (a grasp's goal is checked with its path)
+    free: bool | None = True
 
 
 @dataclass(frozen=True)
@@ -259,9 +262,15 @@ class MotionPlanner:
                                        f"{sy:.3f}) m", wrists)
             except UnreachableError:
                 continue
-            free = [c for c in got if not scene.in_collision(c.q_goal)]
-            n_free += bool(free)
-            cands.extend(free)
+            # a slot counts once one of its goals is collision-free; the goals after that one are checked
+            # only if the search reaches them (see _plan_best), colliding ones before it are dropped
+            for c in got:
+                c.free = None
+            for i, c in enumerate(got):
+                if self._goal_free(c, scene):
+                    n_free += 1
+                    cands.extend(got[i:])
+                    break
         cands.sort(key=lambda c: c.lb)
         if not cands:
             raise UnreachableError(f"placing on the {pad_color} pad", "no free slot reachable inside the joint "
@@ -446,6 +455,8 @@ class MotionPlanner:
                     break  # its lower bound already exceeds a found duration: it cannot win
                 if best is not None and cand.lb > best[0].lb * (1.0 + K.CANDIDATE_LB_SLACK):
                     break  # a free one is found and this bound is clearly worse: not worth a parametrization
+                if not self._goal_free(cand, scene):
+                    continue
                 try:
                     W, blends, verticals = self._waypoints(q_start, cand, straight_start, straight_end, extra,
                                                            transfer)
@@ -466,13 +477,21 @@ class MotionPlanner:
                     contacts.append(f"{route}: {check.contact}")
             if best is not None:
                 return self._move(name, q_start, best[0], best[1], len(cands))
-        if self.options.rrt:
-            plan_rrt = self._rrt(q_start, cands[0], scene, straight_start, straight_end)
+        first = next((c for c in cands if self._goal_free(c, scene)), None)
+        if self.options.rrt and first is not None:
+            plan_rrt = self._rrt(q_start, first, scene, straight_start, straight_end)
             if plan_rrt is not None:
-                return self._move(name, q_start, cands[0], plan_rrt, len(cands))
+                return self._move(name, q_start, first, plan_rrt, len(cands))
             contacts.append("rrt: no path")
         why = "; ".join((contacts + skipped)[:6])
         raise PlanningError(f"{name}: no collision-free path ({why})")
+
+    @staticmethod
+    def _goal_free(cand: _Candidate, scene: CollisionScene) -> bool:
+        """Whether the candidate's goal configuration is collision-free (checked once, when first needed)."""
+        if cand.free is None:
+            cand.free = not scene.in_collision(cand.q_goal)
+        return cand.free
 
     def _path(self, W: np.ndarray, blends: list[float], verticals: list[tuple[int, int, float]]
               ) -> tuple[BlendedPath, np.ndarray]:
@@ -507,8 +526,8 @@ class MotionPlanner:
         for bottom, top, h in verticals:
             p_bottom = self.kin.T_tool_to_base(W[bottom])[:3, 3]
             lo, hi = sorted((bottom, top))
-            for s in np.linspace(s_nodes[lo], s_nodes[hi], K.VERTICAL_CHECK_POINTS * (hi - lo)):
-                p = self.kin.T_tool_to_base(path(s))[:3, 3]
+            ss = np.linspace(s_nodes[lo], s_nodes[hi], K.VERTICAL_CHECK_POINTS * (hi - lo))
+            for p in self.kin.tool_positions(path(ss)):
                 if p[2] - p_bottom[2] > h + 1e-6:
                     continue  # in the blend part above the straight part
                 dev = math.hypot(p[0] - p_bottom[0], p[1] - p_bottom[1])
@@ -597,11 +616,16 @@ def _flips(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> list[np.ndarr
 
 
 def _unique(qs: list[np.ndarray]) -> list[np.ndarray]:
-    out: list[np.ndarray] = []
-    for q in qs:
-        if all(np.max(np.abs(q - o)) > 1e-6 for o in out):
-            out.append(q)
-    return out
+    """``qs`` without the configurations within 1e-6 rad (max-norm) of an earlier kept one."""
+    if not qs:
+        return []
+    Q = np.array(qs)
+    near = np.max(np.abs(Q[:, None, :] - Q[None, :, :]), axis=2) <= 1e-6  # (i, j): q_i close to q_j
+    kept: list[int] = []
+    for i in range(len(qs)):
+        if not near[i, kept].any():
+            kept.append(i)
+    return [qs[i] for i in kept]
 
 
 def _shortcut(path: list[np.ndarray], scene: CollisionScene, rng: np.random.Generator,
