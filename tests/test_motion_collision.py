@@ -94,3 +94,33 @@ def test_path_check_agrees_with_dense_sampling(setup) -> None:
         dense = scene.first_collision(path(np.linspace(0, path.length, 500)))
         if dense is not None:
             assert not scene.check_path(path, path.length).free
+
+
+def test_remembered_distances_give_the_exact_minimum(setup) -> None:
+    """The scene computes only the pair groups whose remembered bound could still be the closest: along a
+    random walk (carrying a cube among cubes) its clearance and contacts equal those of every pair."""
+    import pinocchio as pin
+
+    cell, kin, arm = setup
+    obs = cell_obstacles(cell) + [cube_obstacle(f"cube {p}", *cell.points[p], 0.3, cell.cube.edge) for p in "BCD"]
+    scene = CollisionScene(arm, obs, carried_cube(cell.cube.edge, 0.0115))
+    # the same pairs, every one computed: the scene's model with all pairs active
+    geom = scene._geom
+    full, data = pin.GeometryData(geom), arm.model.createData()
+    names = {ob.name for ob in obs}
+    share = np.array([1.0 if geom.geometryObjects[cp.second].name in names else 0.5 for cp in geom.collisionPairs])
+    assert 0 < np.sum(share == 0.5) < len(share)
+    rng = np.random.default_rng(3)
+    q = _q(kin, 0.2, 0.0, 0.05)
+    n_contacts = 0
+    for step in range(1500):
+        if step % 100 == 0:  # restart somewhere: a free pose above the table, or anywhere (often colliding)
+            q = _q(kin, 0.2, 0.0, 0.05) if step % 200 == 0 else rng.uniform(kin.lower, kin.upper)
+        q = np.clip(q + rng.normal(0.0, 0.01, q.shape), kin.lower, kin.upper)
+        pin.computeDistances(arm.model, data, geom, full, q)
+        d = np.array([r.min_distance for r in full.distanceResults])
+        assert scene.clearance(q) == pytest.approx(float(np.min(share * d)), abs=1e-12)
+        hit = scene.contact(q)
+        assert (hit is not None) == bool(np.min(d) <= 0.0)
+        n_contacts += hit is not None
+    assert 0 < n_contacts < 1500

@@ -120,6 +120,17 @@ class ArmCollisionModel:
         self.tool_joint = self.model.frames[tool].parentJoint
         self.M_tool_to_joint: pin.SE3 = self.model.frames[tool].placement
         self.self_pairs = self._self_pairs()
+        revolute = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"}
+        if self.nq != self.model.njoints - 1 or any(self.model.joints[j].shortname() not in revolute
+                                                    for j in range(1, self.model.njoints)):
+            raise ValueError("the lever bounds assume revolute joints with one coordinate each (q index = joint - 1)")
+        self._chains = [list(self.model.supports[j]) for j in range(self.model.njoints)]  # root .. joint
+        self._hops = [float(np.linalg.norm(self.model.jointPlacements[j].translation))
+                      for j in range(self.model.njoints)]  # [m] from the parent joint's origin
+        # per joint index: which coordinates move a body on that joint (the joints supporting it), (nq,)
+        self.moved_by = [np.isin(np.arange(1, self.model.njoints), chain) for chain in self._chains]
+        # per geometry object and joint: bound [m] on the distance from the joint's axis to the object
+        self.object_levers = np.array([self.object_lever(obj) for obj in self.geom.geometryObjects])
         self.lever = self._levers(robot)
 
     def _self_pairs(self) -> list[tuple[int, int]]:
@@ -133,6 +144,27 @@ class ArmCollisionModel:
                     continue
                 pairs.append((i, j))
         return pairs
+
+    def object_lever(self, obj: pin.GeometryObject) -> np.ndarray:
+        """Per joint, a bound [m] on the distance from the joint's axis to any point of ``obj`` (placed on
+        one of this model's joints), shape (nq,); zero for the joints that do not move it.
+
+        The distance from a revolute joint's axis is at most the distance from its origin (on the axis):
+        the distances between consecutive joint origins down to the object's joint (fixed by the joint
+        placements), plus the farthest corner of the object's local bounding box from its joint's origin.
+        """
+        out = np.zeros(self.nq)
+        if obj.parentJoint == 0:
+            return out
+        obj.geometry.computeLocalAABB()
+        lo, hi = obj.geometry.aabb_local.min_, obj.geometry.aabb_local.max_
+        corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+        M = obj.placement
+        reach = float(np.max(np.linalg.norm(corners @ M.rotation.T + M.translation, axis=1)))
+        chain = self._chains[obj.parentJoint]
+        for i, j in enumerate(chain[1:], start=1):
+            out[j - 1] = sum(self._hops[k] for k in chain[i + 1:]) + reach
+        return out
 
     def _levers(self, robot: RobotSpec) -> np.ndarray:
         """Per joint, a bound [m] on the distance from its axis to any point it moves.
@@ -189,9 +221,19 @@ class PathCheck:
 class CollisionScene:
     """The arm among given obstacles, optionally carrying a box and approaching a target cube.
 
-    Two coal pair sets are kept: pairs with one moving body (arm or carried box against obstacles and the
-    target) and pairs with two (arm self-collision, carried box against the arm), because their clearances
-    allow different steps along a path (see :meth:`check_path`).
+    Pairs have one moving body (arm or carried box against an obstacle or the target) or two (arm
+    self-collision, carried box against the arm); their clearances allow different steps along a path
+    (see :meth:`clearance`). The pairs are kept in small groups (per obstacle, the bodies on the tool
+    joint apart from the others; the self-collision pairs, the carried box's apart), each computed by one
+    pinocchio call with only its pairs active.
+
+    A group remembers its least distance and the configuration where it was computed. Between two
+    configurations ``q'`` and ``q`` no point of a body moves more than ``sum_j lever_j |q_j - q'_j|``
+    relative to the other body of its pair (per-body lever bounds, :func:`_relative_levers`), so the
+    group's least distance at ``q`` is at least the remembered one minus that bound. A query computes the
+    groups in order of these lower bounds and stops when the next one cannot be below the least distance
+    found: it returns the same minimum (and closest pair) as computing every pair. A remembered
+    penetration gives no bound (the argument is made for separated bodies): its group is recomputed.
 
     Args:
         arm: The arm's collision model.
@@ -224,14 +266,41 @@ class CollisionScene:
             env_pairs.extend((i, oid) for i in moving)
             if carried_id is not None and ob is not target:
                 env_pairs.append((carried_id, oid))
-        self._sets = []
-        for pairs in (env_pairs, self_pairs):
-            g = pin.GeometryModel()
-            for obj in gm.geometryObjects:
-                g.addGeometryObject(pin.GeometryObject(obj))
+        objects = gm.geometryObjects
+        parents = [obj.parentJoint for obj in objects]
+        # groups: per obstacle, the bodies on the tool joint (the fastest, and the nearest at a grasp or a
+        # release) apart from the others; the self-collision pairs, the carried box's apart
+        tool = arm.tool_joint
+        env_groups = _group(env_pairs, lambda a, b: (b, parents[a] == tool))
+        self_groups = _group(self_pairs, lambda a, b: (0, b == carried_id))
+        groups = [(pairs, 1.0) for pairs in env_groups] + [(pairs, 0.5) for pairs in self_groups]
+        levers = np.zeros((len(parents), arm.nq))  # per object and joint [m]: see ArmCollisionModel.object_lever
+        levers[:arm.n_arm_geoms] = arm.object_levers
+        if carried_id is not None:
+            levers[carried_id] = arm.object_lever(objects[carried_id])
+        moves = np.array([arm.moved_by[p] for p in parents])  # (object, joint): the joint moves the object
+        for pairs, _ in groups:
             for a, b in pairs:
-                g.addCollisionPair(pin.CollisionPair(a, b))
-            self._sets.append((g, pin.GeometryData(g)))
+                gm.addCollisionPair(pin.CollisionPair(a, b))
+        self._geom = gm
+        self._gdata = pin.GeometryData(gm)
+        n_objects = len(gm.geometryObjects)
+        self._masks: list[np.ndarray] = []  # per group: its pairs, as pinocchio's activation matrix
+        lever_rows = []
+        for pairs, share in groups:
+            mask = np.zeros((n_objects, n_objects), dtype=bool)
+            for a, b in pairs:
+                mask[min(a, b), max(a, b)] = True
+            self._masks.append(mask)
+            # the group's bound [m per rad] on how fast its step clearance changes: the largest of its pairs'
+            lever_rows.append(share * np.max(_relative_levers(levers, moves, pairs), axis=0))
+        self._share = [share for _, share in groups]  # step clearance = share * distance
+        self._n_env = len(env_groups)
+        self._lever = np.array(lever_rows).reshape(len(groups), arm.nq)
+        # the memory: per group, the configuration [rad] of its last query and its step clearance [m]
+        # there (-inf: nothing known, or a penetration, which bounds nothing)
+        self._q_at = np.zeros((len(groups), arm.nq))
+        self._c_at = np.full(len(groups), -math.inf)
         self.data = arm.model.createData()
         self.obstacles = tuple(obstacles)
         self.target = target
@@ -242,21 +311,26 @@ class CollisionScene:
         return self.contact(q) is not None
 
     def contact(self, q: np.ndarray) -> Contact | None:
-        """The closest penetrating pair at ``q``, or ``None``.
+        """The closest penetrating pair at ``q`` (a pair with an obstacle first, then arm self-contact),
+        or ``None``.
 
         Decided on coal distances (``computeDistances``), not on ``computeCollisions``: with this
         pinocchio/coal build the boolean query missed a 1.5 mm penetration of the carried cube into a
         neighbour that the distance query (and ``coal.collide`` itself) reported.
         """
         q = np.asarray(q, dtype=float)
-        for g, gd in self._sets:
-            if len(g.collisionPairs) == 0:
-                continue
-            k = pin.computeDistances(self.arm.model, self.data, g, gd, q)
-            if gd.distanceResults[k].min_distance <= 0.0:
-                cp = g.collisionPairs[k]
-                return Contact(_pretty(g.geometryObjects[cp.first].name), _pretty(g.geometryObjects[cp.second].name))
-        return None
+        lower = self._lower_bounds(q)
+        hits = []
+        for i in np.flatnonzero(lower <= 0.0).tolist():  # a group with a positive bound is separated
+            k, d = self._compute(i, q)
+            if d <= 0.0:
+                hits.append((i >= self._n_env, d, i, k))  # obstacle groups first, then the closest
+        if not hits:
+            return None
+        _, _, i, k = min(hits)
+        g = self._geom
+        cp = g.collisionPairs[k]
+        return Contact(_pretty(g.geometryObjects[cp.first].name), _pretty(g.geometryObjects[cp.second].name))
 
     def clearance(self, q: np.ndarray) -> float:
         """Step clearance [m] at ``q``: min(obstacle clearance, self clearance / 2).
@@ -265,13 +339,29 @@ class CollisionScene:
         an obstacle is still, two arm bodies may both move (hence the half).
         """
         q = np.asarray(q, dtype=float)
-        out = math.inf
-        for (g, gd), share in zip(self._sets, (1.0, 0.5), strict=True):
-            if len(g.collisionPairs) == 0:
-                continue
-            k = pin.computeDistances(self.arm.model, self.data, g, gd, q)
-            out = min(out, share * gd.distanceResults[k].min_distance)
-        return out
+        lower = self._lower_bounds(q)
+        order = np.argsort(lower, kind="stable").tolist()
+        best = math.inf
+        for i, bound in zip(order, lower[order].tolist(), strict=True):
+            if bound >= best:
+                break  # this group, and every later one, is no closer than the least step clearance found
+            best = min(best, self._share[i] * self._compute(i, q)[1])
+        return best
+
+    def _lower_bounds(self, q: np.ndarray) -> np.ndarray:
+        """Place the geometry at ``q``; per group, a lower bound [m] on its step clearance from its memory."""
+        pin.updateGeometryPlacements(self.arm.model, self.data, self._geom, self._gdata, q)
+        return self._c_at - (np.abs(self._q_at - q) * self._lever).sum(axis=1)
+
+    def _compute(self, i: int, q: np.ndarray) -> tuple[int, float]:
+        """Group ``i``'s closest pair and its coal distance [m] at ``q`` (placed there), remembered."""
+        gd = self._gdata
+        gd.setActiveCollisionPairs(self._geom, self._masks[i])
+        k = pin.computeDistances(self._geom, gd)
+        d = float(gd.distanceResults[k].min_distance)
+        self._q_at[i] = q
+        self._c_at[i] = self._share[i] * d if d > 0.0 else -math.inf
+        return k, d
 
     def check_path(self, path: Callable[[np.ndarray], np.ndarray], s_end: float,
                    floor: float = CHECK_RESOLUTION) -> PathCheck:
@@ -308,6 +398,28 @@ class CollisionScene:
             if c is not None:
                 return k, c
         return None
+
+
+def _group(pairs: Sequence[tuple[int, int]], key: Callable[[int, int], tuple[int, int]]
+           ) -> list[list[tuple[int, int]]]:
+    """``pairs`` grouped by ``key(a, b)``, groups and pairs in their first order."""
+    out: dict[tuple[int, int], list[tuple[int, int]]] = {}
+    for a, b in pairs:
+        out.setdefault(key(a, b), []).append((a, b))
+    return list(out.values())
+
+
+def _relative_levers(levers: np.ndarray, moves: np.ndarray, pairs: Sequence[tuple[int, int]]) -> np.ndarray:
+    """Per pair and joint, a bound [m per rad] on how fast the distance between the pair's objects
+    changes, shape (n_pairs, nq), from the objects' ``levers`` (:meth:`ArmCollisionModel.object_lever`)
+    and which joints move them (``moves``, shape (n_objects, nq)).
+
+    Joints that carry both objects move them together and do not change it (in the frame of their
+    deepest common joint only the joints below it move either): each object contributes its lever of
+    the joints that move it but not the other.
+    """
+    a, b = np.array(pairs, dtype=int).reshape(-1, 2).T
+    return np.where(moves[a] != moves[b], levers[a] + levers[b], 0.0)
 
 
 def _box(size: Sequence[float]) -> coal.Box:
