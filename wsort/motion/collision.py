@@ -230,7 +230,9 @@ class CollisionScene:
     A group remembers its least distance and the configuration where it was computed. Between two
     configurations ``q'`` and ``q`` no point of a body moves more than ``sum_j lever_j |q_j - q'_j|``
     relative to the other body of its pair (per-body lever bounds, :func:`_relative_levers`), so the
-    group's least distance at ``q`` is at least the remembered one minus that bound. A query computes the
+    group's least distance at ``q`` is at least the remembered one minus that bound (a remembered value
+    may also be a lower bound of the group's least distance, e.g. the least over several groups, and the
+    argument still holds). A query computes the
     groups in order of these lower bounds and stops when the next one cannot be below the least distance
     found: it returns the same minimum (and closest pair) as computing every pair. A remembered
     penetration gives no bound (the argument is made for separated bodies): its group is recomputed.
@@ -285,16 +287,18 @@ class CollisionScene:
         self._geom = gm
         self._gdata = pin.GeometryData(gm)
         n_objects = len(gm.geometryObjects)
-        self._masks: list[np.ndarray] = []  # per group: its pairs, as pinocchio's activation matrix
+        masks = []  # per group: its pairs, as pinocchio's activation matrix
         lever_rows = []
         for pairs, share in groups:
             mask = np.zeros((n_objects, n_objects), dtype=bool)
             for a, b in pairs:
                 mask[min(a, b), max(a, b)] = True
-            self._masks.append(mask)
+            masks.append(mask)
             # the group's bound [m per rad] on how fast its step clearance changes: the largest of its pairs'
             lever_rows.append(share * np.max(_relative_levers(levers, moves, pairs), axis=0))
-        self._share = [share for _, share in groups]  # step clearance = share * distance
+        self._masks = np.array(masks, dtype=bool).reshape(len(groups), n_objects, n_objects)
+        self._share = np.array([share for _, share in groups])  # step clearance = share * distance
+        self._share_list: list[float] = self._share.tolist()
         self._n_env = len(env_groups)
         self._lever = np.array(lever_rows).reshape(len(groups), arm.nq)
         # the memory: per group, the configuration [rad] of its last query and its step clearance [m]
@@ -319,9 +323,19 @@ class CollisionScene:
         neighbour that the distance query (and ``coal.collide`` itself) reported.
         """
         q = np.asarray(q, dtype=float)
-        lower = self._lower_bounds(q)
+        need = np.flatnonzero(self._lower_bounds(q) <= 0.0)  # a group with a positive bound is separated
+        if len(need) > 1:
+            # one call for all of them first (usually nothing touches): its least distance is a lower bound
+            # of each group's, remembered as such
+            gd = self._gdata
+            gd.setActiveCollisionPairs(self._geom, np.logical_or.reduce(self._masks[need]))
+            d_all = float(gd.distanceResults[pin.computeDistances(self._geom, gd)].min_distance)
+            if d_all > 0.0:
+                self._q_at[need] = q
+                self._c_at[need] = self._share[need] * d_all
+                return None
         hits = []
-        for i in np.flatnonzero(lower <= 0.0).tolist():  # a group with a positive bound is separated
+        for i in need.tolist():
             k, d = self._compute(i, q)
             if d <= 0.0:
                 hits.append((i >= self._n_env, d, i, k))  # obstacle groups first, then the closest
@@ -345,7 +359,7 @@ class CollisionScene:
         for i, bound in zip(order, lower[order].tolist(), strict=True):
             if bound >= best:
                 break  # this group, and every later one, is no closer than the least step clearance found
-            best = min(best, self._share[i] * self._compute(i, q)[1])
+            best = min(best, self._share_list[i] * self._compute(i, q)[1])
         return best
 
     def _lower_bounds(self, q: np.ndarray) -> np.ndarray:
@@ -360,7 +374,7 @@ class CollisionScene:
         k = pin.computeDistances(self._geom, gd)
         d = float(gd.distanceResults[k].min_distance)
         self._q_at[i] = q
-        self._c_at[i] = self._share[i] * d if d > 0.0 else -math.inf
+        self._c_at[i] = self._share_list[i] * d if d > 0.0 else -math.inf
         return k, d
 
     def check_path(self, path: Callable[[np.ndarray], np.ndarray], s_end: float,
