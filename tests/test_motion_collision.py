@@ -98,7 +98,7 @@ def test_path_check_agrees_with_dense_sampling(setup) -> None:
 
 def test_remembered_distances_give_the_exact_minimum(setup) -> None:
     """The scene computes only the pair groups whose remembered bound could still be the closest: along a
-    random walk (carrying a cube among cubes) its clearance and contacts equal those of every pair."""
+    random walk (carrying a cube among cubes) its clearance and collisions equal those of every pair."""
     import pinocchio as pin
 
     cell, kin, arm = setup
@@ -121,6 +121,6 @@ def test_remembered_distances_give_the_exact_minimum(setup) -> None:
         d = np.array([r.min_distance for r in full.distanceResults])
         assert scene.clearance(q) == pytest.approx(float(np.min(share * d)), abs=1e-12)
         hit = scene.contact(q)
-        assert (hit is not None) == bool(np.min(d) <= 0.0)
+        assert (hit is not None) == bool(np.min(d) <= 0.0) == scene.in_collision(q)
         n_contacts += hit is not None
     assert 0 < n_contacts < 1500

@@ -312,7 +312,20 @@ class CollisionScene:
 
     def in_collision(self, q: np.ndarray) -> bool:
         """True when configuration ``q`` [rad], shape (n,), collides (some pair's distance is <= 0)."""
-        return self.contact(q) is not None
+        q = np.asarray(q, dtype=float)
+        need = np.flatnonzero(self._lower_bounds(q) <= 0.0)  # a group with a positive bound is separated
+        return len(need) > 0 and self._least_distance(need, q) <= 0.0
+
+    def _least_distance(self, groups: np.ndarray, q: np.ndarray) -> float:
+        """The least coal distance [m] over ``groups`` at ``q`` (placed there), in one call; when positive,
+        remembered as a lower bound of each group's."""
+        gd = self._gdata
+        gd.setActiveCollisionPairs(self._geom, np.logical_or.reduce(self._masks[groups]))
+        d = float(gd.distanceResults[pin.computeDistances(self._geom, gd)].min_distance)
+        if d > 0.0:
+            self._q_at[groups] = q
+            self._c_at[groups] = self._share[groups] * d
+        return d
 
     def contact(self, q: np.ndarray) -> Contact | None:
         """The closest penetrating pair at ``q`` (a pair with an obstacle first, then arm self-contact),
@@ -324,16 +337,8 @@ class CollisionScene:
         """
         q = np.asarray(q, dtype=float)
         need = np.flatnonzero(self._lower_bounds(q) <= 0.0)  # a group with a positive bound is separated
-        if len(need) > 1:
-            # one call for all of them first (usually nothing touches): its least distance is a lower bound
-            # of each group's, remembered as such
-            gd = self._gdata
-            gd.setActiveCollisionPairs(self._geom, np.logical_or.reduce(self._masks[need]))
-            d_all = float(gd.distanceResults[pin.computeDistances(self._geom, gd)].min_distance)
-            if d_all > 0.0:
-                self._q_at[need] = q
-                self._c_at[need] = self._share[need] * d_all
-                return None
+        if len(need) > 1 and self._least_distance(need, q) > 0.0:  # one call first: usually nothing touches
+            return None
         hits = []
         for i in need.tolist():
             k, d = self._compute(i, q)
