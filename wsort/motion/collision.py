@@ -281,9 +281,11 @@ class CollisionScene:
         if carried_id is not None:
             levers[carried_id] = arm.object_lever(objects[carried_id])
         moves = np.array([arm.moved_by[p] for p in parents])  # (object, joint): the joint moves the object
-        for pairs, _ in groups:
+        self._group_of: list[int] = []  # per pair (in the model's order): its group
+        for i, (pairs, _) in enumerate(groups):
             for a, b in pairs:
                 gm.addCollisionPair(pin.CollisionPair(a, b))
+                self._group_of.append(i)
         self._geom = gm
         self._gdata = pin.GeometryData(gm)
         n_objects = len(gm.geometryObjects)
@@ -305,6 +307,7 @@ class CollisionScene:
         # there (-inf: nothing known, or a penetration, which bounds nothing)
         self._q_at = np.zeros((len(groups), arm.nq))
         self._c_at = np.full(len(groups), -math.inf)
+        self._touching = np.zeros(len(groups), dtype=bool)  # the group penetrated at its last query
         self.data = arm.model.createData()
         self.obstacles = tuple(obstacles)
         self.target = target
@@ -313,18 +316,31 @@ class CollisionScene:
     def in_collision(self, q: np.ndarray) -> bool:
         """True when configuration ``q`` [rad], shape (n,), collides (some pair's distance is <= 0)."""
         q = np.asarray(q, dtype=float)
-        need = np.flatnonzero(self._lower_bounds(q) <= 0.0)  # a group with a positive bound is separated
-        return len(need) > 0 and self._least_distance(need, q) <= 0.0
+        need = self._lower_bounds(q) <= 0.0  # a group with a positive bound is separated
+        # the groups that touched at their last query first, one by one (nearby queries often repeat it)
+        for i in np.flatnonzero(need & self._touching).tolist():
+            if self._compute(i, q)[1] <= 0.0:
+                return True
+            need[i] = False
+        rest = np.flatnonzero(need)
+        return len(rest) > 0 and self._least_distance(rest, q) <= 0.0
 
     def _least_distance(self, groups: np.ndarray, q: np.ndarray) -> float:
         """The least coal distance [m] over ``groups`` at ``q`` (placed there), in one call; when positive,
         remembered as a lower bound of each group's."""
         gd = self._gdata
         gd.setActiveCollisionPairs(self._geom, np.logical_or.reduce(self._masks[groups]))
-        d = float(gd.distanceResults[pin.computeDistances(self._geom, gd)].min_distance)
+        k = pin.computeDistances(self._geom, gd)
+        d = float(gd.distanceResults[k].min_distance)
         if d > 0.0:
             self._q_at[groups] = q
             self._c_at[groups] = self._share[groups] * d
+            self._touching[groups] = False
+        else:  # the closest pair's group penetrates
+            i = self._group_of[k]
+            self._q_at[i] = q
+            self._c_at[i] = -math.inf
+            self._touching[i] = True
         return d
 
     def contact(self, q: np.ndarray) -> Contact | None:
@@ -380,6 +396,7 @@ class CollisionScene:
         d = float(gd.distanceResults[k].min_distance)
         self._q_at[i] = q
         self._c_at[i] = self._share_list[i] * d if d > 0.0 else -math.inf
+        self._touching[i] = d <= 0.0
         return k, d
 
     def check_path(self, path: Callable[[np.ndarray], np.ndarray], s_end: float,
