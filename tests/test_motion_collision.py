@@ -110,6 +110,9 @@ def test_remembered_distances_give_the_exact_minimum(setup) -> None:
     names = {ob.name for ob in obs}
     share = np.array([1.0 if geom.geometryObjects[cp.second].name in names else 0.5 for cp in geom.collisionPairs])
     assert 0 < np.sum(share == 0.5) < len(share)
+    # every pair of the model belongs to exactly one group, the one the scene maps it to
+    assert scene._masks.sum() == len(geom.collisionPairs)
+    assert all(scene._masks[g, cp.first, cp.second] for cp, g in zip(geom.collisionPairs, scene._group_of, strict=True))
     rng = np.random.default_rng(3)
     q = _q(kin, 0.2, 0.0, 0.05)
     n_contacts = 0

@@ -129,9 +129,8 @@ class ArmCollisionModel:
                       for j in range(self.model.njoints)]  # [m] from the parent joint's origin
         # per joint index: which coordinates move a body on that joint (the joints supporting it), (nq,)
         self.moved_by = [np.isin(np.arange(1, self.model.njoints), chain) for chain in self._chains]
-        # per geometry object and joint: bound [m] on the distance from the joint's axis to the object
-        self.object_levers = np.array([self.object_lever(obj) for obj in self.geom.geometryObjects])
         self.lever = self._levers(robot)
+        self._parts: dict[CarriedBox | None, _ArmPart] = {}
 
     def _self_pairs(self) -> list[tuple[int, int]]:
         parents = self.model.parents
@@ -144,6 +143,12 @@ class ArmCollisionModel:
                     continue
                 pairs.append((i, j))
         return pairs
+
+    def scene_part(self, carried: CarriedBox | None) -> _ArmPart:
+        """The arm's share of a :class:`CollisionScene` carrying ``carried`` (cached per box)."""
+        if carried not in self._parts:
+            self._parts[carried] = _ArmPart.build(self, carried)
+        return self._parts[carried]
 
     def object_lever(self, obj: pin.GeometryObject) -> np.ndarray:
         """Per joint, a bound [m] on the distance from the joint's axis to any point of ``obj`` (placed on
@@ -178,6 +183,51 @@ class ArmCollisionModel:
         hops = [float(np.linalg.norm(origins[k + 1] - origins[k])) for k in range(len(origins) - 1)]
         tool_hop = float(np.linalg.norm(self.M_tool_to_joint.translation))
         return np.array([sum(hops[j:]) + tool_hop + GRIPPER_REACH for j in range(len(origins))])
+
+
+@dataclass(frozen=True)
+class _ArmPart:
+    """What every scene of one arm and carried box shares.
+
+    Attributes:
+        model: Geometry model of the arm's objects, then the carried box (if any); no pairs.
+        carried_id: Index of the carried box, or ``None``.
+        off_tool: Moving objects not on the tool joint (paired with each obstacle).
+        on_tool: Objects on the tool joint, carried box excluded (paired with each obstacle).
+        self_groups: Self-collision pair groups: arm links, then the carried box against the arm.
+        levers: Per object and joint, :meth:`ArmCollisionModel.object_lever` [m], shape (n_objects, nq).
+        moves: Per object and joint, whether the joint moves the object, shape (n_objects, nq).
+    """
+
+    model: pin.GeometryModel
+    carried_id: int | None
+    off_tool: list[int]
+    on_tool: list[int]
+    self_groups: list[list[tuple[int, int]]]
+    levers: np.ndarray
+    moves: np.ndarray
+
+    @staticmethod
+    def build(arm: ArmCollisionModel, carried: CarriedBox | None) -> _ArmPart:
+        gm = pin.GeometryModel()
+        for obj in arm.geom.geometryObjects:
+            gm.addGeometryObject(pin.GeometryObject(obj))
+        parents = [obj.parentJoint for obj in gm.geometryObjects]
+        moving = [i for i in range(arm.n_arm_geoms) if parents[i] != 0]
+        groups = [list(arm.self_pairs)]
+        carried_id = None
+        if carried is not None:
+            M = arm.M_tool_to_joint * pin.SE3(np.eye(3), np.array([carried.offset, 0.0, 0.0]))
+            carried_id = gm.addGeometryObject(pin.GeometryObject("carried cube", arm.tool_joint, M,
+                                                                 _box(carried.size)))
+            parents.append(arm.tool_joint)
+            near = (arm.tool_joint, arm.model.parents[arm.tool_joint])  # the gripper and wrist hold it
+            groups.append([(i, carried_id) for i in moving if parents[i] not in near]
+                          + [(i, carried_id) for i in range(arm.n_arm_geoms) if parents[i] == 0])
+        levers = np.array([arm.object_lever(obj) for obj in gm.geometryObjects]).reshape(len(parents), arm.nq)
+        moves = np.array([arm.moved_by[p] for p in parents]).reshape(len(parents), arm.nq)
+        return _ArmPart(gm, carried_id, [i for i in moving if parents[i] != arm.tool_joint],
+                        [i for i in moving if parents[i] == arm.tool_joint], [g for g in groups if g], levers, moves)
 
 
 @cache
@@ -248,61 +298,44 @@ class CollisionScene:
     def __init__(self, arm: ArmCollisionModel, obstacles: Sequence[Obstacle], carried: CarriedBox | None = None,
                  target: Obstacle | None = None) -> None:
         self.arm = arm
-        gm = pin.GeometryModel()
-        for obj in arm.geom.geometryObjects:
-            gm.addGeometryObject(pin.GeometryObject(obj))
-        moving = [i for i in range(arm.n_arm_geoms) if gm.geometryObjects[i].parentJoint != 0]
-        self_pairs = list(arm.self_pairs)
-        env_pairs: list[tuple[int, int]] = []
-        carried_id = None
-        if carried is not None:
-            M = arm.M_tool_to_joint * pin.SE3(np.eye(3), np.array([carried.offset, 0.0, 0.0]))
-            carried_id = gm.addGeometryObject(pin.GeometryObject("carried cube", arm.tool_joint, M,
-                                                                 _box(carried.size)))
-            near = (arm.tool_joint, arm.model.parents[arm.tool_joint])  # the gripper and wrist hold it
-            self_pairs += [(i, carried_id) for i in moving if gm.geometryObjects[i].parentJoint not in near]
-            self_pairs += [(i, carried_id) for i in range(arm.n_arm_geoms) if gm.geometryObjects[i].parentJoint == 0]
+        part = arm.scene_part(carried)
+        gm = part.model.copy()  # the arm's objects (and the carried box); the obstacles are added here
+        # groups of pairs: per obstacle, the bodies on the tool joint (the fastest, and the nearest at a
+        # grasp or a release) apart from the others; the self-collision pairs, the carried box's apart
+        groups: list[tuple[list[tuple[int, int]], float]] = []
         for ob in list(obstacles) + ([target] if target is not None else []):
             oid = gm.addGeometryObject(pin.GeometryObject(ob.name, 0, pin.SE3(ob.T_box_to_base()),
                                                           _box(ob.size)))
-            env_pairs.extend((i, oid) for i in moving)
-            if carried_id is not None and ob is not target:
-                env_pairs.append((carried_id, oid))
-        objects = gm.geometryObjects
-        parents = [obj.parentJoint for obj in objects]
-        # groups: per obstacle, the bodies on the tool joint (the fastest, and the nearest at a grasp or a
-        # release) apart from the others; the self-collision pairs, the carried box's apart
-        tool = arm.tool_joint
-        env_groups = _group(env_pairs, lambda a, b: (b, parents[a] == tool))
-        self_groups = _group(self_pairs, lambda a, b: (0, b == carried_id))
-        groups = [(pairs, 1.0) for pairs in env_groups] + [(pairs, 0.5) for pairs in self_groups]
-        levers = np.zeros((len(parents), arm.nq))  # per object and joint [m]: see ArmCollisionModel.object_lever
-        levers[:arm.n_arm_geoms] = arm.object_levers
-        if carried_id is not None:
-            levers[carried_id] = arm.object_lever(objects[carried_id])
-        moves = np.array([arm.moved_by[p] for p in parents])  # (object, joint): the joint moves the object
-        self._group_of: list[int] = []  # per pair (in the model's order): its group
-        for i, (pairs, _) in enumerate(groups):
-            for a, b in pairs:
-                gm.addCollisionPair(pin.CollisionPair(a, b))
-                self._group_of.append(i)
+            on_tool = part.on_tool + ([part.carried_id] if part.carried_id is not None and ob is not target else [])
+            groups += [([(i, oid) for i in part.off_tool], 1.0), ([(i, oid) for i in on_tool], 1.0)]
+        groups = [g for g in groups if g[0]]
+        self._n_env = len(groups)
+        groups += [(pairs, 0.5) for pairs in part.self_groups]
+        pairs = [p for g, _ in groups for p in g]
+        first, second = (np.array(pairs, dtype=int).reshape(-1, 2).T if pairs else (np.zeros(0, int),) * 2)
+        lo, hi = np.minimum(first, second), np.maximum(first, second)
+        sizes = [len(g) for g, _ in groups]
+        group = np.repeat(np.arange(len(groups)), sizes)
+        n_objects = len(gm.geometryObjects)
+        self._masks = np.zeros((len(groups), n_objects, n_objects), dtype=bool)  # per group: its pairs
+        self._masks[group, lo, hi] = True
+        gm.setCollisionPairs(np.any(self._masks, axis=0))  # every pair, in the order (lo, hi) row-major
+        self._group_of: list[int] = group[np.lexsort((hi, lo))].tolist()  # per pair of the model: its group
         self._geom = gm
         self._gdata = pin.GeometryData(gm)
-        n_objects = len(gm.geometryObjects)
-        masks = []  # per group: its pairs, as pinocchio's activation matrix
-        lever_rows = []
-        for pairs, share in groups:
-            mask = np.zeros((n_objects, n_objects), dtype=bool)
-            for a, b in pairs:
-                mask[min(a, b), max(a, b)] = True
-            masks.append(mask)
-            # the group's bound [m per rad] on how fast its step clearance changes: the largest of its pairs'
-            lever_rows.append(share * np.max(_relative_levers(levers, moves, pairs), axis=0))
-        self._masks = np.array(masks, dtype=bool).reshape(len(groups), n_objects, n_objects)
         self._share = np.array([share for _, share in groups])  # step clearance = share * distance
         self._share_list: list[float] = self._share.tolist()
-        self._n_env = len(env_groups)
-        self._lever = np.array(lever_rows).reshape(len(groups), arm.nq)
+        # per group, the bound [m per rad] on how fast its step clearance changes: the largest of its pairs'
+        levers = np.zeros((n_objects, arm.nq))  # per object and joint [m]: see ArmCollisionModel.object_lever
+        levers[:len(part.levers)] = part.levers
+        moves = np.zeros((n_objects, arm.nq), dtype=bool)  # (object, joint): the joint moves the object
+        moves[:len(part.moves)] = part.moves
+        if pairs:
+            rel = _relative_levers(levers, moves, pairs)
+            starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+            self._lever = self._share[:, None] * np.maximum.reduceat(rel, starts, axis=0)
+        else:
+            self._lever = np.zeros((0, arm.nq))
         # the memory: per group, the configuration [rad] of its last query and its step clearance [m]
         # there (-inf: nothing known, or a penetration, which bounds nothing)
         self._q_at = np.zeros((len(groups), arm.nq))
@@ -434,15 +467,6 @@ class CollisionScene:
             if c is not None:
                 return k, c
         return None
-
-
-def _group(pairs: Sequence[tuple[int, int]], key: Callable[[int, int], tuple[int, int]]
-           ) -> list[list[tuple[int, int]]]:
-    """``pairs`` grouped by ``key(a, b)``, groups and pairs in their first order."""
-    out: dict[tuple[int, int], list[tuple[int, int]]] = {}
-    for a, b in pairs:
-        out.setdefault(key(a, b), []).append((a, b))
-    return list(out.values())
 
 
 def _relative_levers(levers: np.ndarray, moves: np.ndarray, pairs: Sequence[tuple[int, int]]) -> np.ndarray:
