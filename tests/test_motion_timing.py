@@ -119,3 +119,24 @@ def test_violating_parametrization_is_retimed_within_limits_or_rejected(monkeypa
     monkeypatch.setattr(timing, "_toppra_speeds", lambda *a, **k: real(*a, **k) + 0.5)
     with pytest.raises(PlanningError, match="exceeds its limits"):
         time_path(W, vmax, amax, RATE)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_lean_toppra_gives_toppras_numbers(seed: int) -> None:
+    """The tight-loop TOPPRA returns exactly what toppra's own passes return (controllable sets, speeds)."""
+    from wsort.motion._toppra import LeanTOPPRA, toppra
+    from wsort.motion.timing import _constraints
+
+    rng = np.random.default_rng(seed)
+    W = np.cumsum(rng.uniform(-0.8, 0.8, (int(rng.integers(2, 6)), 6)), axis=0)
+    path = BlendedPath(W, [0.5] * (len(W) - 2))
+    vel, acc = _constraints(tuple(rng.uniform(0.5, 2.0, 6).tolist()), tuple(rng.uniform(1.0, 4.0, 6).tolist()))
+    out = []
+    for cls in (toppra.algorithm.TOPPRA, LeanTOPPRA):
+        algo = cls([vel, acc], path, gridpoints=path.gridpoints(), solver_wrapper="seidel",
+                   parametrizer="ParametrizeConstAccel")
+        algo.compute_parameterization(0.0, 0.0)
+        out.append(algo.problem_data)
+    assert out[1].return_code == out[0].return_code == toppra.algorithm.ParameterizationReturnCode.Ok
+    np.testing.assert_array_equal(out[1].sd_vec, out[0].sd_vec)
+    np.testing.assert_array_equal(out[1].K, out[0].K)

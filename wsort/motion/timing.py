@@ -28,7 +28,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from wsort.errors import PlanningError
-from wsort.motion._toppra import toppra
+from wsort.motion._toppra import LeanTOPPRA, toppra
 from wsort.motion.constants import LIMIT_RETRY_ROOM, LIMIT_RETRY_SCALES, MIN_PATH_LENGTH, TOPPRA_ACCEL_HEADROOM
 from wsort.motion.limits import LimitReport, check_limits
 from wsort.motion.path import Blend, BlendedPath, merge_waypoints
@@ -157,8 +157,8 @@ def _constraints(vmax: tuple[float, ...], amax: tuple[float, ...]) -> tuple[topp
 def _toppra_speeds(path: BlendedPath, grid: np.ndarray, vmax: np.ndarray, amax: np.ndarray) -> np.ndarray | None:
     """Path speeds ``sd`` [1/s] at ``grid`` from TOPP-RA, starting and ending at rest; None on failure."""
     vel, acc = _constraints(tuple(vmax.tolist()), tuple(amax.tolist()))
-    algo = toppra.algorithm.TOPPRA([vel, acc], path, gridpoints=grid, solver_wrapper="seidel",
-                                   parametrizer="ParametrizeConstAccel")
+    algo = LeanTOPPRA([vel, acc], path, gridpoints=grid, solver_wrapper="seidel",
+                        parametrizer="ParametrizeConstAccel")
     try:
         algo.compute_parameterization(0.0, 0.0)
     except Exception as exc:  # toppra raises bare exceptions from its solvers
