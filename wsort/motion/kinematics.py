@@ -22,6 +22,7 @@ IK_ROTATION_TOL = 1e-6  # [rad] convergence threshold on the orientation error
 IK_MAX_ITERATIONS = 60
 IK_DAMPING = 1e-4  # Levenberg-Marquardt damping of the least-squares step
 DUPLICATE_TOL = 1e-3  # [rad] two IK solutions closer than this (max-norm) are one branch
+_DAMPING = IK_DAMPING * np.eye(6)
 
 
 def top_down_rotation(yaw: float) -> np.ndarray:
@@ -127,18 +128,19 @@ class ArmKinematics:
         model, data, fid = self.model, self.data, self.tool_frame
         lower, upper = self.lower, self.upper
         q = np.minimum(np.maximum(np.asarray(q_seed, dtype=float), lower), upper)  # np.clip, with less overhead
+        target_p = target.translation
         for it in range(IK_MAX_ITERATIONS):
-            pin.framesForwardKinematics(model, data, q)
-            err_T = data.oMf[fid].actInv(target)  # target expressed in the current tool frame
+            pin.forwardKinematics(model, data, q)
+            M = pin.updateFramePlacement(model, data, fid)  # (only the tool frame is needed)
+            err_T = M.actInv(target)  # target expressed in the current tool frame
             err = pin.log6(err_T).vector
-            pos_err = float(np.linalg.norm(target.translation - data.oMf[fid].translation))
+            pos_err = float(np.linalg.norm(target_p - M.translation))
             rot_err = float(np.linalg.norm(err[3:]))
             if pos_err < IK_POSITION_TOL and rot_err < IK_ROTATION_TOL:
                 return IKSolution(q, pos_err, rot_err, it)
             J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL)
-            Jl = pin.Jlog6(err_T)
-            Je = Jl @ J
-            dq = Je.T @ np.linalg.solve(Je @ Je.T + IK_DAMPING * np.eye(6), err)
+            Je = pin.Jlog6(err_T) @ J
+            dq = Je.T @ np.linalg.solve(Je @ Je.T + _DAMPING, err)
             q = np.minimum(np.maximum(q + dq, lower), upper)
         return None
 

@@ -333,23 +333,23 @@ class MotionPlanner:
                 variants = list(wrists) if wrists is not None else [q[5]]
             else:
                 variants = [_wrap(q[5] - (yw - yaw0)) for yw in yaws]  # tool yaw + d <=> wrist rotate - d
-            for w in variants:
-                v = q.copy()
-                v[5] = w
-                if self.kin.within_limits(v):
-                    qs.append(v)
+            rows = np.repeat(q[None, :], len(variants), axis=0)
+            rows[:, 5] = variants
+            lo, hi = self.kin.lower - 1e-9, self.kin.upper + 1e-9  # as kin.within_limits
+            qs.extend(rows[k] for k in np.flatnonzero(np.all((rows >= lo) & (rows <= hi), axis=1)))
         qs = _unique(qs)
         # verify the branch algebra once per goal by forward kinematics (cheap, and it catches a URDF change)
-        good = []
+        good, poses = [], []
         for q in qs:
             T = self.kin.T_tool_to_base(q)
             if np.linalg.norm(T[:3, 3] - (x, y, z)) < 1e-5 and T[2, 0] < -1 + 1e-6:
                 good.append(q)
+                poses.append(T)
         if not good:
             raise UnreachableError(what, "no inverse-kinematics branch inside the joint limits")
         lbs = lower_bound_many(q_start, np.array(good), self.vmax, self.amax)
         order = np.argsort(lbs)
-        return [_Candidate(good[i], float(lbs[i]), _yaw_of(self.kin.T_tool_to_base(good[i]))) for i in order]
+        return [_Candidate(good[i], float(lbs[i]), _yaw_of(poses[i])) for i in order]
 
     def _ik(self, T: np.ndarray, q_near: np.ndarray, what: str) -> np.ndarray:
         """IK from a few good seeds first (the start with its waist turned to the target, the elbow-up
