@@ -194,7 +194,8 @@ class _ArmPart:
         carried_id: Index of the carried box, or ``None``.
         off_tool: Moving objects not on the tool joint (paired with each obstacle).
         on_tool: Objects on the tool joint, carried box excluded (paired with each obstacle).
-        self_groups: Self-collision pair groups: arm links, then the carried box against the arm.
+        self_groups: Self-collision pair groups: arm links by the joints of their two bodies, then the
+            carried box against the arm.
         levers: Per object and joint, :meth:`ArmCollisionModel.object_lever` [m], shape (n_objects, nq).
         moves: Per object and joint, whether the joint moves the object, shape (n_objects, nq).
     """
@@ -214,7 +215,10 @@ class _ArmPart:
             gm.addGeometryObject(pin.GeometryObject(obj))
         parents = [obj.parentJoint for obj in gm.geometryObjects]
         moving = [i for i in range(arm.n_arm_geoms) if parents[i] != 0]
-        groups = [list(arm.self_pairs)]
+        by_joints: dict[tuple[int, int], list[tuple[int, int]]] = {}  # arm self pairs, by their two joints
+        for a, b in arm.self_pairs:
+            by_joints.setdefault((parents[a], parents[b]), []).append((a, b))
+        groups = list(by_joints.values())
         carried_id = None
         if carried is not None:
             M = arm.M_tool_to_joint * pin.SE3(np.eye(3), np.array([carried.offset, 0.0, 0.0]))
@@ -419,7 +423,7 @@ class CollisionScene:
     def _lower_bounds(self, q: np.ndarray) -> np.ndarray:
         """Place the geometry at ``q``; per group, a lower bound [m] on its step clearance from its memory."""
         pin.updateGeometryPlacements(self.arm.model, self.data, self._geom, self._gdata, q)
-        return self._c_at - (np.abs(self._q_at - q) * self._lever).sum(axis=1)
+        return self._c_at - np.einsum("ij,ij->i", np.abs(self._q_at - q), self._lever)
 
     def _compute(self, i: int, q: np.ndarray) -> tuple[int, float]:
         """Group ``i``'s closest pair and its coal distance [m] at ``q`` (placed there), remembered."""
