@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
-from functools import cache
+from functools import cache, lru_cache
 
 import coal
 import numpy as np
@@ -308,8 +308,7 @@ class CollisionScene:
         # grasp or a release) apart from the others; the self-collision pairs, the carried box's apart
         groups: list[tuple[list[tuple[int, int]], float]] = []
         for ob in list(obstacles) + ([target] if target is not None else []):
-            oid = gm.addGeometryObject(pin.GeometryObject(ob.name, 0, pin.SE3(ob.T_box_to_base()),
-                                                          _box(ob.size)))
+            oid = gm.addGeometryObject(_obstacle_object(ob))
             on_tool = part.on_tool + ([part.carried_id] if part.carried_id is not None and ob is not target else [])
             groups += [([(i, oid) for i in part.off_tool], 1.0), ([(i, oid) for i in on_tool], 1.0)]
         groups = [g for g in groups if g[0]]
@@ -484,6 +483,13 @@ def _relative_levers(levers: np.ndarray, moves: np.ndarray, pairs: Sequence[tupl
     """
     a, b = np.array(pairs, dtype=int).reshape(-1, 2).T
     return np.where(moves[a] != moves[b], levers[a] + levers[b], 0.0)
+
+
+@lru_cache(maxsize=256)
+def _obstacle_object(ob: Obstacle) -> pin.GeometryObject:
+    """The obstacle as a geometry object fixed in the base frame (cached: scenes share their obstacles;
+    a model adds a copy of it, sharing the immutable box)."""
+    return pin.GeometryObject(ob.name, 0, pin.SE3(ob.T_box_to_base()), _box(ob.size))
 
 
 def _box(size: Sequence[float]) -> coal.Box:

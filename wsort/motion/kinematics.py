@@ -134,8 +134,9 @@ class ArmKinematics:
             M = pin.updateFramePlacement(model, data, fid)  # (only the tool frame is needed)
             err_T = M.actInv(target)  # target expressed in the current tool frame
             err = pin.log6(err_T).vector
-            pos_err = float(np.linalg.norm(target_p - M.translation))
-            rot_err = float(np.linalg.norm(err[3:]))
+            dp, dr = target_p - M.translation, err[3:]
+            pos_err = math.sqrt(dp.dot(dp))  # what np.linalg.norm computes, with less overhead
+            rot_err = math.sqrt(dr.dot(dr))
             if pos_err < IK_POSITION_TOL and rot_err < IK_ROTATION_TOL:
                 return IKSolution(q, pos_err, rot_err, it)
             J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL)
