@@ -32,6 +32,7 @@ from wsort.config import Cell, RobotSpec
 from wsort.motion.constants import CARRIED_SHRINK, CHECK_RESOLUTION, CUBE_INFLATION, TABLE_MARGIN
 
 GRIPPER_REACH = 0.07  # [m] how far beyond the tool frame arm geometry or a carried cube can reach (lever bound)
+_PAIRWISE = 3  # a group of at most this many pairs is computed pair by pair (else: activated, one call)
 
 
 @dataclass(frozen=True)
@@ -324,6 +325,9 @@ class CollisionScene:
         self._masks[group, lo, hi] = True
         gm.setCollisionPairs(np.any(self._masks, axis=0))  # every pair, in the order (lo, hi) row-major
         self._group_of: list[int] = group[np.lexsort((hi, lo))].tolist()  # per pair of the model: its group
+        self._pairs_of: list[list[int]] = [[] for _ in groups]  # per group: its pairs' indices in the model
+        for k, i in enumerate(self._group_of):
+            self._pairs_of[i].append(k)
         self._geom = gm
         self._gdata = pin.GeometryData(gm)
         self._share = np.array([share for _, share in groups])  # step clearance = share * distance
@@ -426,10 +430,19 @@ class CollisionScene:
 
     def _compute(self, i: int, q: np.ndarray) -> tuple[int, float]:
         """Group ``i``'s closest pair and its coal distance [m] at ``q`` (placed there), remembered."""
-        gd = self._gdata
-        gd.setActiveCollisionPairs(self._geom, self._masks[i])
-        k = pin.computeDistances(self._geom, gd)
-        d = float(gd.distanceResults[k].min_distance)
+        geom, gd = self._geom, self._gdata
+        pairs = self._pairs_of[i]
+        if len(pairs) <= _PAIRWISE:  # a few pairs: one call each is cheaper than activating the group
+            k, d = pairs[0], pin.computeDistance(geom, gd, pairs[0]).min_distance
+            for j in pairs[1:]:
+                dj = pin.computeDistance(geom, gd, j).min_distance
+                if dj < d:
+                    k, d = j, dj
+        else:
+            gd.setActiveCollisionPairs(geom, self._masks[i])
+            k = pin.computeDistances(geom, gd)
+            d = gd.distanceResults[k].min_distance
+        d = float(d)
         self._q_at[i] = q
         self._c_at[i] = self._share_list[i] * d if d > 0.0 else -math.inf
         self._touching[i] = d <= 0.0
