@@ -92,8 +92,9 @@ class ArmKinematics:
     def frame_pose(self, q: np.ndarray, frame: str | int) -> np.ndarray:
         """T_frame_to_base [m], shape (4, 4), at configuration ``q``."""
         fid = frame if isinstance(frame, int) else self.model.getFrameId(frame)
-        pin.framesForwardKinematics(self.model, self.data, np.asarray(q, dtype=float))
-        return self.data.oMf[fid].homogeneous.copy()
+        pin.forwardKinematics(self.model, self.data, np.asarray(q, dtype=float))
+        return pin.updateFramePlacement(self.model, self.data, fid).homogeneous  # (only this frame: the same
+        # product as framesForwardKinematics makes for it)
 
     def T_tool_to_base(self, q: np.ndarray) -> np.ndarray:
         return self.frame_pose(q, self.tool_frame)
