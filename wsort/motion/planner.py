@@ -621,6 +621,8 @@ def _unique(qs: list[np.ndarray]) -> list[np.ndarray]:
         return []
     Q = np.array(qs)
     near = np.max(np.abs(Q[:, None, :] - Q[None, :, :]), axis=2) <= 1e-6  # (i, j): q_i close to q_j
+    if not np.tril(near, -1).any():  # (the usual case) none is close to an earlier one: all are kept
+        return list(qs)
     kept: list[int] = []
     for i in range(len(qs)):
         if not near[i, kept].any():
