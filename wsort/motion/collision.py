@@ -3,7 +3,7 @@
 The planner never reads the simulator: the table, the pads, the other cubes (from camera detections,
 inflated by a margin) and any extra boxes are passed in as :class:`Obstacle` boxes. The arm is the
 URDF's collision geometry (primitive boxes and cylinders) in a Pinocchio geometry model with the fingers
-locked at the approach opening, checked by coal (through ``pinocchio.computeCollisions``):
+locked at the approach opening, checked on coal distances (through pinocchio's distance queries):
 
 * arm links against every obstacle (the fixed base is not: it stands on the table);
 * non-adjacent arm links against each other (parent-child pairs always touch at their joint);
@@ -14,7 +14,9 @@ locked at the approach opening, checked by coal (through ``pinocchio.computeColl
 A path is checked by conservative advancement (:meth:`CollisionScene.check_path`): the clearance at one
 configuration, divided by a per-joint lever-arm bound on how fast arm points move, says how far along
 the path the next check can be; the step never falls below ``CHECK_RESOLUTION``, which obstacle margins
-must exceed.
+must exceed. A scene remembers its pair groups' distances and recomputes only those that per-body lever
+bounds cannot show to be farther than the closest one (:class:`CollisionScene`): the same answers as
+computing every pair, for a fraction of the distance queries.
 """
 
 from __future__ import annotations
@@ -278,19 +280,20 @@ class CollisionScene:
 
     Pairs have one moving body (arm or carried box against an obstacle or the target) or two (arm
     self-collision, carried box against the arm); their clearances allow different steps along a path
-    (see :meth:`clearance`). The pairs are kept in small groups (per obstacle, the bodies on the tool
-    joint apart from the others; the self-collision pairs, the carried box's apart), each computed by one
-    pinocchio call with only its pairs active.
+    (see :meth:`clearance`). The pairs are kept in small groups: per obstacle, the bodies on the tool
+    joint apart from the others; arm self-collision pairs by the joints of their two bodies; the carried
+    box against the arm. A group is computed in one pinocchio call with only its pairs active (pair by
+    pair when it has at most ``_PAIRWISE``).
 
     A group remembers its least distance and the configuration where it was computed. Between two
     configurations ``q'`` and ``q`` no point of a body moves more than ``sum_j lever_j |q_j - q'_j|``
     relative to the other body of its pair (per-body lever bounds, :func:`_relative_levers`), so the
-    group's least distance at ``q`` is at least the remembered one minus that bound (a remembered value
-    may also be a lower bound of the group's least distance, e.g. the least over several groups, and the
-    argument still holds). A query computes the
-    groups in order of these lower bounds and stops when the next one cannot be below the least distance
-    found: it returns the same minimum (and closest pair) as computing every pair. A remembered
-    penetration gives no bound (the argument is made for separated bodies): its group is recomputed.
+    group's least distance at ``q`` is at least the remembered one minus that bound. (A remembered value
+    may also be a lower bound of the group's least distance, e.g. the least over several groups: the
+    argument still holds.) A query computes the groups in order of these lower bounds and stops when the
+    next one cannot be below the least distance found: it returns the same minimum (and closest pair) as
+    computing every pair. A remembered penetration gives no bound (the argument is made for separated
+    bodies): its group is recomputed.
 
     Args:
         arm: The arm's collision model.
@@ -306,7 +309,7 @@ class CollisionScene:
         part = arm.scene_part(carried)
         gm = part.model.copy()  # the arm's objects (and the carried box); the obstacles are added here
         # groups of pairs: per obstacle, the bodies on the tool joint (the fastest, and the nearest at a
-        # grasp or a release) apart from the others; the self-collision pairs, the carried box's apart
+        # grasp or a release) apart from the others; then the arm's self-collision groups (see _ArmPart)
         groups: list[tuple[list[tuple[int, int]], float]] = []
         for ob in list(obstacles) + ([target] if target is not None else []):
             oid = gm.addGeometryObject(_obstacle_object(ob))
