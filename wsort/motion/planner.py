@@ -437,12 +437,11 @@ class MotionPlanner:
                    straight_start: float | None) -> Move:
         """The fastest collision-free move over the first route that has one.
 
-        On each route the candidates are taken in lower-bound order, and each is planned, timed and
-        collision-checked, up to ``candidates_timed`` of them; a candidate whose lower bound is no less
-        than a found duration cannot win and ends the route's search. Once one is collision-free, another
-        is tried only if its lower bound is within ``CANDIDATE_LB_SLACK`` of that one's (a clearly worse
-        bound rarely times faster, and a parametrization is the costly step). The slack never applies
-        while no candidate is free: a runner-up may be the only collision-free yaw.
+        On each route the candidates are taken in lower-bound order, and each is planned and timed, up to
+        ``candidates_timed`` of them; a candidate whose lower bound is no less than a found duration
+        cannot win and ends the route's search. A timed path is collision-checked only if it is faster
+        than the fastest collision-free one so far (a slower one cannot be chosen), so the choice is the
+        fastest collision-free timed candidate, with the fewest path checks.
         """
         contacts: list[str] = []
         skipped: list[str] = []
@@ -453,8 +452,6 @@ class MotionPlanner:
             for cand in cands:
                 if n_timed >= self.options.candidates_timed or cand.lb >= shortest:
                     break  # its lower bound already exceeds a found duration: it cannot win
-                if best is not None and cand.lb > best[0].lb * (1.0 + K.CANDIDATE_LB_SLACK):
-                    break  # a free one is found and this bound is clearly worse: not worth a parametrization
                 if not self._goal_free(cand, scene):
                     continue
                 try:
