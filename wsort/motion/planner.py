@@ -439,18 +439,17 @@ class MotionPlanner:
 
         On each route the candidates are taken in lower-bound order, and each is planned and timed, up to
         ``candidates_timed`` of them; a candidate whose lower bound is no less than a found duration
-        cannot win and ends the route's search. A timed path is collision-checked only if it is faster
-        than the fastest collision-free one so far (a slower one cannot be chosen), so the choice is the
-        fastest collision-free timed candidate, with the fewest path checks.
+        cannot win and ends the route's search. The timed paths are then collision-checked fastest first:
+        the first free one wins.
         """
         contacts: list[str] = []
         skipped: list[str] = []
         for route, extra, transfer in self._routes(straight_start, straight_end):
-            best: tuple[_Candidate, _Plan] | None = None
-            n_timed = 0
-            shortest = math.inf  # [s] least duration timed on this route, free or not
+            timed: list[tuple[float, _Candidate, _Plan]] = []
             for cand in cands:
-                if n_timed >= self.options.candidates_timed or cand.lb >= shortest:
+                if len(timed) >= self.options.candidates_timed:
+                    break
+                if timed and cand.lb >= min(d for d, _, _ in timed):
                     break  # its lower bound already exceeds a found duration: it cannot win
                 if not self._goal_free(cand, scene):
                     continue
@@ -463,17 +462,12 @@ class MotionPlanner:
                     logger.debug("%s: candidate skipped (%s)", name, exc)
                     skipped.append(f"{route}: {exc}")
                     continue
-                n_timed += 1
-                shortest = min(shortest, plan.trajectory.duration)
-                if best is not None and plan.trajectory.duration >= best[1].trajectory.duration:
-                    continue  # slower than a free one: no need to check it
-                check = scene.check_path(path, path.length)
+                timed.append((plan.trajectory.duration, cand, plan))
+            for _dur, cand, plan in sorted(timed, key=lambda t: t[0]):
+                check = scene.check_path(plan.path, plan.path.length)
                 if check.free:
-                    best = (cand, plan)
-                else:
-                    contacts.append(f"{route}: {check.contact}")
-            if best is not None:
-                return self._move(name, q_start, best[0], best[1], len(cands))
+                    return self._move(name, q_start, cand, plan, len(cands))
+                contacts.append(f"{route}: {check.contact}")
         first = next((c for c in cands if self._goal_free(c, scene)), None)
         if self.options.rrt and first is not None:
             plan_rrt = self._rrt(q_start, first, scene, straight_start, straight_end)
