@@ -3,7 +3,7 @@
 The planner never reads the simulator: the table, the pads, the other cubes (from camera detections,
 inflated by a margin) and any extra boxes are passed in as :class:`Obstacle` boxes. The arm is the
 URDF's collision geometry (primitive boxes and cylinders) in a Pinocchio geometry model with the fingers
-locked at the approach opening, checked by coal (through ``pinocchio.computeCollisions``):
+locked at the approach opening, checked on coal distances (through pinocchio's distance queries):
 
 * arm links against every obstacle (the fixed base is not: it stands on the table);
 * non-adjacent arm links against each other (parent-child pairs always touch at their joint);
@@ -14,7 +14,9 @@ locked at the approach opening, checked by coal (through ``pinocchio.computeColl
 A path is checked by conservative advancement (:meth:`CollisionScene.check_path`): the clearance at one
 configuration, divided by a per-joint lever-arm bound on how fast arm points move, says how far along
 the path the next check can be; the step never falls below ``CHECK_RESOLUTION``, which obstacle margins
-must exceed.
+must exceed. A scene remembers its pair groups' distances and recomputes only those that per-body lever
+bounds cannot show to be farther than the closest one (:class:`CollisionScene`): the same answers as
+computing every pair, for a fraction of the distance queries.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
-from functools import cache
+from functools import cache, lru_cache
 
 import coal
 import numpy as np
@@ -32,6 +34,7 @@ from wsort.config import Cell, RobotSpec
 from wsort.motion.constants import CARRIED_SHRINK, CHECK_RESOLUTION, CUBE_INFLATION, TABLE_MARGIN
 
 GRIPPER_REACH = 0.07  # [m] how far beyond the tool frame arm geometry or a carried cube can reach (lever bound)
+_PAIRWISE = 3  # a group of at most this many pairs is computed pair by pair (else: activated, one call)
 
 
 @dataclass(frozen=True)
@@ -120,7 +123,17 @@ class ArmCollisionModel:
         self.tool_joint = self.model.frames[tool].parentJoint
         self.M_tool_to_joint: pin.SE3 = self.model.frames[tool].placement
         self.self_pairs = self._self_pairs()
+        revolute = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"}
+        if self.nq != self.model.njoints - 1 or any(self.model.joints[j].shortname() not in revolute
+                                                    for j in range(1, self.model.njoints)):
+            raise ValueError("the lever bounds assume revolute joints with one coordinate each (q index = joint - 1)")
+        self._chains = [list(self.model.supports[j]) for j in range(self.model.njoints)]  # root .. joint
+        self._hops = [float(np.linalg.norm(self.model.jointPlacements[j].translation))
+                      for j in range(self.model.njoints)]  # [m] from the parent joint's origin
+        # per joint index: which coordinates move a body on that joint (the joints supporting it), (nq,)
+        self.moved_by = [np.isin(np.arange(1, self.model.njoints), chain) for chain in self._chains]
         self.lever = self._levers(robot)
+        self._parts: dict[CarriedBox | None, _ArmPart] = {}
 
     def _self_pairs(self) -> list[tuple[int, int]]:
         parents = self.model.parents
@@ -134,6 +147,33 @@ class ArmCollisionModel:
                 pairs.append((i, j))
         return pairs
 
+    def scene_part(self, carried: CarriedBox | None) -> _ArmPart:
+        """The arm's share of a :class:`CollisionScene` carrying ``carried`` (cached per box)."""
+        if carried not in self._parts:
+            self._parts[carried] = _ArmPart.build(self, carried)
+        return self._parts[carried]
+
+    def object_lever(self, obj: pin.GeometryObject) -> np.ndarray:
+        """Per joint, a bound [m] on the distance from the joint's axis to any point of ``obj`` (placed on
+        one of this model's joints), shape (nq,); zero for the joints that do not move it.
+
+        The distance from a revolute joint's axis is at most the distance from its origin (on the axis):
+        the distances between consecutive joint origins down to the object's joint (fixed by the joint
+        placements), plus the farthest corner of the object's local bounding box from its joint's origin.
+        """
+        out = np.zeros(self.nq)
+        if obj.parentJoint == 0:
+            return out
+        obj.geometry.computeLocalAABB()
+        lo, hi = obj.geometry.aabb_local.min_, obj.geometry.aabb_local.max_
+        corners = np.array([[x, y, z] for x in (lo[0], hi[0]) for y in (lo[1], hi[1]) for z in (lo[2], hi[2])])
+        M = obj.placement
+        reach = float(np.max(np.linalg.norm(corners @ M.rotation.T + M.translation, axis=1)))
+        chain = self._chains[obj.parentJoint]
+        for i, j in enumerate(chain[1:], start=1):
+            out[j - 1] = sum(self._hops[k] for k in chain[i + 1:]) + reach
+        return out
+
     def _levers(self, robot: RobotSpec) -> np.ndarray:
         """Per joint, a bound [m] on the distance from its axis to any point it moves.
 
@@ -146,6 +186,55 @@ class ArmCollisionModel:
         hops = [float(np.linalg.norm(origins[k + 1] - origins[k])) for k in range(len(origins) - 1)]
         tool_hop = float(np.linalg.norm(self.M_tool_to_joint.translation))
         return np.array([sum(hops[j:]) + tool_hop + GRIPPER_REACH for j in range(len(origins))])
+
+
+@dataclass(frozen=True)
+class _ArmPart:
+    """What every scene of one arm and carried box shares.
+
+    Attributes:
+        model: Geometry model of the arm's objects, then the carried box (if any); no pairs.
+        carried_id: Index of the carried box, or ``None``.
+        off_tool: Moving objects not on the tool joint (paired with each obstacle).
+        on_tool: Objects on the tool joint, carried box excluded (paired with each obstacle).
+        self_groups: Self-collision pair groups: arm links by the joints of their two bodies, then the
+            carried box against the arm.
+        levers: Per object and joint, :meth:`ArmCollisionModel.object_lever` [m], shape (n_objects, nq).
+        moves: Per object and joint, whether the joint moves the object, shape (n_objects, nq).
+    """
+
+    model: pin.GeometryModel
+    carried_id: int | None
+    off_tool: list[int]
+    on_tool: list[int]
+    self_groups: list[list[tuple[int, int]]]
+    levers: np.ndarray
+    moves: np.ndarray
+
+    @staticmethod
+    def build(arm: ArmCollisionModel, carried: CarriedBox | None) -> _ArmPart:
+        gm = pin.GeometryModel()
+        for obj in arm.geom.geometryObjects:
+            gm.addGeometryObject(pin.GeometryObject(obj))
+        parents = [obj.parentJoint for obj in gm.geometryObjects]
+        moving = [i for i in range(arm.n_arm_geoms) if parents[i] != 0]
+        by_joints: dict[tuple[int, int], list[tuple[int, int]]] = {}  # arm self pairs, by their two joints
+        for a, b in arm.self_pairs:
+            by_joints.setdefault((parents[a], parents[b]), []).append((a, b))
+        groups = list(by_joints.values())
+        carried_id = None
+        if carried is not None:
+            M = arm.M_tool_to_joint * pin.SE3(np.eye(3), np.array([carried.offset, 0.0, 0.0]))
+            carried_id = gm.addGeometryObject(pin.GeometryObject("carried cube", arm.tool_joint, M,
+                                                                 _box(carried.size)))
+            parents.append(arm.tool_joint)
+            near = (arm.tool_joint, arm.model.parents[arm.tool_joint])  # the gripper and wrist hold it
+            groups.append([(i, carried_id) for i in moving if parents[i] not in near]
+                          + [(i, carried_id) for i in range(arm.n_arm_geoms) if parents[i] == 0])
+        levers = np.array([arm.object_lever(obj) for obj in gm.geometryObjects]).reshape(len(parents), arm.nq)
+        moves = np.array([arm.moved_by[p] for p in parents]).reshape(len(parents), arm.nq)
+        return _ArmPart(gm, carried_id, [i for i in moving if parents[i] != arm.tool_joint],
+                        [i for i in moving if parents[i] == arm.tool_joint], [g for g in groups if g], levers, moves)
 
 
 @cache
@@ -189,9 +278,22 @@ class PathCheck:
 class CollisionScene:
     """The arm among given obstacles, optionally carrying a box and approaching a target cube.
 
-    Two coal pair sets are kept: pairs with one moving body (arm or carried box against obstacles and the
-    target) and pairs with two (arm self-collision, carried box against the arm), because their clearances
-    allow different steps along a path (see :meth:`check_path`).
+    Pairs have one moving body (arm or carried box against an obstacle or the target) or two (arm
+    self-collision, carried box against the arm); their clearances allow different steps along a path
+    (see :meth:`clearance`). The pairs are kept in small groups: per obstacle, the bodies on the tool
+    joint apart from the others; arm self-collision pairs by the joints of their two bodies; the carried
+    box against the arm. A group is computed in one pinocchio call with only its pairs active (pair by
+    pair when it has at most ``_PAIRWISE``).
+
+    A group remembers its least distance and the configuration where it was computed. Between two
+    configurations ``q'`` and ``q`` no point of a body moves more than ``sum_j lever_j |q_j - q'_j|``
+    relative to the other body of its pair (per-body lever bounds, :func:`_relative_levers`), so the
+    group's least distance at ``q`` is at least the remembered one minus that bound. (A remembered value
+    may also be a lower bound of the group's least distance, e.g. the least over several groups: the
+    argument still holds.) A query computes the groups in order of these lower bounds and stops when the
+    next one cannot be below the least distance found: it returns the same minimum (and closest pair) as
+    computing every pair. A remembered penetration gives no bound (the argument is made for separated
+    bodies): its group is recomputed.
 
     Args:
         arm: The arm's collision model.
@@ -204,34 +306,51 @@ class CollisionScene:
     def __init__(self, arm: ArmCollisionModel, obstacles: Sequence[Obstacle], carried: CarriedBox | None = None,
                  target: Obstacle | None = None) -> None:
         self.arm = arm
-        gm = pin.GeometryModel()
-        for obj in arm.geom.geometryObjects:
-            gm.addGeometryObject(pin.GeometryObject(obj))
-        moving = [i for i in range(arm.n_arm_geoms) if gm.geometryObjects[i].parentJoint != 0]
-        self_pairs = list(arm.self_pairs)
-        env_pairs: list[tuple[int, int]] = []
-        carried_id = None
-        if carried is not None:
-            M = arm.M_tool_to_joint * pin.SE3(np.eye(3), np.array([carried.offset, 0.0, 0.0]))
-            carried_id = gm.addGeometryObject(pin.GeometryObject("carried cube", arm.tool_joint, M,
-                                                                 _box(carried.size)))
-            near = (arm.tool_joint, arm.model.parents[arm.tool_joint])  # the gripper and wrist hold it
-            self_pairs += [(i, carried_id) for i in moving if gm.geometryObjects[i].parentJoint not in near]
-            self_pairs += [(i, carried_id) for i in range(arm.n_arm_geoms) if gm.geometryObjects[i].parentJoint == 0]
+        part = arm.scene_part(carried)
+        gm = part.model.copy()  # the arm's objects (and the carried box); the obstacles are added here
+        # groups of pairs: per obstacle, the bodies on the tool joint (the fastest, and the nearest at a
+        # grasp or a release) apart from the others; then the arm's self-collision groups (see _ArmPart)
+        groups: list[tuple[list[tuple[int, int]], float]] = []
         for ob in list(obstacles) + ([target] if target is not None else []):
-            oid = gm.addGeometryObject(pin.GeometryObject(ob.name, 0, pin.SE3(ob.T_box_to_base()),
-                                                          _box(ob.size)))
-            env_pairs.extend((i, oid) for i in moving)
-            if carried_id is not None and ob is not target:
-                env_pairs.append((carried_id, oid))
-        self._sets = []
-        for pairs in (env_pairs, self_pairs):
-            g = pin.GeometryModel()
-            for obj in gm.geometryObjects:
-                g.addGeometryObject(pin.GeometryObject(obj))
-            for a, b in pairs:
-                g.addCollisionPair(pin.CollisionPair(a, b))
-            self._sets.append((g, pin.GeometryData(g)))
+            oid = gm.addGeometryObject(_obstacle_object(ob))
+            on_tool = part.on_tool + ([part.carried_id] if part.carried_id is not None and ob is not target else [])
+            groups += [([(i, oid) for i in part.off_tool], 1.0), ([(i, oid) for i in on_tool], 1.0)]
+        groups = [g for g in groups if g[0]]
+        self._n_env = len(groups)
+        groups += [(pairs, 0.5) for pairs in part.self_groups]
+        pairs = [p for g, _ in groups for p in g]
+        first, second = (np.array(pairs, dtype=int).reshape(-1, 2).T if pairs else (np.zeros(0, int),) * 2)
+        lo, hi = np.minimum(first, second), np.maximum(first, second)
+        sizes = [len(g) for g, _ in groups]
+        group = np.repeat(np.arange(len(groups)), sizes)
+        n_objects = len(gm.geometryObjects)
+        self._masks = np.zeros((len(groups), n_objects, n_objects), dtype=bool)  # per group: its pairs
+        self._masks[group, lo, hi] = True
+        gm.setCollisionPairs(np.any(self._masks, axis=0))  # every pair, in the order (lo, hi) row-major
+        self._group_of: list[int] = group[np.lexsort((hi, lo))].tolist()  # per pair of the model: its group
+        self._pairs_of: list[list[int]] = [[] for _ in groups]  # per group: its pairs' indices in the model
+        for k, i in enumerate(self._group_of):
+            self._pairs_of[i].append(k)
+        self._geom = gm
+        self._gdata = pin.GeometryData(gm)
+        self._share = np.array([share for _, share in groups])  # step clearance = share * distance
+        self._share_list: list[float] = self._share.tolist()
+        # per group, the bound [m per rad] on how fast its step clearance changes: the largest of its pairs'
+        levers = np.zeros((n_objects, arm.nq))  # per object and joint [m]: see ArmCollisionModel.object_lever
+        levers[:len(part.levers)] = part.levers
+        moves = np.zeros((n_objects, arm.nq), dtype=bool)  # (object, joint): the joint moves the object
+        moves[:len(part.moves)] = part.moves
+        if pairs:
+            rel = _relative_levers(levers, moves, pairs)
+            starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+            self._lever = self._share[:, None] * np.maximum.reduceat(rel, starts, axis=0)
+        else:
+            self._lever = np.zeros((0, arm.nq))
+        # the memory: per group, the configuration [rad] of its last query and its step clearance [m]
+        # there (-inf: nothing known, or a penetration, which bounds nothing)
+        self._q_at = np.zeros((len(groups), arm.nq))
+        self._c_at = np.full(len(groups), -math.inf)
+        self._touching = np.zeros(len(groups), dtype=bool)  # the group penetrated at its last query
         self.data = arm.model.createData()
         self.obstacles = tuple(obstacles)
         self.target = target
@@ -239,24 +358,57 @@ class CollisionScene:
 
     def in_collision(self, q: np.ndarray) -> bool:
         """True when configuration ``q`` [rad], shape (n,), collides (some pair's distance is <= 0)."""
-        return self.contact(q) is not None
+        q = np.asarray(q, dtype=float)
+        need = self._lower_bounds(q) <= 0.0  # a group with a positive bound is separated
+        # the groups that touched at their last query first, one by one (nearby queries often repeat it)
+        for i in np.flatnonzero(need & self._touching).tolist():
+            if self._compute(i, q)[1] <= 0.0:
+                return True
+            need[i] = False
+        rest = np.flatnonzero(need)
+        return len(rest) > 0 and self._least_distance(rest, q) <= 0.0
+
+    def _least_distance(self, groups: np.ndarray, q: np.ndarray) -> float:
+        """The least coal distance [m] over ``groups`` at ``q`` (placed there), in one call; when positive,
+        remembered as a lower bound of each group's."""
+        gd = self._gdata
+        gd.setActiveCollisionPairs(self._geom, np.logical_or.reduce(self._masks[groups]))
+        k = pin.computeDistances(self._geom, gd)
+        d = float(gd.distanceResults[k].min_distance)
+        if d > 0.0:
+            self._q_at[groups] = q
+            self._c_at[groups] = self._share[groups] * d
+            self._touching[groups] = False
+        else:  # the closest pair's group penetrates
+            i = self._group_of[k]
+            self._q_at[i] = q
+            self._c_at[i] = -math.inf
+            self._touching[i] = True
+        return d
 
     def contact(self, q: np.ndarray) -> Contact | None:
-        """The closest penetrating pair at ``q``, or ``None``.
+        """The closest penetrating pair at ``q`` (a pair with an obstacle first, then arm self-contact),
+        or ``None``.
 
         Decided on coal distances (``computeDistances``), not on ``computeCollisions``: with this
         pinocchio/coal build the boolean query missed a 1.5 mm penetration of the carried cube into a
         neighbour that the distance query (and ``coal.collide`` itself) reported.
         """
         q = np.asarray(q, dtype=float)
-        for g, gd in self._sets:
-            if len(g.collisionPairs) == 0:
-                continue
-            k = pin.computeDistances(self.arm.model, self.data, g, gd, q)
-            if gd.distanceResults[k].min_distance <= 0.0:
-                cp = g.collisionPairs[k]
-                return Contact(_pretty(g.geometryObjects[cp.first].name), _pretty(g.geometryObjects[cp.second].name))
-        return None
+        need = np.flatnonzero(self._lower_bounds(q) <= 0.0)  # a group with a positive bound is separated
+        if len(need) > 1 and self._least_distance(need, q) > 0.0:  # one call first: usually nothing touches
+            return None
+        hits = []
+        for i in need.tolist():
+            k, d = self._compute(i, q)
+            if d <= 0.0:
+                hits.append((i >= self._n_env, d, i, k))  # obstacle groups first, then the closest
+        if not hits:
+            return None
+        _, _, i, k = min(hits)
+        g = self._geom
+        cp = g.collisionPairs[k]
+        return Contact(_pretty(g.geometryObjects[cp.first].name), _pretty(g.geometryObjects[cp.second].name))
 
     def clearance(self, q: np.ndarray) -> float:
         """Step clearance [m] at ``q``: min(obstacle clearance, self clearance / 2).
@@ -265,13 +417,39 @@ class CollisionScene:
         an obstacle is still, two arm bodies may both move (hence the half).
         """
         q = np.asarray(q, dtype=float)
-        out = math.inf
-        for (g, gd), share in zip(self._sets, (1.0, 0.5), strict=True):
-            if len(g.collisionPairs) == 0:
-                continue
-            k = pin.computeDistances(self.arm.model, self.data, g, gd, q)
-            out = min(out, share * gd.distanceResults[k].min_distance)
-        return out
+        lower = self._lower_bounds(q)
+        order = np.argsort(lower, kind="stable").tolist()
+        best = math.inf
+        for i, bound in zip(order, lower[order].tolist(), strict=True):
+            if bound >= best:
+                break  # this group, and every later one, is no closer than the least step clearance found
+            best = min(best, self._share_list[i] * self._compute(i, q)[1])
+        return best
+
+    def _lower_bounds(self, q: np.ndarray) -> np.ndarray:
+        """Place the geometry at ``q``; per group, a lower bound [m] on its step clearance from its memory."""
+        pin.updateGeometryPlacements(self.arm.model, self.data, self._geom, self._gdata, q)
+        return self._c_at - np.einsum("ij,ij->i", np.abs(self._q_at - q), self._lever)
+
+    def _compute(self, i: int, q: np.ndarray) -> tuple[int, float]:
+        """Group ``i``'s closest pair and its coal distance [m] at ``q`` (placed there), remembered."""
+        geom, gd = self._geom, self._gdata
+        pairs = self._pairs_of[i]
+        if len(pairs) <= _PAIRWISE:  # a few pairs: one call each is cheaper than activating the group
+            k, d = pairs[0], pin.computeDistance(geom, gd, pairs[0]).min_distance
+            for j in pairs[1:]:
+                dj = pin.computeDistance(geom, gd, j).min_distance
+                if dj < d:
+                    k, d = j, dj
+        else:
+            gd.setActiveCollisionPairs(geom, self._masks[i])
+            k = pin.computeDistances(geom, gd)
+            d = gd.distanceResults[k].min_distance
+        d = float(d)
+        self._q_at[i] = q
+        self._c_at[i] = self._share_list[i] * d if d > 0.0 else -math.inf
+        self._touching[i] = d <= 0.0
+        return k, d
 
     def check_path(self, path: Callable[[np.ndarray], np.ndarray], s_end: float,
                    floor: float = CHECK_RESOLUTION) -> PathCheck:
@@ -308,6 +486,26 @@ class CollisionScene:
             if c is not None:
                 return k, c
         return None
+
+
+def _relative_levers(levers: np.ndarray, moves: np.ndarray, pairs: Sequence[tuple[int, int]]) -> np.ndarray:
+    """Per pair and joint, a bound [m per rad] on how fast the distance between the pair's objects
+    changes, shape (n_pairs, nq), from the objects' ``levers`` (:meth:`ArmCollisionModel.object_lever`)
+    and which joints move them (``moves``, shape (n_objects, nq)).
+
+    Joints that carry both objects move them together and do not change it (in the frame of their
+    deepest common joint only the joints below it move either): each object contributes its lever of
+    the joints that move it but not the other.
+    """
+    a, b = np.array(pairs, dtype=int).reshape(-1, 2).T
+    return np.where(moves[a] != moves[b], levers[a] + levers[b], 0.0)
+
+
+@lru_cache(maxsize=256)
+def _obstacle_object(ob: Obstacle) -> pin.GeometryObject:
+    """The obstacle as a geometry object fixed in the base frame (cached: scenes share their obstacles;
+    a model adds a copy of it, sharing the immutable box)."""
+    return pin.GeometryObject(ob.name, 0, pin.SE3(ob.T_box_to_base()), _box(ob.size))
 
 
 def _box(size: Sequence[float]) -> coal.Box:

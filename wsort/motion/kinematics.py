@@ -22,6 +22,7 @@ IK_ROTATION_TOL = 1e-6  # [rad] convergence threshold on the orientation error
 IK_MAX_ITERATIONS = 60
 IK_DAMPING = 1e-4  # Levenberg-Marquardt damping of the least-squares step
 DUPLICATE_TOL = 1e-3  # [rad] two IK solutions closer than this (max-norm) are one branch
+_DAMPING = IK_DAMPING * np.eye(6)
 
 
 def top_down_rotation(yaw: float) -> np.ndarray:
@@ -91,11 +92,24 @@ class ArmKinematics:
     def frame_pose(self, q: np.ndarray, frame: str | int) -> np.ndarray:
         """T_frame_to_base [m], shape (4, 4), at configuration ``q``."""
         fid = frame if isinstance(frame, int) else self.model.getFrameId(frame)
-        pin.framesForwardKinematics(self.model, self.data, np.asarray(q, dtype=float))
-        return self.data.oMf[fid].homogeneous.copy()
+        pin.forwardKinematics(self.model, self.data, np.asarray(q, dtype=float))
+        return pin.updateFramePlacement(self.model, self.data, fid).homogeneous  # (only this frame: the same
+        # product as framesForwardKinematics makes for it)
 
     def T_tool_to_base(self, q: np.ndarray) -> np.ndarray:
         return self.frame_pose(q, self.tool_frame)
+
+    def tool_positions(self, qs: np.ndarray) -> np.ndarray:
+        """Tool frame origins [m] in the base frame at configurations ``qs``, shape (K, n) -> (K, 3).
+
+        The same numbers as ``T_tool_to_base(q)[:3, 3]``, without computing every frame's placement.
+        """
+        model, data, fid = self.model, self.data, self.tool_frame
+        out = np.empty((len(qs), 3))
+        for k, q in enumerate(np.asarray(qs, dtype=float)):
+            pin.forwardKinematics(model, data, q)
+            out[k] = pin.updateFramePlacement(model, data, fid).translation
+        return out
 
     def T_camera_to_base(self, q: np.ndarray) -> np.ndarray:
         """Pose of the camera's optical frame (z forward, x right, y down) in the base frame."""
@@ -113,20 +127,23 @@ class ArmKinematics:
         """
         target = pin.SE3(T_target_to_base[:3, :3], T_target_to_base[:3, 3])
         model, data, fid = self.model, self.data, self.tool_frame
-        q = np.clip(np.asarray(q_seed, dtype=float), self.lower, self.upper)
+        lower, upper = self.lower, self.upper
+        q = np.minimum(np.maximum(np.asarray(q_seed, dtype=float), lower), upper)  # np.clip, with less overhead
+        target_p = target.translation
         for it in range(IK_MAX_ITERATIONS):
-            pin.framesForwardKinematics(model, data, q)
-            err_T = data.oMf[fid].actInv(target)  # target expressed in the current tool frame
+            pin.forwardKinematics(model, data, q)
+            M = pin.updateFramePlacement(model, data, fid)  # (only the tool frame is needed)
+            err_T = M.actInv(target)  # target expressed in the current tool frame
             err = pin.log6(err_T).vector
-            pos_err = float(np.linalg.norm(target.translation - data.oMf[fid].translation))
-            rot_err = float(np.linalg.norm(err[3:]))
+            dp, dr = target_p - M.translation, err[3:]
+            pos_err = math.sqrt(dp.dot(dp))  # what np.linalg.norm computes, with less overhead
+            rot_err = math.sqrt(dr.dot(dr))
             if pos_err < IK_POSITION_TOL and rot_err < IK_ROTATION_TOL:
                 return IKSolution(q, pos_err, rot_err, it)
             J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL)
-            Jl = pin.Jlog6(err_T)
-            Je = Jl @ J
-            dq = Je.T @ np.linalg.solve(Je @ Je.T + IK_DAMPING * np.eye(6), err)
-            q = np.clip(q + dq, self.lower, self.upper)
+            Je = pin.Jlog6(err_T) @ J
+            dq = Je.T @ np.linalg.solve(Je @ Je.T + _DAMPING, err)
+            q = np.minimum(np.maximum(q + dq, lower), upper)
         return None
 
     def solve_all(self, T_target_to_base: np.ndarray, seeds: list[np.ndarray] | None = None) -> list[IKSolution]:

@@ -124,9 +124,9 @@ class Move:
         tool_target: Tool pose at the end (x [m], y [m], z [m], yaw [rad]).
         gripper_after: Gripper action at the end, or ``None``.
         gripper_s: Modelled gripper actuation time after the motion [s].
-        route: How the path was found: ``"direct"``, e.g. ``"straight start 3 mm, end 20 mm, over 0.05 m"``
-            after a collision, ``"rrt"``.
-        candidates: Grasp/place candidates considered.
+        route: How the path was found: ``"direct"``; after a collision e.g. ``"straight start 3 mm, end 20 mm,
+            over 0.05 m at 0.60"``, ``"blended over 0.12 m"``, ``"rrt"``.
+        candidates: Grasp/place candidates considered (for a place: not counting goals found colliding).
         timing: What timed the path: ``"toppra"``, ``"design"`` (the shaped path's own ruckig timing, when
             TOPP-RA finds no parametrization) or ``"rest-to-rest"`` (the stop-and-go baseline).
     """
@@ -161,6 +161,9 @@ class _Candidate:
     lb: float
     yaw: float
     tops: dict[float, np.ndarray] = field(default_factory=dict)  # height above goal -> q
+    # False: the goal configuration collides; None: a place goal not checked yet (checked when the search
+    # reaches it); True: checked free, or not filtered (a grasp's goal is checked with its path)
+    free: bool | None = True
 
 
 @dataclass(frozen=True)
@@ -325,9 +328,15 @@ class MotionPlanner:
                                        f"{sy:.3f}) m", wrists)
             except UnreachableError:
                 continue
-            free = [c for c in got if not scene.in_collision(c.q_goal)]
-            n_free += bool(free)
-            cands.extend(free)
+            # a slot counts once one of its goals is collision-free; the goals after that one are checked
+            # only if the search reaches them (see _plan_best), colliding ones before it are dropped
+            for c in got:
+                c.free = None
+            for i, c in enumerate(got):
+                if self._goal_free(c, scene):
+                    n_free += 1
+                    cands.extend(got[i:])
+                    break
         cands.sort(key=lambda c: c.lb)
         if not cands:
             raise UnreachableError(f"placing on the {pad_color} pad", "no free slot reachable inside the joint "
@@ -394,23 +403,23 @@ class MotionPlanner:
                 variants = list(wrists) if wrists is not None else [q[5]]
             else:
                 variants = [_wrap(q[5] - (yw - yaw0)) for yw in yaws]  # tool yaw + d <=> wrist rotate - d
-            for w in variants:
-                v = q.copy()
-                v[5] = w
-                if self.kin.within_limits(v):
-                    qs.append(v)
+            rows = np.repeat(q[None, :], len(variants), axis=0)
+            rows[:, 5] = variants
+            lo, hi = self.kin.lower - 1e-9, self.kin.upper + 1e-9  # as kin.within_limits
+            qs.extend(rows[k] for k in np.flatnonzero(np.all((rows >= lo) & (rows <= hi), axis=1)))
         qs = _unique(qs)
         # verify the branch algebra once per goal by forward kinematics (cheap, and it catches a URDF change)
-        good = []
+        good, poses = [], []
         for q in qs:
             T = self.kin.T_tool_to_base(q)
             if np.linalg.norm(T[:3, 3] - (x, y, z)) < 1e-5 and T[2, 0] < -1 + 1e-6:
                 good.append(q)
+                poses.append(T)
         if not good:
             raise UnreachableError(what, "no inverse-kinematics branch inside the joint limits")
         lbs = lower_bound_many(q_start, np.array(good), self.vmax, self.amax)
         order = np.argsort(lbs)
-        return [_Candidate(good[i], float(lbs[i]), _yaw_of(self.kin.T_tool_to_base(good[i]))) for i in order]
+        return [_Candidate(good[i], float(lbs[i]), _yaw_of(poses[i])) for i in order]
 
     def _ik(self, T: np.ndarray, q_near: np.ndarray, what: str) -> np.ndarray:
         """IK from a few good seeds first (the start with its waist turned to the target, the elbow-up
@@ -542,7 +551,7 @@ class MotionPlanner:
         while (waiting or shaped) and checks < K.SHAPED_CHECKS and shapes < K.SHAPED_SHAPES:
             if waiting and (not shaped or waiting[0][0] < shaped[0][0]):
                 _lb, _t, i, route = heapq.heappop(waiting)
-                if route.start in bad_starts:
+                if route.start in bad_starts or not self._goal_free(cands[i], scene):
                     continue
                 shapes += 1
                 try:
@@ -669,7 +678,13 @@ class MotionPlanner:
                            straight_end: float | None, straight_start: float | None, contacts: list[str],
                            skipped: list[str]) -> Move:
         """Blended polyline paths (for the stop-and-go baseline: stop at every waypoint), route by route —
-        direct, longer straight parts, up-over-down detours — then RRT-Connect."""
+        direct, longer straight parts, up-over-down detours — then RRT-Connect.
+
+        On each route the candidates are taken in lower-bound order, and each is planned and timed, up to
+        ``candidates_timed`` of them; a candidate whose lower bound is no less than a found duration
+        cannot win and ends the route's search. The timed paths are then collision-checked fastest first:
+        the first free one wins.
+        """
         prefix = "" if self.options.stop_at_waypoints else "blended "
         for route_name, extra, transfer in self._routes(straight_start, straight_end):
             route = prefix + route_name
@@ -679,8 +694,13 @@ class MotionPlanner:
                     break
                 if timed and cand.lb >= min(d for d, _, _ in timed):
                     break  # its lower bound already exceeds a found duration: it cannot win
+                if not self._goal_free(cand, scene):
+                    continue
                 try:
-                    plan = self._timed(q_start, cand, straight_start, straight_end, extra, transfer, route)
+                    W, blends, verticals = self._waypoints(q_start, cand, straight_start, straight_end, extra,
+                                                           transfer)
+                    path, Wm = self._path(W, blends, verticals)
+                    plan = self._time(W, blends, path, Wm, route)
                 except (PlanningError, UnreachableError) as exc:
                     logger.debug("%s: candidate skipped (%s)", name, exc)
                     skipped.append(f"{route}: {exc}")
@@ -691,34 +711,46 @@ class MotionPlanner:
                 if check.free:
                     return self._move(name, q_start, cand, plan, len(cands))
                 contacts.append(f"{route}: {check.contact}")
-        if self.options.rrt:
-            plan_rrt = self._rrt(q_start, cands[0], scene, straight_start, straight_end)
+        first = next((c for c in cands if self._goal_free(c, scene)), None)
+        if self.options.rrt and first is not None:
+            plan_rrt = self._rrt(q_start, first, scene, straight_start, straight_end)
             if plan_rrt is not None:
-                return self._move(name, q_start, cands[0], plan_rrt, len(cands))
+                return self._move(name, q_start, first, plan_rrt, len(cands))
             contacts.append("rrt: no path")
         why = "; ".join((contacts + skipped)[:6])
         raise PlanningError(f"{name}: no collision-free path ({why})")
 
-    def _timed(self, q_start: np.ndarray, cand: _Candidate, straight_start: float | None,
-               straight_end: float | None, extra: float, transfer: float | None, route: str) -> _Plan:
-        W, blends, verticals = self._waypoints(q_start, cand, straight_start, straight_end, extra, transfer)
-        return self._time(W, blends, verticals, route)
+    @staticmethod
+    def _goal_free(cand: _Candidate, scene: CollisionScene) -> bool:
+        """Whether the candidate's goal configuration is collision-free (checked once, when first needed)."""
+        if cand.free is None:
+            cand.free = not scene.in_collision(cand.q_goal)
+        return cand.free
 
-    def _time(self, W: np.ndarray, blends: list[float], verticals: list[tuple[int, int, float]], route: str) -> _Plan:
+    def _path(self, W: np.ndarray, blends: list[float], verticals: list[tuple[int, int, float]]
+              ) -> tuple[BlendedPath, np.ndarray]:
+        """The blended path through ``W`` (merged waypoints) and the merged waypoints; its vertical parts
+        checked (raises :class:`PlanningError` when one deviates)."""
         Wm, bm = merge_waypoints(W, blends)
         if Wm.shape[0] < 2:
-            traj = Trajectory.hold(W[-1])
-            return _Plan(W, tuple(blends), BlendedPath(np.stack([W[0], W[0] + 1e-9]), []), traj, route)
+            return BlendedPath(np.stack([W[0], W[0] + 1e-9]), []), Wm
         if self.options.stop_at_waypoints:
-            path = BlendedPath(Wm, [0.0] * len(bm))
-            traj = rest_to_rest(Wm, self.vmax, self.amax, self.rate_hz)
-        else:
-            path = BlendedPath(Wm, bm)
-            traj = time_geometric_path(path, self.vmax, self.amax, self.rate_hz)
-        if len(Wm) == len(W) and not self.options.stop_at_waypoints:
+            return BlendedPath(Wm, [0.0] * len(bm)), Wm
+        path = BlendedPath(Wm, bm)
+        if len(Wm) == len(W):
             # (the stop-and-go baseline moves on joint-space lines between its waypoints, as a simple
             # joint-space script does; they bow up to ~1 mm off the vertical near the base)
             self._check_vertical(path, Wm, verticals)
+        return path, Wm
+
+    def _time(self, W: np.ndarray, blends: list[float], path: BlendedPath, Wm: np.ndarray, route: str) -> _Plan:
+        """Time the path built by :meth:`_path` (``W``: the unmerged waypoints)."""
+        if Wm.shape[0] < 2:
+            traj = Trajectory.hold(W[-1])
+        elif self.options.stop_at_waypoints:
+            traj = rest_to_rest(Wm, self.vmax, self.amax, self.rate_hz)
+        else:
+            traj = time_geometric_path(path, self.vmax, self.amax, self.rate_hz)
         return _Plan(W, tuple(blends), path, traj, route)
 
     def _check_vertical(self, path: BlendedPath, W: np.ndarray, verticals: list[tuple[int, int, float]]) -> None:
@@ -728,8 +760,8 @@ class MotionPlanner:
         for bottom, top, h in verticals:
             p_bottom = self.kin.T_tool_to_base(W[bottom])[:3, 3]
             lo, hi = sorted((bottom, top))
-            for s in np.linspace(s_nodes[lo], s_nodes[hi], K.VERTICAL_CHECK_POINTS * (hi - lo)):
-                p = self.kin.T_tool_to_base(path(s))[:3, 3]
+            ss = np.linspace(s_nodes[lo], s_nodes[hi], K.VERTICAL_CHECK_POINTS * (hi - lo))
+            for p in self.kin.tool_positions(path(ss)):
                 if p[2] - p_bottom[2] > h + 1e-6:
                     continue  # in the blend part above the straight part
                 dev = math.hypot(p[0] - p_bottom[0], p[1] - p_bottom[1])
@@ -761,10 +793,12 @@ class MotionPlanner:
         if straight_end is not None:
             vr.append((len(Wr) - 1, len(Wr) - 1 - pieces, verticals[-1][2]))
         try:
-            plan = self._time(Wr, br, vr, "rrt")
+            path, Wm = self._path(Wr, br, vr)
+            if not scene.check_path(path, path.length).free:
+                return None
+            return self._time(Wr, br, path, Wm, "rrt")
         except PlanningError:
             return None
-        return plan if scene.check_path(plan.path, plan.path.length).free else None
 
     # ------------------------------------------------------------------ results
     def _move(self, name: str, q_start: np.ndarray, cand: _Candidate, plan: _Plan, n_cands: int) -> Move:
@@ -822,11 +856,18 @@ def _flips(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> list[np.ndarr
 
 
 def _unique(qs: list[np.ndarray]) -> list[np.ndarray]:
-    out: list[np.ndarray] = []
-    for q in qs:
-        if all(np.max(np.abs(q - o)) > 1e-6 for o in out):
-            out.append(q)
-    return out
+    """``qs`` without the configurations within 1e-6 rad (max-norm) of an earlier kept one."""
+    if not qs:
+        return []
+    Q = np.array(qs)
+    near = np.max(np.abs(Q[:, None, :] - Q[None, :, :]), axis=2) <= 1e-6  # (i, j): q_i close to q_j
+    if not np.tril(near, -1).any():  # (the usual case) none is close to an earlier one: all are kept
+        return list(qs)
+    kept: list[int] = []
+    for i in range(len(qs)):
+        if not near[i, kept].any():
+            kept.append(i)
+    return [qs[i] for i in kept]
 
 
 def _shortcut(path: list[np.ndarray], scene: CollisionScene, rng: np.random.Generator,

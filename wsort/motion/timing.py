@@ -29,7 +29,7 @@ from typing import Protocol
 import numpy as np
 
 from wsort.errors import PlanningError
-from wsort.motion._toppra import toppra
+from wsort.motion._toppra import LeanTOPPRA, toppra
 from wsort.motion.constants import (
     LIMIT_RETRY_ROOM,
     LIMIT_RETRY_SCALES,
@@ -204,8 +204,8 @@ def _toppra_speeds(path: TimablePath, grid: np.ndarray, vmax: np.ndarray, amax: 
     """Path speeds ``sd`` [1/s] at ``grid`` from TOPP-RA between the given end speeds (0: at rest);
     None on failure."""
     vel, acc = _constraints(tuple(vmax.tolist()), tuple(amax.tolist()))
-    algo = toppra.algorithm.TOPPRA([vel, acc], path, gridpoints=grid, solver_wrapper="seidel",
-                                   parametrizer="ParametrizeConstAccel")
+    algo = LeanTOPPRA([vel, acc], path, gridpoints=grid, solver_wrapper="seidel",
+                        parametrizer="ParametrizeConstAccel")
     try:
         algo.compute_parameterization(sd_start, sd_end)
     except Exception as exc:  # toppra raises bare exceptions from its solvers
