@@ -57,10 +57,11 @@ ROUTE_END_SHARE = 0.3  # a contact in this first / last share of a shaped path l
 ROUTE_CHANGES = 8  # route changes per candidate before it is dropped
 SHAPED_CHECKS = 40  # collision checks of shaped paths per move before the search gives up (then blended routes, RRT)
 SHAPED_SHAPES = 200  # shaped (candidate, route) pairs per move, likewise
-SHAPING_JERK = 150.0  # [rad/s^3] jerk limit of the shaping profiles. A synchronised profile has every joint at its
-# acceleration limit in its phases; with steps of acceleration the gripped cube jolts the wrist and PyBullet's
-# contact solver answers with blips in the joint log (100 random runs: 5 over +5 %, worst +12 % without a jerk
-# limit; 5, worst +20 % at 300; seeds 1/20/55 within +4.5 % at 150), for ~1.5 % of a move's time
+SHAPING_JERK = 300.0  # [rad/s^3] jerk limit of the shaping profiles (smooth accelerations for ~1 % of a move's time)
+CARRY_WRIST_JOINTS = (3, 4, 5)  # forearm roll, wrist angle, wrist rotation: the joints next to a gripped cube
+CARRY_WRIST_ACCEL_SCALE = 0.9  # their acceleration limit while carrying, as planned. PyBullet's finger-cube contact
+# adds single-step noise to these joints' measured acceleration; planned at the limit, 5-7 of 100 random runs went
+# over +5 % in the joint log (worst +20 %, at jerk limits 150-300 rad/s^3 or none); with 10 % room, none of them
 CLEAR_HEIGHT = 0.05  # [m] least tool height at the middle of a shaped transfer (carried cube over inflated cubes)
 APPROACH_STRAIGHT_MIN = 0.012  # [m] straight descent onto a cube (above it the collision check guards the 10 mm finger clearance)
 BLEND_HEIGHT = 0.02  # [m] extra vertical travel above the straight part in which the corner blend may turn

@@ -235,6 +235,9 @@ class MotionPlanner:
         self.arm = arm_collision_model(cell.robot, cell.gripper.open_gap)
         self.vmax = np.array(cell.limits.velocity) * o.velocity_scale  # [rad/s]
         self.amax = np.array(cell.limits.acceleration) * o.acceleration_scale  # [rad/s^2]
+        self._amax_plan = self.amax  # the limits a move is planned with (lower for the wrist while carrying)
+        self._amax_carry = self.amax * np.where(np.isin(np.arange(len(self.amax)), K.CARRY_WRIST_JOINTS),
+                                                K.CARRY_WRIST_ACCEL_SCALE, 1.0)
         self.rate_hz = cell.sim_rate_hz
         self.z_grasp = o.grasp_height  # [m]
         self.z_release = cell.pad_thickness + K.RELEASE_CLEARANCE + o.grasp_height  # [m]
@@ -343,9 +346,14 @@ class MotionPlanner:
                                    "limits")
         T = self.kin.T_tool_to_base(q_start)
         lift = (T[0, 3], T[1, 3], T[2, 3]) if _points_down(T) else None
-        move = self._plan_best(f"place on {pad_color}", q_start, cands, scene, None, None, self.z_release,
-                               straight_end=self.options.release_straight,
-                               straight_start=self.options.lift_straight if lift is not None else None)
+        if carried:  # see CARRY_WRIST_ACCEL_SCALE
+            self._amax_plan = self._amax_carry
+        try:
+            move = self._plan_best(f"place on {pad_color}", q_start, cands, scene, None, None, self.z_release,
+                                   straight_end=self.options.release_straight,
+                                   straight_start=self.options.lift_straight if lift is not None else None)
+        finally:
+            self._amax_plan = self.amax
         return self._finish(move, t0, "open")
 
     def plan_to(self, q_start: np.ndarray, q_goal: np.ndarray, obstacles: Sequence[Obstacle] | None = None,
@@ -590,11 +598,11 @@ class MotionPlanner:
                 continue
             timing: Timing = "toppra"
             try:
-                traj = time_geometric_path(path, self.vmax, self.amax, self.rate_hz)
+                traj = time_geometric_path(path, self.vmax, self._amax_plan, self.rate_hz)
             except PlanningError as exc:  # the design is a timing too: use it, checked like TOPP-RA's
                 logger.debug("TOPP-RA failed on a shaped path (%s); timed by its design", exc)
                 traj = path.design_trajectory(self.rate_hz)
-                report = check_limits(traj, self.vmax, self.amax)
+                report = check_limits(traj, self.vmax, self._amax_plan)
                 if not report.ok:
                     skipped.append(f"{route.name}: design timing off the limits ({report})")
                     continue
@@ -630,7 +638,7 @@ class MotionPlanner:
         p0, v0, a0 = (start.q_top, start.qd_top, start.qdd_top) if start is not None else (q_start, zero, zero)
         p1, v1, a1 = (end.q_top, -end.qd_top, end.qdd_top) if end is not None else (cand.q_goal, zero, zero)
         jerk = self.options.jerk
-        seg = ruckig_segment(p0, v0, p1, v1, self.vmax, self.amax, jerk, a0, a1)
+        seg = ruckig_segment(p0, v0, p1, v1, self.vmax, self._amax_plan, jerk, a0, a1)
         q_via, qd_via = seg.state_at(seg.duration * route.via_at)
         T = self.kin.T_tool_to_base(q_via)
         if T[2, 3] >= via_z:
@@ -639,13 +647,13 @@ class MotionPlanner:
         sol = self.kin.solve(T, q_via)
         if sol is None:
             raise PlanningError(f"no IK for the transfer's via point at {via_z:.3f} m")
-        return ShapedPath([ruckig_segment(p0, v0, sol.q, qd_via, self.vmax, self.amax, jerk, a0, None),
-                           ruckig_segment(sol.q, qd_via, p1, v1, self.vmax, self.amax, jerk, None, a1)], start, end)
+        return ShapedPath([ruckig_segment(p0, v0, sol.q, qd_via, self.vmax, self._amax_plan, jerk, a0, None),
+                           ruckig_segment(sol.q, qd_via, p1, v1, self.vmax, self._amax_plan, jerk, None, a1)], start, end)
 
     def _vertical(self, q_stop: np.ndarray, height: float) -> VerticalPart:
         """The straight vertical part of ``height`` [m] above the stop ``q_stop`` (IK at its middle and top)."""
         q_mid, q_top = self._above_cached(q_stop, height / 2), self._above_cached(q_stop, height)
-        return vertical_part(q_stop, q_mid, q_top, height, self.vmax, self.amax)
+        return vertical_part(q_stop, q_mid, q_top, height, self.vmax, self._amax_plan)
 
     def _above_cached(self, q: np.ndarray, height: float) -> np.ndarray:
         """:meth:`_above`, remembered. The wrist rotation turns the tool about its vertical approach axis, so
@@ -748,9 +756,9 @@ class MotionPlanner:
         if Wm.shape[0] < 2:
             traj = Trajectory.hold(W[-1])
         elif self.options.stop_at_waypoints:
-            traj = rest_to_rest(Wm, self.vmax, self.amax, self.rate_hz)
+            traj = rest_to_rest(Wm, self.vmax, self._amax_plan, self.rate_hz)
         else:
-            traj = time_geometric_path(path, self.vmax, self.amax, self.rate_hz)
+            traj = time_geometric_path(path, self.vmax, self._amax_plan, self.rate_hz)
         return _Plan(W, tuple(blends), path, traj, route)
 
     def _check_vertical(self, path: BlendedPath, W: np.ndarray, verticals: list[tuple[int, int, float]]) -> None:
