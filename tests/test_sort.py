@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 import yaml
 
-from wsort.config import Cell
+from wsort.config import Cell, load_cell
 from wsort.robot import JointLog
 from wsort.sortrun import SortResult, run_sort
 
@@ -84,7 +84,11 @@ def test_lower_limits_from_the_command_line_are_obeyed(run_cli, tmp_path: Path) 
     fast = run_cli("sort", "--scenario", "random", "--cubes", "1", "--seed", "2", "--out", tmp_path / "f.yaml")
     assert fast.exit_code == 0, fast.output
     fdoc = yaml.safe_load((tmp_path / "f.yaml").read_text())
-    assert doc["task_time_s"] > 1.4 * fdoc["task_time_s"] and doc["lower_bound_s"] > 1.4 * fdoc["lower_bound_s"]
+    # half the limits: every motion takes >= sqrt(2) as long; the gripper's actuations (close + open per
+    # pick) do not scale, so they are taken out of both task times
+    grip = 2 * load_cell().gripper.actuation_time
+    slow_motion, fast_motion = doc["task_time_s"] - grip * doc["picks"], fdoc["task_time_s"] - grip * fdoc["picks"]
+    assert slow_motion > 1.4 * fast_motion and doc["lower_bound_s"] > 1.4 * fdoc["lower_bound_s"]
 
 
 def test_the_loop_decides_from_the_camera_not_from_ground_truth(cell: Cell) -> None:

@@ -452,32 +452,50 @@ class CollisionScene:
         return k, d
 
     def check_path(self, path: Callable[[np.ndarray], np.ndarray], s_end: float,
-                   floor: float = CHECK_RESOLUTION) -> PathCheck:
+                   floor: float = CHECK_RESOLUTION, hints: Sequence[float] = ()) -> PathCheck:
         """Check ``path(s)``, s in [0, s_end] [rad], by conservative advancement.
 
         At a configuration with clearance ``d`` (see :meth:`clearance`) the path is free as far as the
         motion bound ``sum_j lever_j |dq_j|`` stays below ``d``; the next check is made there. The bound
         is accumulated on a fine grid of the path (2 mrad of joint-space arc per step), and the step is at
         least ``floor`` [m], which is then the resolution of the check where clearances are smaller than
-        it (obstacle margins must exceed it).
+        it (obstacle margins must exceed it). The second half is walked first, backwards from the goal.
+        ``hints``: path positions probed first (where a similar path collided); they only add queries.
         """
+        if len(hints):  # where a similar path collided: one query each may find the contact at once
+            s_h = np.clip(np.asarray(hints, dtype=float), 0.0, s_end)
+            for s_i, q in zip(s_h, path(s_h), strict=True):
+                c = self.contact(q)
+                if c is not None:
+                    return PathCheck(c, float(s_i), len(s_h), -0.0)
         fine = max(8, int(math.ceil(s_end / 0.002)))
         ss = np.linspace(0.0, s_end, fine + 1)
         qs = path(ss)
         cum = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(qs, axis=0)) @ self.arm.lever)])
-        i, n_eval, lowest = 0, 0, math.inf
-        while True:
-            d = self.clearance(qs[i])
-            n_eval += 1
-            lowest = min(lowest, d)
-            if d <= 0.0:
-                c = self.contact(qs[i])
-                return PathCheck(c if c is not None else Contact("?", "?"), float(ss[i]), n_eval, lowest)
-            if i == fine:
-                return PathCheck(None, float(s_end), n_eval, lowest)
-            # the furthest fine point whose motion bound from here stays within the step
-            j = int(np.searchsorted(cum, cum[i] + max(d, floor), side="right")) - 1
-            i = min(max(j, i + 1), fine)
+        # the second half first, walking back from the goal: a move's contacts are mostly near its goal (a
+        # cube placed beside others, a grasp between neighbours), and a colliding path is then given up
+        # sooner; a free path costs the same either way
+        mid = fine // 2
+        n_eval, lowest = 0, math.inf
+        for i, stop, step in ((fine, mid, -1), (0, mid, 1)):
+            while True:
+                d = self.clearance(qs[i])
+                n_eval += 1
+                lowest = min(lowest, d)
+                if d <= 0.0:
+                    c = self.contact(qs[i])
+                    return PathCheck(c if c is not None else Contact("?", "?"), float(ss[i]), n_eval, lowest)
+                if i == stop:
+                    break
+                # the furthest fine point (toward ``stop``) whose motion bound from here stays within the step
+                reach = max(d, floor)
+                if step > 0:
+                    j = int(np.searchsorted(cum, cum[i] + reach, side="right")) - 1
+                    i = min(max(j, i + 1), stop)
+                else:
+                    j = int(np.searchsorted(cum, cum[i] - reach, side="left"))
+                    i = max(min(j, i - 1), stop)
+        return PathCheck(None, float(s_end), n_eval, lowest)
 
     def first_collision(self, configurations: np.ndarray) -> tuple[int, Contact] | None:
         """Index and contact of the first colliding configuration of shape (K, n), or ``None``."""

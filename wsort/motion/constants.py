@@ -53,6 +53,8 @@ STRAIGHT_HEIGHTS = (0.005, 0.008, 0.012, 0.016, 0.02, 0.03, 0.05)  # [m] longer 
 VIA_AT = 0.5  # where in a shaped transfer (fraction of its time) the tool is raised to the transfer height
 VIA_SHIFT = 0.1  # step by which a contact near an end moves the via toward that end
 VIA_RANGE = (0.2, 0.8)  # fractions the via may move to
+HINT_OFFSETS = (0.0, -0.01, 0.01, -0.02, 0.02)  # fractions of a changed route's path probed first, around where
+# the route it changes collided
 ROUTE_END_SHARE = 0.3  # a contact in this first / last share of a shaped path lengthens that end's straight part
 ROUTE_CHANGES = 8  # route changes per candidate before it is dropped
 SHAPED_CHECKS = 40  # collision checks of shaped paths per move before the search gives up (then blended routes, RRT)

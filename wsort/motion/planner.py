@@ -554,12 +554,23 @@ class MotionPlanner:
         families = [tuple(np.round(c.q_goal[:5], 6).tolist()) for c in cands]  # all but the wrist rotation
         collided: set[tuple[tuple[float, ...], _Route]] = set()
         family_paths: dict[tuple[tuple[float, ...], _Route], tuple[str, float]] = {}
+        pending: dict[tuple[tuple[float, ...], _Route], float] = {}  # design time of a family's first shape
+        hints: dict[tuple[int, _Route], float] = {}  # where (fraction of the path) the route it changes collided
         checks = shapes = 0
         bad_starts: set[float | None] = set()  # start heights whose own vertical part collides (for every goal)
         while (waiting or shaped) and checks < K.SHAPED_CHECKS and shapes < K.SHAPED_SHAPES:
             if waiting and (not shaped or waiting[0][0] < shaped[0][0]):
-                _lb, _t, i, route = heapq.heappop(waiting)
+                key, _t, i, route = heapq.heappop(waiting)
                 if route.start in bad_starts or not self._goal_free(cands[i], scene):
+                    continue
+                family = (families[i], route)
+                if family in collided:  # a sibling collided on this route: go on to its changed routes
+                    part, dur = family_paths[family]
+                    self._push_successors(i, route, part, max(dur, key), waiting, seen, seq)
+                    continue
+                if family in pending and pending[family] > key:  # a sibling is shaped and not yet checked: its
+                    # time is this one's too when the wrist does not limit the move, so wait for its verdict
+                    heapq.heappush(waiting, (pending[family], next(seq), i, route))
                     continue
                 shapes += 1
                 try:
@@ -567,6 +578,7 @@ class MotionPlanner:
                 except (PlanningError, UnreachableError) as exc:
                     skipped.append(f"{route.name}: {exc}")
                     continue
+                pending.setdefault(family, round(path.duration, 6))
                 # equal times (a wrist turn that does not limit the move): the least turn, not rounding noise
                 heapq.heappush(shaped, (round(path.duration, 6), _wrist_turn(cands[i], q_start), next(seq), i,
                                         route, path))
@@ -580,7 +592,9 @@ class MotionPlanner:
                 self._push_successors(i, route, part, max(dur, path.duration), waiting, seen, seq)
                 continue
             checks += 1
-            check = scene.check_path(path, path.length)
+            h = hints.get((i, route))
+            probe = [] if h is None else [path.length * (h + d) for d in K.HINT_OFFSETS]
+            check = scene.check_path(path, path.length, hints=probe)
             if not check.free:
                 contacts.append(f"{route.name}: {check.contact}")
                 if path.start is not None and check.s <= path.start.duration:
@@ -590,6 +604,8 @@ class MotionPlanner:
                 collided.add(family)
                 family_paths[family] = (part, path.duration)
                 self._push_successors(i, route, part, path.duration, waiting, seen, seq)
+                for nxt in route.successors(part, self.options.transfer_heights):
+                    hints.setdefault((i, nxt), where)  # a changed route often collides where this one did
                 continue
             try:
                 self._check_vertical_shaped(path)
