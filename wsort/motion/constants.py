@@ -59,7 +59,8 @@ ROUTE_END_SHARE = 0.3  # a contact in this first / last share of a shaped path l
 ROUTE_CHANGES = 8  # route changes per candidate before it is dropped
 SHAPED_CHECKS = 40  # collision checks of shaped paths per move before the search gives up (then blended routes, RRT)
 SHAPED_SHAPES = 200  # shaped (candidate, route) pairs per move, likewise
-SHAPING_JERK = 300.0  # [rad/s^3] jerk limit of the shaping profiles (smooth accelerations for ~1 % of a move's time)
+SHAPING_JERK = 300.0  # [rad/s^3] jerk limit of the shaping profiles while carrying (smooth accelerations for the
+# gripped cube, for ~1 % of a place's time; moves without a cube keep steps of acceleration)
 CARRY_WRIST_JOINTS = (3, 4, 5)  # forearm roll, wrist angle, wrist rotation: the joints next to a gripped cube
 CARRY_WRIST_ACCEL_SCALE = 0.9  # their acceleration limit while carrying, as planned. PyBullet's finger-cube contact
 # adds single-step noise to these joints' measured acceleration; planned at the limit, 5-7 of 100 random runs went

@@ -84,7 +84,8 @@ class PlannerOptions:
         release_straight: Straight vertical descent of a carried cube onto a pad [m].
         retreat_straight: Straight vertical retreat of open fingers from a released cube [m].
         clear_height: Least tool height [m] at the middle of a shaped transfer (over the table's cubes).
-        jerk: Jerk limit of the shaping profiles [rad/s^3] (``math.inf``: accelerations change in steps).
+        jerk: Jerk limit of the shaping profiles while carrying a cube [rad/s^3] (``math.inf``: accelerations
+            change in steps, as in every move without a cube).
         blend_height: Vertical travel above a straight part in which a corner blend may turn [m].
         grasp_height: Tool frame above the table top at a grasp [m].
         inflation: Margin by which :meth:`MotionPlanner.obstacles` inflates cubes [m].
@@ -236,6 +237,7 @@ class MotionPlanner:
         self.vmax = np.array(cell.limits.velocity) * o.velocity_scale  # [rad/s]
         self.amax = np.array(cell.limits.acceleration) * o.acceleration_scale  # [rad/s^2]
         self._amax_plan = self.amax  # the limits a move is planned with (lower for the wrist while carrying)
+        self._jerk_plan = math.inf  # the shaping jerk limit of a move (finite while carrying)
         self._amax_carry = self.amax * np.where(np.isin(np.arange(len(self.amax)), K.CARRY_WRIST_JOINTS),
                                                 K.CARRY_WRIST_ACCEL_SCALE, 1.0)
         self.rate_hz = cell.sim_rate_hz
@@ -346,14 +348,15 @@ class MotionPlanner:
                                    "limits")
         T = self.kin.T_tool_to_base(q_start)
         lift = (T[0, 3], T[1, 3], T[2, 3]) if _points_down(T) else None
-        if carried:  # see CARRY_WRIST_ACCEL_SCALE
-            self._amax_plan = self._amax_carry
+        if carried:  # see CARRY_WRIST_ACCEL_SCALE and SHAPING_JERK
+            self._amax_plan, self._jerk_plan = self._amax_carry, self.options.jerk
         try:
             move = self._plan_best(f"place on {pad_color}", q_start, cands, scene, None, None, self.z_release,
                                    straight_end=self.options.release_straight,
-                                   straight_start=self.options.lift_straight if lift is not None else None)
+                                   straight_start=self.options.lift_straight if lift is not None else None,
+                                   group_wrists=True)
         finally:
-            self._amax_plan = self.amax
+            self._amax_plan, self._jerk_plan = self.amax, math.inf
         return self._finish(move, t0, "open")
 
     def plan_to(self, q_start: np.ndarray, q_goal: np.ndarray, obstacles: Sequence[Obstacle] | None = None,
@@ -512,7 +515,7 @@ class MotionPlanner:
 
     def _plan_best(self, name: str, q_start: np.ndarray, cands: list[_Candidate], scene: CollisionScene,
                    x: float | None, y: float | None, z: float, straight_end: float | None,
-                   straight_start: float | None) -> Move:
+                   straight_start: float | None, group_wrists: bool = False) -> Move:
         """The fastest collision-free move to one of ``cands`` (ranked by lower bound).
 
         The shaped search first; when it finds nothing within ``SHAPED_CHECKS``, the blended polyline routes
@@ -521,7 +524,8 @@ class MotionPlanner:
         contacts: list[str] = []
         skipped: list[str] = []
         if not self.options.stop_at_waypoints:
-            found = self._best_shaped(q_start, cands, scene, straight_start, straight_end, contacts, skipped)
+            found = self._best_shaped(q_start, cands, scene, straight_start, straight_end, contacts, skipped,
+                                      group_wrists)
             if found is not None:
                 cand, plan = found
                 return self._move(name, q_start, cand, plan, len(cands))
@@ -531,7 +535,7 @@ class MotionPlanner:
 
     def _best_shaped(self, q_start: np.ndarray, cands: list[_Candidate], scene: CollisionScene,
                      straight_start: float | None, straight_end: float | None, contacts: list[str],
-                     skipped: list[str]) -> tuple[_Candidate, _Plan] | None:
+                     skipped: list[str], group_wrists: bool = False) -> tuple[_Candidate, _Plan] | None:
         """Best-first search over (candidate, route): the collision-free shaped path of least design time.
 
         Every candidate starts on the direct route (the default straight parts, the transfer at least
@@ -551,7 +555,10 @@ class MotionPlanner:
         heapq.heapify(waiting)
         seen: set[tuple[int, _Route]] = set()
         shaped: list[tuple[float, float, int, int, _Route, ShapedPath]] = []  # (time, wrist turn, tie, cand, ..)
-        families = [tuple(np.round(c.q_goal[:5], 6).tolist()) for c in cands]  # all but the wrist rotation
+        # a place's wrist turns of one slot and branch are one family (see the rules below); a grasp's yaws are
+        # not: their wrist turns decide the move's time and where the fingers go beside the cube
+        families = [tuple(np.round(c.q_goal[:5], 6).tolist()) if group_wrists else (float(i),)
+                    for i, c in enumerate(cands)]
         collided: set[tuple[tuple[float, ...], _Route]] = set()
         family_paths: dict[tuple[tuple[float, ...], _Route], tuple[str, float]] = {}
         pending: dict[tuple[tuple[float, ...], _Route], float] = {}  # design time of a family's first shape
@@ -653,7 +660,7 @@ class MotionPlanner:
         zero = np.zeros_like(q_start)
         p0, v0, a0 = (start.q_top, start.qd_top, start.qdd_top) if start is not None else (q_start, zero, zero)
         p1, v1, a1 = (end.q_top, -end.qd_top, end.qdd_top) if end is not None else (cand.q_goal, zero, zero)
-        jerk = self.options.jerk
+        jerk = self._jerk_plan
         seg = ruckig_segment(p0, v0, p1, v1, self.vmax, self._amax_plan, jerk, a0, a1)
         q_via, qd_via = seg.state_at(seg.duration * route.via_at)
         T = self.kin.T_tool_to_base(q_via)
