@@ -464,10 +464,11 @@ class CollisionScene:
         """
         if len(hints):  # where a similar path collided: one query each may find the contact at once
             s_h = np.clip(np.asarray(hints, dtype=float), 0.0, s_end)
-            for s_i, q in zip(s_h, path(s_h), strict=True):
-                c = self.contact(q)
-                if c is not None:
-                    return PathCheck(c, float(s_i), len(s_h), -0.0)
+            for k, (s_i, q) in enumerate(zip(s_h, path(s_h), strict=True)):
+                d = self.clearance(q)
+                if d <= 0.0:
+                    c = self.contact(q)
+                    return PathCheck(c if c is not None else Contact("?", "?"), float(s_i), k + 1, d)
         fine = max(8, int(math.ceil(s_end / 0.002)))
         ss = np.linspace(0.0, s_end, fine + 1)
         qs = path(ss)

@@ -41,7 +41,7 @@ import logging
 import math
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
@@ -161,7 +161,6 @@ class _Candidate:
     q_goal: np.ndarray
     lb: float
     yaw: float
-    tops: dict[float, np.ndarray] = field(default_factory=dict)  # height above goal -> q
     # False: the goal configuration collides; None: a place goal not checked yet (checked when the search
     # reaches it); True: checked free, or not filtered (a grasp's goal is checked with its path)
     free: bool | None = True
@@ -503,10 +502,7 @@ class MotionPlanner:
             hs = straight_end + extra
             heights = [hs + hb] + [hs * k / pieces for k in range(pieces, 0, -1)]
             for i, h in enumerate(heights):
-                key = round(h, 6)
-                if key not in cand.tops:
-                    cand.tops[key] = self._above(cand.q_goal, h)
-                W.append(cand.tops[key])
+                W.append(self._above_cached(cand.q_goal, h))
                 blends.append(1.0 if i == 0 else K.VERTICAL_BLEND)
         W.append(cand.q_goal)
         if straight_end is not None:
@@ -547,6 +543,11 @@ class MotionPlanner:
         design time shaped but not yet checked (it could not be faster otherwise); shaped ones are
         collision-checked in order of design time. So no candidate is given up for a slower one, yet
         usually one or two are shaped and only the winner is timed by TOPP-RA.
+
+        Shortcuts: a contact inside the start's own vertical part rules out that start height for every
+        candidate; with ``group_wrists`` (a place), the wrist turns of one slot and branch are a family that
+        shares one shape's verdict per route; a changed route is first probed where its parent collided.
+        The search gives up after ``SHAPED_CHECKS`` collision checks or ``SHAPED_SHAPES`` shapes.
         """
         starts: dict[float, VerticalPart] = {}  # the start's vertical part per height, shared by candidates
         seq = itertools.count()
@@ -559,8 +560,7 @@ class MotionPlanner:
         # not: their wrist turns decide the move's time and where the fingers go beside the cube
         families = [tuple(np.round(c.q_goal[:5], 6).tolist()) if group_wrists else (float(i),)
                     for i, c in enumerate(cands)]
-        collided: set[tuple[tuple[float, ...], _Route]] = set()
-        family_paths: dict[tuple[tuple[float, ...], _Route], tuple[str, float]] = {}
+        collided: dict[tuple[tuple[float, ...], _Route], tuple[float, float]] = {}  # family -> (where, design time)
         pending: dict[tuple[tuple[float, ...], _Route], float] = {}  # design time of a family's first shape
         hints: dict[tuple[int, _Route], float] = {}  # where (fraction of the path) the route it changes collided
         checks = shapes = 0
@@ -572,8 +572,8 @@ class MotionPlanner:
                     continue
                 family = (families[i], route)
                 if family in collided:  # a sibling collided on this route: go on to its changed routes
-                    part, dur = family_paths[family]
-                    self._push_successors(i, route, part, max(dur, key), waiting, seen, seq)
+                    where, dur = collided[family]
+                    self._push_successors(i, route, where, max(dur, key), waiting, seen, seq, hints)
                     continue
                 if family in pending and pending[family] > key:  # a sibling is shaped and not yet checked: its
                     # time is this one's too when the wrist does not limit the move, so wait for its verdict
@@ -595,8 +595,8 @@ class MotionPlanner:
                 continue
             family = (families[i], route)
             if family in collided:  # a sibling (same slot and branch, another wrist turn) collided on this route:
-                part, dur = family_paths[family]  # it very likely does too; go on to its changed routes
-                self._push_successors(i, route, part, max(dur, path.duration), waiting, seen, seq)
+                where, dur = collided[family]  # it very likely does too; go on to its changed routes
+                self._push_successors(i, route, where, max(dur, path.duration), waiting, seen, seq, hints)
                 continue
             checks += 1
             h = hints.get((i, route))
@@ -606,13 +606,8 @@ class MotionPlanner:
                 contacts.append(f"{route.name}: {check.contact}")
                 if path.start is not None and check.s <= path.start.duration:
                     bad_starts.add(route.start)  # the start's vertical part is the same for every candidate
-                where = check.s / path.length
-                part = "start" if where < K.ROUTE_END_SHARE else "end" if where > 1 - K.ROUTE_END_SHARE else "middle"
-                collided.add(family)
-                family_paths[family] = (part, path.duration)
-                self._push_successors(i, route, part, path.duration, waiting, seen, seq)
-                for nxt in route.successors(part, self.options.transfer_heights):
-                    hints.setdefault((i, nxt), where)  # a changed route often collides where this one did
+                collided[family] = (check.s / path.length, path.duration)
+                self._push_successors(i, route, check.s / path.length, path.duration, waiting, seen, seq, hints)
                 continue
             try:
                 self._check_vertical_shaped(path)
@@ -633,12 +628,16 @@ class MotionPlanner:
             return cands[i], _Plan(path.key_configurations(), (), path, traj, route.name, timing)
         return None
 
-    def _push_successors(self, i: int, route: _Route, part: str, duration: float,
+    def _push_successors(self, i: int, route: _Route, where: float, duration: float,
                          waiting: list[tuple[float, int, int, _Route]], seen: set[tuple[int, _Route]],
-                         seq: itertools.count) -> None:
-        """Queue candidate ``i`` on the routes that change ``route`` where it collided (``part``); a changed
-        route is rarely faster than the one it changes, so it is ranked by that one's ``duration``."""
+                         seq: itertools.count, hints: dict[tuple[int, _Route], float]) -> None:
+        """Queue candidate ``i`` on the routes that change ``route`` where it collided (``where``: fraction of
+        the path), each with that fraction as a hint to probe first (a changed route often collides where
+        the one it changes did). A changed route is rarely faster than the one it changes, so it is ranked
+        by that one's ``duration``."""
+        part = "start" if where < K.ROUTE_END_SHARE else "end" if where > 1 - K.ROUTE_END_SHARE else "middle"
         for nxt in route.successors(part, self.options.transfer_heights):
+            hints.setdefault((i, nxt), where)
             if (i, nxt) not in seen:
                 seen.add((i, nxt))
                 heapq.heappush(waiting, (duration, next(seq), i, nxt))
@@ -842,8 +841,6 @@ class MotionPlanner:
                     timing="rest-to-rest" if self.options.stop_at_waypoints else plan.timing)
 
     def _finish(self, move: Move, t0: float, gripper: GripperAction | None) -> Move:
-        import dataclasses
-
         return dataclasses.replace(move, planning_time_s=time.perf_counter() - t0, gripper_after=gripper,
                                    gripper_s=self.cell.gripper.actuation_time if gripper else 0.0)
 

@@ -36,7 +36,7 @@ from ruckig import Trajectory as RuckigTrajectory
 from wsort.errors import PlanningError
 from wsort.motion._toppra import AbstractGeometricPath
 from wsort.motion.constants import GRID_POINTS, GRID_POINTS_PER_LINE, KNOT_MERGE_S
-from wsort.motion.trajectory import Trajectory
+from wsort.motion.trajectory import Trajectory, sample_times
 
 
 @dataclass(frozen=True)
@@ -324,11 +324,7 @@ class ShapedPath(AbstractGeometricPath):
     def design_trajectory(self, rate_hz: float) -> Trajectory:
         """The design itself as a trajectory, sampled every ``1 / rate_hz`` s plus its exact end (time is the
         path parameter). Within the limits the parts were made with, at rest at both ends."""
-        T = self.duration
-        n = int(np.floor(T * rate_hz - 1e-9)) + 1
-        t = np.arange(n) / rate_hz
-        if T - t[-1] > 1e-9:
-            t = np.append(t, T)
+        t = sample_times(self.duration, rate_hz)
         q, qd, qdd = self(t, 0), self(t, 1), self(t, 2)
         qd[0], qd[-1] = 0.0, 0.0
         return Trajectory(t, q, qd, qdd)

@@ -39,7 +39,7 @@ from wsort.motion.constants import (
 )
 from wsort.motion.limits import LimitReport, check_limits
 from wsort.motion.path import Blend, BlendedPath, merge_waypoints
-from wsort.motion.trajectory import Trajectory
+from wsort.motion.trajectory import Trajectory, sample_times
 
 logger = logging.getLogger(__name__)
 logging.getLogger("toppra").setLevel(logging.ERROR)  # toppra warns on every failure; we raise instead
@@ -230,9 +230,7 @@ def _sample(path: TimablePath, ss: np.ndarray, sd: np.ndarray, rate_hz: float) -
         raise PlanningError("TOPP-RA returned a path speed of zero across a whole interval")
     ts = np.concatenate([[0.0], np.cumsum(2.0 * ds / vsum)])
     T = float(ts[-1])
-    dt = 1.0 / rate_hz
-    n = int(np.floor(T / dt - 1e-9)) + 1
-    t = np.append(np.arange(n) * dt, T) if T - (n - 1) * dt > 1e-9 else np.arange(n) * dt
+    t = sample_times(T, rate_hz)
     i = np.clip(np.searchsorted(ts, t, side="right") - 1, 0, len(ds) - 1)
     tau = t - ts[i]
     s = np.clip(ss[i] + sd[i] * tau + 0.5 * u[i] * tau**2, ss[0], ss[-1])

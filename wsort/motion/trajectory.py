@@ -51,3 +51,11 @@ class Trajectory:
         if duration <= 0:
             return cls(np.zeros(1), q[None], z[None], z[None])
         return cls(np.array([0.0, duration]), np.stack([q, q]), np.stack([z, z]), np.stack([z, z]))
+
+
+def sample_times(duration: float, rate_hz: float) -> np.ndarray:
+    """Sample times [s] every ``1 / rate_hz`` from 0, plus the exact end ``duration`` when it falls between."""
+    dt = 1.0 / rate_hz
+    n = int(np.floor(duration / dt - 1e-9)) + 1
+    t = np.arange(n) * dt
+    return np.append(t, duration) if duration - (n - 1) * dt > 1e-9 else t
