@@ -9,9 +9,10 @@ import pytest
 
 from wsort.config import load_cell
 from wsort.errors import UnreachableError
-from wsort.motion.collision import Obstacle
+from wsort.motion.collision import CollisionScene, Obstacle, cube_obstacle
+from wsort.motion.constants import PLACE_WRIST_TURNS, PLACED_CUBE_MARGIN
 from wsort.motion.limits import check_limits
-from wsort.motion.planner import MotionPlanner, PlannerOptions
+from wsort.motion.planner import MotionPlanner, PlannerOptions, _wrap
 
 
 @pytest.fixture(scope="module")
@@ -97,3 +98,33 @@ def test_stop_and_go_baseline_is_slower(q_capture: np.ndarray) -> None:
     a, b = fast.plan_pick(q_capture, x, y, 0.0), slow.plan_pick(q_capture, x, y, 0.0)
     assert a.duration_s < b.duration_s
     assert check_limits(b.trajectory, slow.vmax, slow.amax).ok
+
+
+def test_a_slot_passed_over_as_blocked_has_no_free_goal(planner: MotionPlanner, q_capture: np.ndarray) -> None:
+    """The occupied-slot shortcut of plan_place is conservative: wherever it says blocked, every goal of the
+    slot (every IK branch and wrist turn) collides with a placed cube."""
+    cell = planner.cell
+    x, y = cell.points["E"]
+    q_grasp = planner.plan_pick(q_capture, x, y, 0.3).trajectory.end
+    rng = np.random.default_rng(3)
+    blocked = free = 0
+    for pad in cell.pads.values():
+        cx, cy = pad.area.center
+        for _ in range(12):
+            placed = [cube_obstacle(f"placed {k}", cx + rng.uniform(-0.05, 0.05), cy + rng.uniform(-0.05, 0.05),
+                                    rng.uniform(-1, 1), cell.cube.edge, PLACED_CUBE_MARGIN, cell.pad_thickness)
+                      for k in range(2)]
+            obs = planner.obstacles([], placed)
+            scene = CollisionScene(planner.arm, obs, planner._carried)
+            sx, sy = cx + rng.uniform(-0.03, 0.03), cy + rng.uniform(-0.03, 0.03)
+            if not planner._slot_blocked(sx, sy, obs):
+                free += 1
+                continue
+            blocked += 1
+            wrists = [_wrap(q_grasp[5] + d) for d in PLACE_WRIST_TURNS]
+            try:
+                goals = planner._candidates(q_grasp, sx, sy, planner.z_release, None, "slot", wrists)
+            except UnreachableError:
+                continue
+            assert all(scene.in_collision(c.q_goal) for c in goals), (sx, sy)
+    assert blocked > 5 and free > 5  # both outcomes were exercised

@@ -32,6 +32,8 @@ VERTICAL_PIECES = 2  # IK waypoints per straight vertical part (a joint-space li
 VERTICAL_BLEND = 0.25  # blend of the nearly collinear corners inside a vertical part
 ABOVE_CACHE_SIZE = 4096  # remembered IK solutions of points straight above a stop
 IK_FAST_SEEDS = 2  # nearest-neighbour seeds tried before the robot's full seed set
+GOAL_POSITION_TOL = 1e-5  # [m] a grasp / place goal's tool frame is this close to its target (checked by FK)
+GOAL_DOWN_TOL = 1e-6  # a goal's approach axis has a vertical component below -1 + this (~1.4 mrad of tilt at most)
 
 # ------------------------------------------------------------------ collision checking
 CHECK_RESOLUTION = 0.001  # [m] least step of the path check: its resolution where clearances are smaller

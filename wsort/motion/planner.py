@@ -326,6 +326,8 @@ class MotionPlanner:
         for sx, sy in slots:
             if n_free >= K.PAD_SLOTS_SOLVED:
                 break
+            if carried and self._slot_blocked(sx, sy, obstacles):
+                continue  # every goal there collides: no IK, no goal checks
             try:
                 wrists = [_wrap(q_start[5] + d) for d in K.PLACE_WRIST_TURNS]
                 got = self._candidates(q_start, sx, sy, self.z_release, None, f"{pad_color} pad at ({sx:.3f}, "
@@ -393,6 +395,33 @@ class MotionPlanner:
         return Obstacle("released cube", (rx, ry, self.cell.pad_thickness + e / 2),
                         (e + 2 * m, e + 2 * m, e - 2 * shrink), ryaw)
 
+    def _slot_blocked(self, x: float, y: float, obstacles: Sequence[Obstacle]) -> bool:
+        """Whether a carried cube released over (x, y) [m] certainly overlaps one of ``obstacles`` (e.g. a
+        cube already placed there), at every yaw and on every IK branch: then every goal of the slot
+        collides, and the slot can be passed over without solving its IK.
+
+        Conservative: the carried box contains the ball inscribed in it, of radius half its least edge
+        (whatever its tilt); a goal's tool frame is within ``GOAL_POSITION_TOL`` of the slot and its
+        approach axis within ``GOAL_DOWN_TOL`` of straight down (:meth:`_candidates` checks both), so the
+        box centre is within ``slack`` of the point ``offset`` below the release. The slot is blocked when
+        that ball's horizontal disk, shrunk by ``slack``, overlaps the footprint of an obstacle (a box turned
+        about the vertical only) whose height range contains the centre height with ``slack`` to spare.
+        """
+        box = self._carried
+        tilt = math.sqrt(1.0 - (1.0 - K.GOAL_DOWN_TOL) ** 2)  # sine of the largest tilt of an accepted goal
+        slack = K.GOAL_POSITION_TOL + abs(box.offset) * tilt  # [m]
+        radius = min(box.size) / 2 - slack  # [m]
+        zc = self.z_release - box.offset  # [m] the box centre: ``offset`` along the downward approach axis
+        for ob in obstacles:
+            (cx, cy, cz), (sx, sy, sz) = ob.center, ob.size
+            if not cz - sz / 2 < zc - slack < zc + slack < cz + sz / 2:
+                continue
+            c, s = math.cos(ob.yaw), math.sin(ob.yaw)
+            u, v = c * (x - cx) + s * (y - cy), -s * (x - cx) + c * (y - cy)  # in the box's own axes
+            if math.hypot(max(abs(u) - sx / 2, 0.0), max(abs(v) - sy / 2, 0.0)) < radius:
+                return True
+        return False
+
     def _near_table(self, q: np.ndarray) -> bool:
         """The tool points down close to the table: leave vertically."""
         T = self.kin.T_tool_to_base(q)
@@ -422,7 +451,7 @@ class MotionPlanner:
         good, poses = [], []
         for q in qs:
             T = self.kin.T_tool_to_base(q)
-            if np.linalg.norm(T[:3, 3] - (x, y, z)) < 1e-5 and T[2, 0] < -1 + 1e-6:
+            if np.linalg.norm(T[:3, 3] - (x, y, z)) < K.GOAL_POSITION_TOL and T[2, 0] < -1 + K.GOAL_DOWN_TOL:
                 good.append(q)
                 poses.append(T)
         if not good:
