@@ -162,7 +162,7 @@ class _Candidate:
     lb: float
     yaw: float
     # False: the goal configuration collides; None: a place goal not checked yet (checked when the search
-    # reaches it); True: checked free, or not filtered (a grasp's goal is checked with its path)
+    # is about to shape it); True: checked free, or not filtered (a grasp's goal is checked with its path)
     free: bool | None = True
 
 
@@ -335,7 +335,7 @@ class MotionPlanner:
             except UnreachableError:
                 continue
             # a slot counts once one of its goals is collision-free; the goals after that one are checked
-            # only if the search reaches them (see _plan_best), colliding ones before it are dropped
+            # only if the search is about to shape them (see _best_shaped), colliding ones before it are dropped
             for c in got:
                 c.free = None
             for i, c in enumerate(got):
@@ -575,7 +575,9 @@ class MotionPlanner:
 
         Shortcuts: a contact inside the start's own vertical part rules out that start height for every
         candidate; with ``group_wrists`` (a place), the wrist turns of one slot and branch are a family that
-        shares one shape's verdict per route; a changed route is first probed where its parent collided.
+        shares one shape's verdict per route; a changed route is first probed where its parent collided; a
+        goal not checked yet is checked only when it is about to be shaped (a colliding goal is never shaped,
+        and the entries it leaves in the queue until then change no other candidate's turn).
         The search gives up after ``SHAPED_CHECKS`` collision checks or ``SHAPED_SHAPES`` shapes.
         """
         starts: dict[float, VerticalPart] = {}  # the start's vertical part per height, shared by candidates
@@ -597,7 +599,7 @@ class MotionPlanner:
         while (waiting or shaped) and checks < K.SHAPED_CHECKS and shapes < K.SHAPED_SHAPES:
             if waiting and (not shaped or waiting[0][0] < shaped[0][0]):
                 key, _t, i, route = heapq.heappop(waiting)
-                if route.start in bad_starts or not self._goal_free(cands[i], scene):
+                if route.start in bad_starts:
                     continue
                 family = (families[i], route)
                 if family in collided:  # a sibling collided on this route: go on to its changed routes
@@ -607,6 +609,8 @@ class MotionPlanner:
                 if family in pending and pending[family] > key:  # a sibling is shaped and not yet checked: its
                     # time is this one's too when the wrist does not limit the move, so wait for its verdict
                     heapq.heappush(waiting, (pending[family], next(seq), i, route))
+                    continue
+                if not self._goal_free(cands[i], scene):  # (checked only now: see the docstring)
                     continue
                 shapes += 1
                 try:
