@@ -727,11 +727,16 @@ class MotionPlanner:
         return out
 
     def _check_vertical_shaped(self, path: ShapedPath) -> None:
-        """Every point of each vertical part lies within VERTICAL_TOL of the vertical line through its stop."""
-        for s_from, s_to in path.vertical_intervals:
-            p_stop = self.kin.T_tool_to_base(path(s_from))[:3, 3]
-            for s in np.linspace(s_from, s_to, K.VERTICAL_CHECK_POINTS)[1:]:
-                p = self.kin.T_tool_to_base(path(s))[:3, 3]
+        """Every point of each vertical part lies within VERTICAL_TOL of the vertical line through its stop
+        (``VERTICAL_CHECK_POINTS`` per part, the stop first; the path and FK evaluated at all of them at once)."""
+        intervals = path.vertical_intervals
+        if not intervals:
+            return
+        n = K.VERTICAL_CHECK_POINTS
+        ps = self.kin.tool_positions(path(np.concatenate([np.linspace(a, b, n) for a, b in intervals])))
+        for part in ps.reshape(len(intervals), n, 3):
+            p_stop = part[0]
+            for p in part[1:]:
                 dev = math.hypot(p[0] - p_stop[0], p[1] - p_stop[1])
                 if dev > K.VERTICAL_TOL:
                     raise PlanningError(f"vertical part deviates {dev * 1e3:.2f} mm from its line at "
