@@ -151,23 +151,27 @@ class Segment:
     def _table(self) -> _Tables:
         if self._tables is None:
             T = self._duration
-            per_joint = []
-            for prof in self._traj.profiles[0]:
-                knots = np.concatenate([[0.0], np.cumsum(np.asarray(prof.t, dtype=float))])
-                knots[-1] = T  # the synchronised duration (rounding)
-                per_joint.append((knots, *(np.asarray(x, dtype=float)[:-1] for x in (prof.p, prof.v, prof.a)),
-                                  np.asarray(prof.j, dtype=float)))
-            knots = np.unique(np.clip(np.concatenate([k for k, *_ in per_joint]), 0.0, T))
+            profs = self._traj.profiles[0]
+            # per joint (rows): its phases' durations, and its state and jerk at the start of each phase
+            dur = np.array([prof.t for prof in profs], dtype=float)
+            tk = np.zeros((self._dof, dur.shape[1] + 1))  # each joint's phase boundaries
+            np.cumsum(dur, axis=1, out=tk[:, 1:])
+            tk[:, -1] = T  # the synchronised duration (rounding)
+            p0, v0, a0 = (np.array([getattr(prof, x) for prof in profs], dtype=float)[:, :-1] for x in "pva")
+            j0 = np.array([prof.j for prof in profs], dtype=float)
+            knots = np.unique(np.clip(tk.ravel(), 0.0, T))
             starts = knots[:-1] if len(knots) > 1 else knots
-            P = np.empty((len(starts), self._dof))
-            V, A, J = np.empty_like(P), np.empty_like(P), np.empty_like(P)
-            for j, (tk, pj, vj, aj, jj) in enumerate(per_joint):  # each joint's state at every merged start
-                k = np.clip(np.searchsorted(tk, starts, side="right") - 1, 0, len(pj) - 1)
-                tau = starts - tk[k]
-                J[:, j] = jj[k]
-                A[:, j] = aj[k] + jj[k] * tau
-                V[:, j] = vj[k] + aj[k] * tau + 0.5 * jj[k] * tau**2
-                P[:, j] = pj[k] + vj[k] * tau + 0.5 * aj[k] * tau**2 + jj[k] * tau**3 / 6.0
+            k = np.empty((len(starts), self._dof), dtype=np.intp)  # each joint's phase at every merged start
+            for j in range(self._dof):
+                k[:, j] = np.searchsorted(tk[j], starts, side="right") - 1
+            np.clip(k, 0, p0.shape[1] - 1, out=k)
+            cols = np.arange(self._dof)
+            tau = starts[:, None] - tk[cols, k]
+            pj, vj, aj, jj = p0[cols, k], v0[cols, k], a0[cols, k], j0[cols, k]
+            J = jj
+            A = aj + jj * tau
+            V = vj + aj * tau + 0.5 * jj * tau**2
+            P = pj + vj * tau + 0.5 * aj * tau**2 + jj * tau**3 / 6.0
             self._tables = (knots, starts, P, V, A, J)
         return self._tables
 
@@ -294,11 +298,11 @@ class ShapedPath(AbstractGeometricPath):
 
     def key_configurations(self) -> np.ndarray:
         """Start, the tops of the vertical parts, the via states, the goal [rad], shape (M, n)."""
-        qs = [self(0.0)] + [self(float(e)) for e in self._edges[1:-1]] + [self(self.duration)]
-        return np.array(qs)
+        return self(self._edges)
 
     def __call__(self, path_positions: float | np.ndarray, order: int = 0) -> np.ndarray:
-        scalar = np.isscalar(path_positions)
+        if np.isscalar(path_positions):
+            return self._at(float(path_positions), order)  # type: ignore[arg-type]  # (np.isscalar: a number)
         s = np.clip(np.atleast_1d(np.asarray(path_positions, dtype=float)), 0.0, self.duration)
         out = np.empty((s.shape[0], self._dof))
         done = np.zeros(s.shape[0], dtype=bool)
@@ -319,7 +323,26 @@ class ShapedPath(AbstractGeometricPath):
             out[m] = seg.evaluate(s[m] - offset, order)
             done |= m
             offset += seg.duration
-        return out[0] if scalar else out
+        return out
+
+    def _at(self, s: float, order: int) -> np.ndarray:
+        """``self(s, order)`` at one path position: the part it lies on is found by the same comparisons,
+        without masks, and evaluated at a one-element array (the same numbers as at an array of positions)."""
+        duration = self.duration
+        s = min(max(s, 0.0), duration)  # as np.clip
+        t = np.array([s])
+        if self.start is not None and s <= self._t_start:
+            return self.start.evaluate(t, order)[0]
+        if self.end is not None and s >= duration - self._t_end_part:
+            vals = self.end.evaluate(duration - t, order)[0]  # travelled downwards, back from the goal stop
+            return -vals if order == 1 else vals
+        offset = self._t_start
+        last = len(self.segments) - 1
+        for i, seg in enumerate(self.segments):
+            if s <= offset + seg.duration or i == last:
+                return seg.evaluate(t - offset, order)[0]
+            offset += seg.duration
+        raise AssertionError("unreachable: the last segment takes every position left")
 
     def design_trajectory(self, rate_hz: float) -> Trajectory:
         """The design itself as a trajectory, sampled every ``1 / rate_hz`` s plus its exact end (time is the
