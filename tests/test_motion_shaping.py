@@ -101,6 +101,23 @@ def test_shaped_path_is_c1_and_timed_by_toppra_no_slower_than_its_design(planner
     assert np.all(traj.qd[0] == 0) and np.all(traj.qd[-1] == 0)
 
 
+
+def test_shaped_path_gives_the_same_numbers_at_sorted_shuffled_and_single_positions(planner: MotionPlanner) -> None:
+    """Its three ways of evaluating (runs of sorted positions, masks, one position) agree bit for bit."""
+    q_grasp, place = _place_from(planner, "C")
+    lift, drop = planner._vertical(q_grasp, 0.003), planner._vertical(place.trajectory.end, 0.005)
+    q_via = (lift.q_top + drop.q_top) / 2 + 0.1
+    zero = np.zeros_like(q_via)
+    path = ShapedPath([ruckig_segment(lift.q_top, lift.qd_top, q_via, zero, planner.vmax, planner.amax),
+                       ruckig_segment(q_via, zero, drop.q_top, -drop.qd_top, planner.vmax, planner.amax)], lift, drop)
+    s = np.concatenate([np.linspace(-0.1, path.duration + 0.1, 301), path._edges, path._edges + 1e-12])
+    s.sort()
+    shuffled = np.random.default_rng(0).permutation(len(s))
+    for order in (0, 1, 2):
+        ref = path(s, order)
+        assert np.array_equal(path(s[shuffled], order), ref[shuffled])
+        assert np.array_equal(np.array([path(float(x), order) for x in s]), ref)
+
 def test_place_lifts_and_descends_straight_with_the_waist_still(planner: MotionPlanner) -> None:
     """Measured on the timed samples: the lowest 3 mm at both ends stay on the vertical line (1 mm)."""
     _q, place = _place_from(planner, "C")

@@ -181,11 +181,12 @@ class Segment:
         t = np.minimum(np.maximum(np.asarray(t, dtype=float), 0.0), self._duration)
         k = np.maximum(np.searchsorted(starts, t, side="right") - 1, 0)
         tau = (t - starts[k])[:, None]
+        Ak, Jk = np.take(A, k, axis=0), np.take(J, k, axis=0)  # (np.take: the rows of P[k], faster)
         if order == 0:
-            return P[k] + V[k] * tau + 0.5 * A[k] * tau**2 + J[k] * tau**3 / 6.0
+            return np.take(P, k, axis=0) + np.take(V, k, axis=0) * tau + 0.5 * Ak * tau**2 + Jk * tau**3 / 6.0
         if order == 1:
-            return V[k] + A[k] * tau + 0.5 * J[k] * tau**2
-        return A[k] + J[k] * tau
+            return np.take(V, k, axis=0) + Ak * tau + 0.5 * Jk * tau**2
+        return Ak + Jk * tau
 
     def knots(self) -> np.ndarray:
         """Every joint's phase boundaries [s], merged and sorted."""
@@ -304,6 +305,8 @@ class ShapedPath(AbstractGeometricPath):
         if np.isscalar(path_positions):
             return self._at(float(path_positions), order)  # type: ignore[arg-type]  # (np.isscalar: a number)
         s = np.clip(np.atleast_1d(np.asarray(path_positions, dtype=float)), 0.0, self.duration)
+        if s.ndim == 1 and np.all(s[1:] >= s[:-1]):
+            return self._sorted(s, order)
         out = np.empty((s.shape[0], self._dof))
         done = np.zeros(s.shape[0], dtype=bool)
         if self.start is not None:
@@ -322,6 +325,33 @@ class ShapedPath(AbstractGeometricPath):
             m = ~done & ((s <= offset + seg.duration) | last)
             out[m] = seg.evaluate(s[m] - offset, order)
             done |= m
+            offset += seg.duration
+        return out
+
+    def _sorted(self, s: np.ndarray, order: int) -> np.ndarray:
+        """``self(s, order)`` at non-decreasing positions ``s`` (clipped): each part takes the run of
+        positions the comparisons of :meth:`__call__` give it, found by bisection and sliced, not masked."""
+        n, duration = len(s), self.duration
+        out = np.empty((n, self._dof))
+        lo, hi = 0, n  # the positions [lo, hi) are not evaluated yet
+        if self.start is not None:
+            lo = int(np.searchsorted(s, self._t_start, side="right"))  # s <= t_start
+            if lo:
+                out[:lo] = self.start.evaluate(s[:lo], order)
+        if self.end is not None:
+            hi = max(lo, int(np.searchsorted(s, duration - self._t_end_part, side="left")))  # s >= its start
+            if hi < n:
+                vals = self.end.evaluate(duration - s[hi:], order)  # travelled downwards, back from the goal
+                out[hi:] = -vals if order == 1 else vals
+        offset = self._t_start
+        last = len(self.segments) - 1
+        for i, seg in enumerate(self.segments):
+            if lo >= hi:
+                break
+            b = hi if i == last else max(lo, min(hi, int(np.searchsorted(s, offset + seg.duration, side="right"))))
+            if b > lo:
+                out[lo:b] = seg.evaluate(s[lo:b] - offset, order)
+            lo = b
             offset += seg.duration
         return out
 
