@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -102,14 +103,19 @@ def test_shaped_path_is_c1_and_timed_by_toppra_no_slower_than_its_design(planner
 
 
 
-def test_shaped_path_gives_the_same_numbers_at_sorted_shuffled_and_single_positions(planner: MotionPlanner) -> None:
-    """Its three ways of evaluating (runs of sorted positions, masks, one position) agree bit for bit."""
+def _via_path(planner: MotionPlanner) -> ShapedPath:
+    """A place's vertical parts joined by two ruckig segments through a via state."""
     q_grasp, place = _place_from(planner, "C")
     lift, drop = planner._vertical(q_grasp, 0.003), planner._vertical(place.trajectory.end, 0.005)
     q_via = (lift.q_top + drop.q_top) / 2 + 0.1
     zero = np.zeros_like(q_via)
-    path = ShapedPath([ruckig_segment(lift.q_top, lift.qd_top, q_via, zero, planner.vmax, planner.amax),
+    return ShapedPath([ruckig_segment(lift.q_top, lift.qd_top, q_via, zero, planner.vmax, planner.amax),
                        ruckig_segment(q_via, zero, drop.q_top, -drop.qd_top, planner.vmax, planner.amax)], lift, drop)
+
+
+def test_shaped_path_gives_the_same_numbers_at_sorted_shuffled_and_single_positions(planner: MotionPlanner) -> None:
+    """Its three ways of evaluating (runs of sorted positions, masks, one position) agree bit for bit."""
+    path = _via_path(planner)
     s = np.concatenate([np.linspace(-0.1, path.duration + 0.1, 301), path._edges, path._edges + 1e-12])
     s.sort()
     shuffled = np.random.default_rng(0).permutation(len(s))
@@ -117,6 +123,21 @@ def test_shaped_path_gives_the_same_numbers_at_sorted_shuffled_and_single_positi
         ref = path(s, order)
         assert np.array_equal(path(s[shuffled], order), ref[shuffled])
         assert np.array_equal(np.array([path(float(x), order) for x in s]), ref)
+
+
+def test_gridpoints_are_linspaces_between_the_merged_knots(planner: MotionPlanner) -> None:
+    """The vectorised grid is np.linspace between consecutive kept knots, bit for bit."""
+    from wsort.motion.constants import GRID_POINTS, GRID_POINTS_PER_LINE
+
+    path = _via_path(planner)
+    g = path.gridpoints()
+    knots = [k for k in np.unique(np.concatenate([path._edges] + [o + seg.knots() for o, seg in
+                                  zip(path._edges[1:], path.segments, strict=False)])) if k in g]
+    ref = [np.array([0.0])]
+    for a, b in itertools.pairwise(knots):
+        k = max(2 if b - a < 0.05 * path.duration else GRID_POINTS_PER_LINE, round(GRID_POINTS * (b - a) / path.duration))
+        ref.append(np.linspace(a, b, k + 1)[1:])
+    assert np.array_equal(g, np.concatenate(ref))
 
 def test_place_lifts_and_descends_straight_with_the_waist_still(planner: MotionPlanner) -> None:
     """Measured on the timed samples: the lowest 3 mm at both ends stay on the vertical line (1 mm)."""

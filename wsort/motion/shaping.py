@@ -394,24 +394,31 @@ class ShapedPath(AbstractGeometricPath):
         knots = knots[(knots >= 0) & (knots <= self.duration)]
         # phase boundaries of different joints can fall a rounding error apart: a tiny interval is one of
         # TOPP-RA's failure modes, so boundaries closer than KNOT_MERGE_S are one gridpoint
-        kept = [0]
-        for i in range(1, len(knots)):
-            if knots[i] - knots[kept[-1]] >= KNOT_MERGE_S:
+        ks = knots.tolist()
+        kept, at = [0], ks[0]
+        for i in range(1, len(ks)):
+            if ks[i] - at >= KNOT_MERGE_S:
                 kept.append(i)
-        if knots[-1] - knots[kept[-1]] > 0:
-            if len(kept) > 1 and knots[-1] - knots[kept[-1]] < KNOT_MERGE_S:
-                kept[-1] = len(knots) - 1
+                at = ks[i]
+        if ks[-1] - ks[kept[-1]] > 0:
+            if len(kept) > 1 and ks[-1] - ks[kept[-1]] < KNOT_MERGE_S:
+                kept[-1] = len(ks) - 1
             else:
-                kept.append(len(knots) - 1)
+                kept.append(len(ks) - 1)
         knots = knots[kept]
-        pts = [knots[:1]]
-        for a, b in zip(knots[:-1], knots[1:], strict=True):
-            if b - a < 1e-9:
-                continue
-            k = max(2 if b - a < 0.05 * self.duration else GRID_POINTS_PER_LINE,
-                    int(round(n_total * (b - a) / self.duration)))
-            pts.append(np.linspace(a, b, k + 1)[1:])
-        g = np.concatenate(pts)
+        # each interval of at least 1e-9 s: k points after its start, np.linspace(a, b, k + 1)[1:] (the same
+        # arithmetic: a + i (b - a) / k, the last one b), for all intervals at once
+        a, b = knots[:-1], knots[1:]
+        width = b - a
+        wide = width >= 1e-9
+        a, b, width = a[wide], b[wide], width[wide]
+        k = np.maximum(np.where(width < 0.05 * self.duration, 2, GRID_POINTS_PER_LINE),
+                       np.rint(n_total * width / self.duration).astype(np.intp))
+        first = np.cumsum(k) - k  # where each interval's points begin
+        i = (np.arange(int(k.sum())) - np.repeat(first, k) + 1).astype(float)  # 1 .. k per interval
+        pts = i * np.repeat(width / k, k) + np.repeat(a, k)
+        pts[first + k - 1] = b
+        g = np.concatenate([knots[:1], pts])
         g[0], g[-1] = 0.0, self.duration
         keep = np.concatenate([[True], np.diff(g) > 1e-9])
         g = g[keep]
