@@ -111,6 +111,16 @@ class ArmKinematics:
             out[k] = pin.updateFramePlacement(model, data, fid).translation
         return out
 
+    def tool_poses(self, qs: np.ndarray) -> np.ndarray:
+        """T_tool_to_base at configurations ``qs``, shape (K, n) -> (K, 4, 4): the same numbers as
+        ``T_tool_to_base(q)`` for each, in one call."""
+        model, data, fid = self.model, self.data, self.tool_frame
+        out = np.empty((len(qs), 4, 4))
+        for k, q in enumerate(np.asarray(qs, dtype=float)):
+            pin.forwardKinematics(model, data, q)
+            out[k] = pin.updateFramePlacement(model, data, fid).homogeneous
+        return out
+
     def T_camera_to_base(self, q: np.ndarray) -> np.ndarray:
         """Pose of the camera's optical frame (z forward, x right, y down) in the base frame."""
         return self.frame_pose(q, self.camera_frame)

@@ -448,12 +448,11 @@ class MotionPlanner:
             qs.extend(rows[k] for k in np.flatnonzero(np.all((rows >= lo) & (rows <= hi), axis=1)))
         qs = _unique(qs)
         # verify the branch algebra once per goal by forward kinematics (cheap, and it catches a URDF change)
-        good, poses = [], []
-        for q in qs:
-            T = self.kin.T_tool_to_base(q)
-            if np.linalg.norm(T[:3, 3] - (x, y, z)) < K.GOAL_POSITION_TOL and T[2, 0] < -1 + K.GOAL_DOWN_TOL:
-                good.append(q)
-                poses.append(T)
+        Ts = self.kin.tool_poses(np.array(qs)) if qs else np.zeros((0, 4, 4))
+        ok = ((np.linalg.norm(Ts[:, :3, 3] - (x, y, z), axis=1) < K.GOAL_POSITION_TOL)
+              & (Ts[:, 2, 0] < -1 + K.GOAL_DOWN_TOL))
+        good = [qs[k] for k in np.flatnonzero(ok)]
+        poses = Ts[ok]
         if not good:
             raise UnreachableError(what, "no inverse-kinematics branch inside the joint limits")
         lbs = lower_bound_many(q_start, np.array(good), self.vmax, self.amax)
