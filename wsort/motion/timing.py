@@ -96,10 +96,11 @@ def time_geometric_path(path: TimablePath, vmax: np.ndarray, amax: np.ndarray, r
     """Time an already built path (a :class:`BlendedPath` or a shaped path) from rest to rest (see
     :func:`time_path`)."""
     grid = path.gridpoints()
+    d1, d2 = path(grid[[0, -1]], 1), path(grid[[0, -1]], 2)  # q'(s), q''(s) at both ends, for their speeds
     report: LimitReport | None = None
     sv, sa = 1.0, TOPPRA_ACCEL_HEADROOM  # scales of the velocity and acceleration limits handed to TOPP-RA
     for attempt in range(len(LIMIT_RETRY_SCALES)):
-        ends = (_rest_speed(path, grid[0], sa * amax), _rest_speed(path, grid[-1], sa * amax))
+        ends = (_rest_speed(d1[0], d2[0], sa * amax), _rest_speed(d1[1], d2[1], sa * amax))
         sd = _toppra_speeds(path, grid, sv * vmax, sa * amax, *ends)
         if sd is None and ends != (0.0, 0.0):  # the largest end speed sits on the constraint: give it room
             sd = _toppra_speeds(path, grid, sv * vmax, sa * amax, 0.0, 0.0)
@@ -182,15 +183,15 @@ def _constraints(vmax: tuple[float, ...], amax: tuple[float, ...]) -> tuple[topp
     return vel, acc
 
 
-def _rest_speed(path: TimablePath, s: float, amax: np.ndarray) -> float:
-    """The path speed at an end ``s`` of the path at which the arm is at rest.
+def _rest_speed(d1: np.ndarray, d2: np.ndarray, amax: np.ndarray) -> float:
+    """The path speed at an end of the path at which the arm is at rest, from the path's first and second
+    derivatives ``d1 = q'(s)``, ``d2 = q''(s)`` there.
 
     0 for a path whose tangent ``q'(s)`` is not zero there (a blended path); for a path that itself
     starts at rest (``q'(s) = 0``: a shaped path, parametrized by its design time) any path speed leaves
     the joints at rest, and the largest one the acceleration limits allow, ``|q''(s)| sd^2 <= amax``, is
     the one that does not waste time (starting from ``sd = 0`` would add a needless speed-up).
     """
-    d1, d2 = path(s, 1), path(s, 2)
     if np.max(np.abs(d1)) > REST_TANGENT_TOL:
         return 0.0
     need = np.abs(d2)
@@ -239,6 +240,6 @@ def _sample(path: TimablePath, ss: np.ndarray, sd: np.ndarray, rate_hz: float) -
     q = path(s, 0)
     qd = d1 * v[:, None]
     qdd = d2 * (v**2)[:, None] + d1 * u[i][:, None]
-    q[0], q[-1] = path(ss[0]), path(ss[-1])
+    q[[0, -1]] = path(ss[[0, -1]])  # the exact ends
     qd[0], qd[-1] = 0.0, 0.0
     return Trajectory(t, q, qd, qdd)
