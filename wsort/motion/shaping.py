@@ -202,20 +202,25 @@ def ruckig_segment(p0: np.ndarray, v0: np.ndarray, p1: np.ndarray, v1: np.ndarra
     without a jerk limit)."""
     n = len(p0)
     vmax, amax = np.asarray(vmax, dtype=float), np.asarray(amax, dtype=float)
+    v_over = vmax * (1.0 + 1e-9)
     for name, v in (("start", v0), ("end", v1)):
-        if np.any(np.abs(v) > vmax * (1.0 + 1e-9)):
+        if (np.abs(v) > v_over).any():
             raise PlanningError(f"the {name} velocity {np.round(v, 3).tolist()} rad/s exceeds the limits")
     # a boundary speed exactly at a limit (a cruise state) comes back a rounding error above it
-    v0 = np.clip(v0, -vmax * (1.0 - 1e-12), vmax * (1.0 - 1e-12))
-    v1 = np.clip(v1, -vmax * (1.0 - 1e-12), vmax * (1.0 - 1e-12))
+    # (np.minimum(np.maximum(.)): np.clip, with less overhead)
+    v_in = vmax * (1.0 - 1e-12)
+    v0 = np.minimum(np.maximum(v0, -v_in), v_in)
+    v1 = np.minimum(np.maximum(v1, -v_in), v_in)
     inp = InputParameter(n)
     inp.current_position = p0.tolist()
     inp.current_velocity = v0.tolist()
     finite = math.isfinite(jmax)
-    inp.current_acceleration = np.clip(a0, -amax, amax).tolist() if a0 is not None and finite else [0.0] * n
+    inp.current_acceleration = (np.minimum(np.maximum(a0, -amax), amax).tolist() if a0 is not None and finite
+                                else [0.0] * n)
     inp.target_position = p1.tolist()
     inp.target_velocity = v1.tolist()
-    inp.target_acceleration = np.clip(a1, -amax, amax).tolist() if a1 is not None and finite else [0.0] * n
+    inp.target_acceleration = (np.minimum(np.maximum(a1, -amax), amax).tolist() if a1 is not None and finite
+                               else [0.0] * n)
     inp.max_velocity = vmax.tolist()
     inp.max_acceleration = amax.tolist()
     inp.max_jerk = [float(jmax)] * n
