@@ -436,7 +436,7 @@ class MotionPlanner:
         yaw0 = yaws[0] if yaws is not None else math.atan2(y, x)
         q0 = self._ik(top_down_pose(x, y, z, yaw0), q_start, what)
         base = [q0] + _flips(q0, self.kin.lower, self.kin.upper)
-        qs: list[np.ndarray] = []
+        blocks = []
         for q in base:
             if yaws is None:
                 variants = list(wrists) if wrists is not None else [q[5]]
@@ -444,20 +444,22 @@ class MotionPlanner:
                 variants = [_wrap(q[5] - (yw - yaw0)) for yw in yaws]  # tool yaw + d <=> wrist rotate - d
             rows = np.repeat(q[None, :], len(variants), axis=0)
             rows[:, 5] = variants
-            lo, hi = self.kin.lower - 1e-9, self.kin.upper + 1e-9  # as kin.within_limits
-            qs.extend(rows[k] for k in np.flatnonzero(np.all((rows >= lo) & (rows <= hi), axis=1)))
-        qs = _unique(qs)
+            blocks.append(rows)
+        qs = np.concatenate(blocks)
+        lo, hi = self.kin.lower - 1e-9, self.kin.upper + 1e-9  # as kin.within_limits
+        qs = qs[np.all((qs >= lo) & (qs <= hi), axis=1)]
+        qs = qs[_unique(qs)]
         # verify the branch algebra once per goal by forward kinematics (cheap, and it catches a URDF change)
-        Ts = self.kin.tool_poses(np.array(qs)) if qs else np.zeros((0, 4, 4))
+        Ts = self.kin.tool_poses(qs)
         ok = ((np.linalg.norm(Ts[:, :3, 3] - (x, y, z), axis=1) < K.GOAL_POSITION_TOL)
               & (Ts[:, 2, 0] < -1 + K.GOAL_DOWN_TOL))
-        good = [qs[k] for k in np.flatnonzero(ok)]
-        poses = Ts[ok]
-        if not good:
+        good, poses = qs[ok], Ts[ok]
+        if not len(good):
             raise UnreachableError(what, "no inverse-kinematics branch inside the joint limits")
-        lbs = lower_bound_many(q_start, np.array(good), self.vmax, self.amax)
-        order = np.argsort(lbs)
-        return [_Candidate(good[i], float(lbs[i]), _yaw_of(poses[i])) for i in order]
+        lbs = lower_bound_many(q_start, good, self.vmax, self.amax)
+        yaws_out = [math.atan2(-a, b) for a, b in zip(poses[:, 0, 1].tolist(), poses[:, 1, 1].tolist(),
+                                                       strict=True)]  # _yaw_of of each pose
+        return [_Candidate(good[i], float(lbs[i]), yaws_out[i]) for i in np.argsort(lbs).tolist()]
 
     def _ik(self, T: np.ndarray, q_near: np.ndarray, what: str) -> np.ndarray:
         """IK from a few good seeds first (the start with its waist turned to the target, the elbow-up
@@ -915,24 +917,22 @@ def _flips(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> list[np.ndarr
         f[3] = q[3] + d
         f[4] = -q[4]
         f[5] = _wrap(q[5] + math.pi)
-        if np.all(f >= lower - 1e-9) and np.all(f <= upper + 1e-9):
-            out.append(np.clip(f, lower, upper))
+        if ((f >= lower - 1e-9) & (f <= upper + 1e-9)).all():
+            out.append(np.minimum(np.maximum(f, lower), upper))  # (np.clip, with less overhead)
     return out
 
 
-def _unique(qs: list[np.ndarray]) -> list[np.ndarray]:
-    """``qs`` without the configurations within 1e-6 rad (max-norm) of an earlier kept one."""
-    if not qs:
-        return []
-    Q = np.array(qs)
-    near = np.max(np.abs(Q[:, None, :] - Q[None, :, :]), axis=2) <= 1e-6  # (i, j): q_i close to q_j
+def _unique(qs: np.ndarray) -> list[int]:
+    """Indices of the configurations ``qs`` (shape (K, n)) kept when every one within 1e-6 rad (max-norm)
+    of an earlier kept one is dropped."""
+    near = np.max(np.abs(qs[:, None, :] - qs[None, :, :]), axis=2) <= 1e-6  # (i, j): q_i close to q_j
     if not np.tril(near, -1).any():  # (the usual case) none is close to an earlier one: all are kept
-        return list(qs)
+        return list(range(len(qs)))
     kept: list[int] = []
     for i in range(len(qs)):
         if not near[i, kept].any():
             kept.append(i)
-    return [qs[i] for i in kept]
+    return kept
 
 
 def _shortcut(path: list[np.ndarray], scene: CollisionScene, rng: np.random.Generator,
