@@ -114,7 +114,8 @@ def _via_path(planner: MotionPlanner) -> ShapedPath:
 
 
 def test_shaped_path_gives_the_same_numbers_at_sorted_shuffled_and_single_positions(planner: MotionPlanner) -> None:
-    """Its three ways of evaluating (runs of sorted positions, masks, one position) agree bit for bit."""
+    """Its ways of evaluating (runs of sorted positions, masks, one position, three orders at once) agree
+    bit for bit."""
     path = _via_path(planner)
     s = np.concatenate([np.linspace(-0.1, path.duration + 0.1, 301), path._edges, path._edges + 1e-12])
     s.sort()
@@ -123,6 +124,8 @@ def test_shaped_path_gives_the_same_numbers_at_sorted_shuffled_and_single_positi
         ref = path(s, order)
         assert np.array_equal(path(s[shuffled], order), ref[shuffled])
         assert np.array_equal(np.array([path(float(x), order) for x in s]), ref)
+        assert np.array_equal(path.derivatives(s)[order], ref)
+        assert np.array_equal(path.derivatives(s[shuffled])[order], ref[shuffled])
 
 
 def test_gridpoints_are_linspaces_between_the_merged_knots(planner: MotionPlanner) -> None:

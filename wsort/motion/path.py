@@ -186,6 +186,10 @@ class BlendedPath(AbstractGeometricPath):
             out = np.where(is_blend[:, None], blend, line)
         return out[0] if scalar else out
 
+    def derivatives(self, path_positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(path(s, 0), path(s, 1), path(s, 2))``."""
+        return self(path_positions, 0), self(path_positions, 1), self(path_positions, 2)
+
     def _eval_line(self, s: np.ndarray, order: int) -> np.ndarray:
         k = np.clip(np.searchsorted(self._s_nodes, s, side="right") - 1, 0, len(self._L) - 1)
         if order == 0:

@@ -77,15 +77,23 @@ class VerticalPart:
 
     def evaluate(self, t: np.ndarray, order: int) -> np.ndarray:
         """q, dq/dt or d2q/dt2 at design times ``t`` [s] from the stop, shape (N, n)."""
+        return self.evaluate_orders(t, (order,))[0]
+
+    def evaluate_orders(self, t: np.ndarray, orders: Sequence[int]) -> list[np.ndarray]:
+        """:meth:`evaluate` at ``t`` for each of ``orders``, sharing what they have in common."""
         t = np.asarray(t, dtype=float)[:, None]
         a = self.accel
         z = 0.5 * a * t**2
-        if order == 0:
-            return self.q_stop + self.b * z + self.c * z**2
-        zd = a * t
-        if order == 1:
-            return (self.b + 2.0 * self.c * z) * zd
-        return (self.b + 2.0 * self.c * z) * a + 2.0 * self.c * zd**2
+        zd = slope = None
+        out = []
+        for order in orders:
+            if order == 0:
+                out.append(self.q_stop + self.b * z + self.c * z**2)
+                continue
+            if zd is None or slope is None:
+                zd, slope = a * t, self.b + 2.0 * self.c * z  # dz/dt, and dq/dz there
+            out.append(slope * zd if order == 1 else slope * a + 2.0 * self.c * zd**2)
+        return out
 
 
 def vertical_part(q_stop: np.ndarray, q_mid: np.ndarray, q_top: np.ndarray, height: float,
@@ -177,16 +185,25 @@ class Segment:
 
     def evaluate(self, t: np.ndarray, order: int) -> np.ndarray:
         """q, dq/dt or d2q/dt2 at times ``t`` [s] in [0, duration], shape (N, n)."""
+        return self.evaluate_orders(t, (order,))[0]
+
+    def evaluate_orders(self, t: np.ndarray, orders: Sequence[int]) -> list[np.ndarray]:
+        """:meth:`evaluate` at ``t`` for each of ``orders``, the intervals looked up once."""
         _knots, starts, P, V, A, J = self._table()
         t = np.minimum(np.maximum(np.asarray(t, dtype=float), 0.0), self._duration)
         k = np.maximum(np.searchsorted(starts, t, side="right") - 1, 0)
         tau = (t - starts[k])[:, None]
         Ak, Jk = np.take(A, k, axis=0), np.take(J, k, axis=0)  # (np.take: the rows of P[k], faster)
-        if order == 0:
-            return np.take(P, k, axis=0) + np.take(V, k, axis=0) * tau + 0.5 * Ak * tau**2 + Jk * tau**3 / 6.0
-        if order == 1:
-            return np.take(V, k, axis=0) + Ak * tau + 0.5 * Jk * tau**2
-        return Ak + Jk * tau
+        Vk = np.take(V, k, axis=0) if 0 in orders or 1 in orders else None
+        out = []
+        for order in orders:
+            if order == 0:
+                out.append(np.take(P, k, axis=0) + Vk * tau + 0.5 * Ak * tau**2 + Jk * tau**3 / 6.0)
+            elif order == 1:
+                out.append(Vk + Ak * tau + 0.5 * Jk * tau**2)
+            else:
+                out.append(Ak + Jk * tau)
+        return out
 
     def knots(self) -> np.ndarray:
         """Every joint's phase boundaries [s], merged and sorted."""
@@ -311,7 +328,7 @@ class ShapedPath(AbstractGeometricPath):
             return self._at(float(path_positions), order)  # type: ignore[arg-type]  # (np.isscalar: a number)
         s = np.clip(np.atleast_1d(np.asarray(path_positions, dtype=float)), 0.0, self.duration)
         if s.ndim == 1 and np.all(s[1:] >= s[:-1]):
-            return self._sorted(s, order)
+            return self._sorted(s, (order,))[0]
         out = np.empty((s.shape[0], self._dof))
         done = np.zeros(s.shape[0], dtype=bool)
         if self.start is not None:
@@ -333,21 +350,32 @@ class ShapedPath(AbstractGeometricPath):
             offset += seg.duration
         return out
 
-    def _sorted(self, s: np.ndarray, order: int) -> np.ndarray:
-        """``self(s, order)`` at non-decreasing positions ``s`` (clipped): each part takes the run of
-        positions the comparisons of :meth:`__call__` give it, found by bisection and sliced, not masked."""
+    def derivatives(self, path_positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(path(s, 0), path(s, 1), path(s, 2))``, each part's positions located and looked up once."""
+        s = np.clip(np.atleast_1d(np.asarray(path_positions, dtype=float)), 0.0, self.duration)
+        if s.ndim == 1 and np.all(s[1:] >= s[:-1]):
+            q, d1, d2 = self._sorted(s, (0, 1, 2))
+            return q, d1, d2
+        return self(s, 0), self(s, 1), self(s, 2)
+
+    def _sorted(self, s: np.ndarray, orders: Sequence[int]) -> list[np.ndarray]:
+        """``self(s, order)`` for each of ``orders`` at non-decreasing positions ``s`` (clipped): each part
+        takes the run of positions the comparisons of :meth:`__call__` give it, found by bisection and
+        sliced, not masked."""
         n, duration = len(s), self.duration
-        out = np.empty((n, self._dof))
+        outs = [np.empty((n, self._dof)) for _ in orders]
         lo, hi = 0, n  # the positions [lo, hi) are not evaluated yet
         if self.start is not None:
             lo = int(np.searchsorted(s, self._t_start, side="right"))  # s <= t_start
             if lo:
-                out[:lo] = self.start.evaluate(s[:lo], order)
+                for out, vals in zip(outs, self.start.evaluate_orders(s[:lo], orders), strict=True):
+                    out[:lo] = vals
         if self.end is not None:
             hi = max(lo, int(np.searchsorted(s, duration - self._t_end_part, side="left")))  # s >= its start
-            if hi < n:
-                vals = self.end.evaluate(duration - s[hi:], order)  # travelled downwards, back from the goal
-                out[hi:] = -vals if order == 1 else vals
+            if hi < n:  # travelled downwards, back from the goal
+                for out, order, vals in zip(outs, orders, self.end.evaluate_orders(duration - s[hi:], orders),
+                                            strict=True):
+                    out[hi:] = -vals if order == 1 else vals
         offset = self._t_start
         last = len(self.segments) - 1
         for i, seg in enumerate(self.segments):
@@ -355,10 +383,11 @@ class ShapedPath(AbstractGeometricPath):
                 break
             b = hi if i == last else max(lo, min(hi, int(np.searchsorted(s, offset + seg.duration, side="right"))))
             if b > lo:
-                out[lo:b] = seg.evaluate(s[lo:b] - offset, order)
+                for out, vals in zip(outs, seg.evaluate_orders(s[lo:b] - offset, orders), strict=True):
+                    out[lo:b] = vals
             lo = b
             offset += seg.duration
-        return out
+        return outs
 
     def _at(self, s: float, order: int) -> np.ndarray:
         """``self(s, order)`` at one path position: the part it lies on is found by the same comparisons,
@@ -383,7 +412,7 @@ class ShapedPath(AbstractGeometricPath):
         """The design itself as a trajectory, sampled every ``1 / rate_hz`` s plus its exact end (time is the
         path parameter). Within the limits the parts were made with, at rest at both ends."""
         t = sample_times(self.duration, rate_hz)
-        q, qd, qdd = self(t, 0), self(t, 1), self(t, 2)
+        q, qd, qdd = self.derivatives(t)
         qd[0], qd[-1] = 0.0, 0.0
         return Trajectory(t, q, qd, qdd)
 

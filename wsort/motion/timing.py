@@ -76,7 +76,8 @@ def time_path(waypoints: np.ndarray, vmax: np.ndarray, amax: np.ndarray, rate_hz
 
 
 class TimablePath(Protocol):
-    """A geometric path TOPP-RA can time: toppra's path interface plus its own gridpoints."""
+    """A geometric path TOPP-RA can time: toppra's path interface plus its own gridpoints (and q, q', q'' at
+    once)."""
 
     @property
     def dof(self) -> int: ...
@@ -88,6 +89,8 @@ class TimablePath(Protocol):
     def path_interval(self) -> np.ndarray: ...
 
     def __call__(self, path_positions: float | np.ndarray, order: int = 0) -> np.ndarray: ...
+
+    def derivatives(self, path_positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]: ...
 
     def gridpoints(self) -> np.ndarray: ...
 
@@ -236,8 +239,7 @@ def _sample(path: TimablePath, ss: np.ndarray, sd: np.ndarray, rate_hz: float) -
     tau = t - ts[i]
     s = np.clip(ss[i] + sd[i] * tau + 0.5 * u[i] * tau**2, ss[0], ss[-1])
     v = np.maximum(sd[i] + u[i] * tau, 0.0)
-    d1, d2 = path(s, 1), path(s, 2)
-    q = path(s, 0)
+    q, d1, d2 = path.derivatives(s)
     qd = d1 * v[:, None]
     qdd = d2 * (v**2)[:, None] + d1 * u[i][:, None]
     q[[0, -1]] = path(ss[[0, -1]])  # the exact ends
