@@ -590,8 +590,8 @@ class MotionPlanner:
         shaped: list[tuple[float, float, int, int, _Route, ShapedPath]] = []  # (time, wrist turn, tie, cand, ..)
         # a place's wrist turns of one slot and branch are one family (see the rules below); a grasp's yaws are
         # not: their wrist turns decide the move's time and where the fingers go beside the cube
-        families = [tuple(np.round(c.q_goal[:5], 6).tolist()) if group_wrists else (float(i),)
-                    for i, c in enumerate(cands)]
+        families = ([tuple(row) for row in np.round(np.array([c.q_goal[:5] for c in cands]), 6).tolist()]
+                    if group_wrists and cands else [(float(i),) for i in range(len(cands))])
         collided: dict[tuple[tuple[float, ...], _Route], tuple[float, float]] = {}  # family -> (where, design time)
         pending: dict[tuple[tuple[float, ...], _Route], float] = {}  # design time of a family's first shape
         hints: dict[tuple[int, _Route], float] = {}  # where (fraction of the path) the route it changes collided
