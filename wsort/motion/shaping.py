@@ -193,8 +193,8 @@ class Segment:
         t = np.minimum(np.maximum(np.asarray(t, dtype=float), 0.0), self._duration)
         k = np.maximum(np.searchsorted(starts, t, side="right") - 1, 0)
         tau = (t - starts[k])[:, None]
-        Ak, Jk = np.take(A, k, axis=0), np.take(J, k, axis=0)  # (np.take: the rows of P[k], faster)
-        Vk = np.take(V, k, axis=0) if 0 in orders or 1 in orders else None
+        # (np.take: the rows of V[k], faster)
+        Vk, Ak, Jk = np.take(V, k, axis=0), np.take(A, k, axis=0), np.take(J, k, axis=0)
         out = []
         for order in orders:
             if order == 0:
