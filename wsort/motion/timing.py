@@ -99,14 +99,15 @@ def time_geometric_path(path: TimablePath, vmax: np.ndarray, amax: np.ndarray, r
     """Time an already built path (a :class:`BlendedPath` or a shaped path) from rest to rest (see
     :func:`time_path`)."""
     grid = path.gridpoints()
-    d1, d2 = path(grid[[0, -1]], 1), path(grid[[0, -1]], 2)  # q'(s), q''(s) at both ends, for their speeds
+    on_grid = _OnGrid(path, grid)
+    d1, d2 = on_grid.d1, on_grid.d2
     report: LimitReport | None = None
     sv, sa = 1.0, TOPPRA_ACCEL_HEADROOM  # scales of the velocity and acceleration limits handed to TOPP-RA
     for attempt in range(len(LIMIT_RETRY_SCALES)):
-        ends = (_rest_speed(d1[0], d2[0], sa * amax), _rest_speed(d1[1], d2[1], sa * amax))
-        sd = _toppra_speeds(path, grid, sv * vmax, sa * amax, *ends)
+        ends = (_rest_speed(d1[0], d2[0], sa * amax), _rest_speed(d1[-1], d2[-1], sa * amax))
+        sd = _toppra_speeds(on_grid, grid, sv * vmax, sa * amax, *ends)
         if sd is None and ends != (0.0, 0.0):  # the largest end speed sits on the constraint: give it room
-            sd = _toppra_speeds(path, grid, sv * vmax, sa * amax, 0.0, 0.0)
+            sd = _toppra_speeds(on_grid, grid, sv * vmax, sa * amax, 0.0, 0.0)
         if sd is None:  # no parametrization at all: back off bluntly
             sv = sa = LIMIT_RETRY_SCALES[min(attempt + 1, len(LIMIT_RETRY_SCALES) - 1)]
             continue
@@ -184,6 +185,39 @@ def _constraints(vmax: tuple[float, ...], amax: tuple[float, ...]) -> tuple[topp
     acc = toppra.constraint.JointAccelerationConstraint(
         np.stack([-a, a], axis=1), discretization_scheme=toppra.constraint.DiscretizationType.Interpolation)
     return vel, acc
+
+
+class _OnGrid:
+    """``path`` with its derivatives q'(s), q''(s) at the TOPP-RA gridpoints ``grid`` evaluated once: the end
+    speeds, both constraints of every parametrization attempt (velocity: q'; acceleration: q', q'') ask
+    for them. Any other query goes to the path."""
+
+    def __init__(self, path: TimablePath, grid: np.ndarray) -> None:
+        self.path, self.grid = path, grid
+        _q, self.d1, self.d2 = path.derivatives(grid)  # shape (N + 1, n) each
+
+    @property
+    def dof(self) -> int:
+        return self.path.dof
+
+    @property
+    def length(self) -> float:
+        return self.path.length
+
+    @property
+    def path_interval(self) -> np.ndarray:
+        return self.path.path_interval
+
+    def __call__(self, path_positions: float | np.ndarray, order: int = 0) -> np.ndarray:
+        if order in (1, 2) and isinstance(path_positions, np.ndarray) and np.array_equal(path_positions, self.grid):
+            return (self.d1 if order == 1 else self.d2).copy()  # (toppra passes a copy of the grid)
+        return self.path(path_positions, order)
+
+    def derivatives(self, path_positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return self.path.derivatives(path_positions)
+
+    def gridpoints(self) -> np.ndarray:
+        return self.grid
 
 
 def _rest_speed(d1: np.ndarray, d2: np.ndarray, amax: np.ndarray) -> float:
