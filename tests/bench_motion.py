@@ -1,11 +1,15 @@
 """Motion benchmark (reported, not a timed test): planning time and duration / lower bound per move.
 
-Run:  .venv/bin/python tests/bench_motion.py [--repeat 5] [--vmax 1.5] [--amax 3.0]
+Run:  .venv/bin/python tests/bench_motion.py [--repeat 5] [--vmax 1.5] [--amax 3.0] [--random 20]
 
 Five cubes stand at the named points A-E (yaws below); each is picked from the capture pose and placed on
 the red pad, with the other cubes still on the table and the cubes already placed on the pad as inflated
 obstacles, then the arm returns to the capture pose. The same sequence is planned by wsort (blended) and
 by the stop-at-every-waypoint baseline (each segment rest to rest).
+
+``--random N`` also plans the random scenario's scenes for seeds 0..N-1 (each cube picked in turn, placed on
+the pad of its colour, then back to the capture pose), for the spread of planning times over varied scenes.
+The host's speed drifts: the time of a 10^7-step Python loop is printed with the figures.
 """
 
 from __future__ import annotations
@@ -15,10 +19,13 @@ import math
 import statistics
 import time
 
-from wsort.config import load_cell
+import numpy as np
+
+from wsort.config import load_cell, load_scenarios
 from wsort.motion.collision import Obstacle, cube_obstacle
 from wsort.motion.constants import PLACED_CUBE_MARGIN
 from wsort.motion.planner import MotionPlanner, PlannerOptions
+from wsort.scenarios import placements
 
 YAWS_DEG = {"A": 37.0, "B": 0.0, "C": -20.0, "D": 45.0, "E": 10.0}
 
@@ -47,19 +54,61 @@ def run(planner: MotionPlanner) -> tuple[list[tuple[str, str, float, float, floa
     return rows, pp_times
 
 
+def run_random(planner: MotionPlanner, seeds: range) -> tuple[list[float], int]:
+    """Planning times [s] of every pick-and-place of the random scenes of ``seeds``, and how many cubes
+    could not be planned (skipped, as the sort stage would)."""
+    cell = planner.cell
+    scenario = load_scenarios(cell)["random"]
+    q_cap = planner.capture_configuration()
+    times, skipped = [], 0
+    for seed in seeds:
+        cubes = placements(cell, scenario, seed)
+        on_table = {i: (c.x, c.y, c.yaw) for i, c in enumerate(cubes)}
+        placed: list[Obstacle] = []
+        q = q_cap
+        for i, c in enumerate(cubes):
+            on_table.pop(i)
+            obs = planner.obstacles([(f"cube {k}", *v) for k, v in on_table.items()], placed)
+            t0 = time.perf_counter()
+            try:
+                pick = planner.plan_pick(q, c.x, c.y, c.yaw, obs)
+                place = planner.plan_place(pick.trajectory.end, c.color, obs)
+            except Exception:  # noqa: BLE001 - a benchmark counts what it cannot plan
+                skipped += 1
+                continue
+            times.append(time.perf_counter() - t0)
+            released = (place.tool_target[0], place.tool_target[1], place.tool_target[3])
+            q = planner.plan_to(place.trajectory.end, q_cap, obs, name="to capture", released=released).trajectory.end
+            placed.append(cube_obstacle(f"placed {i}", *released, cell.cube.edge, PLACED_CUBE_MARGIN,
+                                        cell.pad_thickness))
+    return times, skipped
+
+
+def reference_loop_s() -> float:
+    """Seconds for a 10^7-step Python loop: how fast the host runs right now."""
+    t0 = time.perf_counter()
+    total = 0
+    for i in range(10**7):
+        total += i
+    return time.perf_counter() - t0
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--vmax", type=float, default=None)
     ap.add_argument("--amax", type=float, default=None)
     ap.add_argument("--candidates", type=int, default=None, help="grasp/place candidates fully timed (default 2)")
+    ap.add_argument("--random", type=int, default=0, metavar="N", help="also plan the random scenes of seeds 0..N-1")
     args = ap.parse_args()
+    ref_before = reference_loop_s()
     cell = load_cell().with_limits(args.vmax, args.amax)
     opts = PlannerOptions() if args.candidates is None else PlannerOptions(candidates_timed=args.candidates)
     fast, base = MotionPlanner(cell, opts), MotionPlanner(cell, PlannerOptions(stop_at_waypoints=True))
-    run(fast)  # warm-up (URDF parsing, caches)
+    run(fast)  # warm-up (URDF parsing, the models' caches)
     times: list[float] = []
-    for _ in range(args.repeat):
+    for _ in range(args.repeat):  # a new planner each time: no IK it remembers from the same moves planned before
+        fast = MotionPlanner(cell, opts)
         rows, t = run(fast)
         times += t
     base_rows, base_t = run(base)
@@ -76,6 +125,12 @@ def main() -> None:
     btot = sum(r[2] for r in base_rows)
     print(f"total arm time: wsort {tot:.2f} s, stop-and-go {btot:.2f} s (gripper: "
           f"{2 * 5 * cell.gripper.actuation_time:.2f} s more in both)")
+    if args.random > 0:
+        rt, skipped = run_random(fast, range(args.random))
+        print(f"random scenes, seeds 0-{args.random - 1}: {len(rt)} pick-and-place planned ({skipped} skipped): "
+              f"median {statistics.median(rt) * 1e3:.1f} ms, p90 {np.percentile(rt, 90) * 1e3:.1f} ms, "
+              f"max {max(rt) * 1e3:.1f} ms")
+    print(f"host: a 10^7-step Python loop took {ref_before:.2f} s before and {reference_loop_s():.2f} s after")
 
 
 if __name__ == "__main__":
