@@ -34,6 +34,7 @@ from wsort.config import Cell, RobotSpec
 from wsort.motion.constants import CARRIED_SHRINK, CHECK_RESOLUTION, CUBE_INFLATION, TABLE_MARGIN
 
 GRIPPER_REACH = 0.07  # [m] how far beyond the tool frame arm geometry or a carried cube can reach (lever bound)
+SCOUT_AT = (0.5, 0.25, 0.75, 0.375, 0.625, 0.125, 0.875)  # path fractions probed before a path check's walk
 _PAIRWISE = 3  # a group of at most this many pairs is computed pair by pair (else: activated, one call)
 
 
@@ -262,7 +263,7 @@ class PathCheck:
         contact: The first colliding pair, or ``None`` when the path is free.
         s: Path position [rad] of the first collision (the path's end when free).
         evaluations: Distance queries made.
-        min_clearance: Smallest clearance met [m] (negative: penetration).
+        min_clearance: Smallest clearance met [m] (negative: penetration; ``-inf`` when a scout found it).
     """
 
     contact: Contact | None
@@ -351,6 +352,7 @@ class CollisionScene:
         self._q_at = np.zeros((len(groups), arm.nq))
         self._c_at = np.full(len(groups), -math.inf)
         self._touching = np.zeros(len(groups), dtype=bool)  # the group penetrated at its last query
+        self._all_pairs = np.any(self._masks, axis=0)
         self.data = arm.model.createData()
         self.obstacles = tuple(obstacles)
         self.target = target
@@ -460,7 +462,8 @@ class CollisionScene:
         is accumulated on a fine grid of the path (2 mrad of joint-space arc per step), and the step is at
         least ``floor`` [m], which is then the resolution of the check where clearances are smaller than
         it (obstacle margins must exceed it). The second half is walked first, backwards from the goal.
-        ``hints``: path positions probed first (where a similar path collided); they only add queries.
+        ``hints``: path positions probed first (where a similar path collided); they only add queries, as do
+        the scouts at the fractions ``SCOUT_AT`` of the path, probed next.
         """
         if len(hints):  # where a similar path collided: one query each may find the contact at once
             s_h = np.clip(np.asarray(hints, dtype=float), 0.0, s_end)
@@ -469,6 +472,16 @@ class CollisionScene:
                 if d <= 0.0:
                     c = self.contact(q)
                     return PathCheck(c if c is not None else Contact("?", "?"), float(s_i), k + 1, d)
+        # scouts: a few points spread over the path, by coal's boolean query over every pair (cheap: no
+        # distances). A contact in the middle of a path (fingers or a carried cube passing low over a
+        # neighbour) is otherwise reached only after many small steps toward it. A hit is confirmed by the
+        # distances; a miss proves nothing: the walk below decides.
+        s_scout = s_end * np.asarray(SCOUT_AT)
+        for k, (s_i, q) in enumerate(zip(s_scout, path(s_scout), strict=True)):
+            if self._collides_roughly(q):
+                c = self.contact(q)
+                if c is not None:
+                    return PathCheck(c, float(s_i), len(hints) + k + 1, -math.inf)
         fine = max(8, int(math.ceil(s_end / 0.002)))
         ss = np.linspace(0.0, s_end, fine + 1)
         qs = path(ss)
@@ -497,6 +510,13 @@ class CollisionScene:
                     j = int(np.searchsorted(cum, cum[i] - reach, side="left"))
                     i = max(min(j, i - 1), stop)
         return PathCheck(None, float(s_end), n_eval, lowest)
+
+    def _collides_roughly(self, q: np.ndarray) -> bool:
+        """Coal's boolean collision query at ``q`` over every pair, stopping at the first hit: fast, but only
+        a hint (with this build it can miss a shallow penetration that the distances see, see :meth:`contact`)."""
+        pin.updateGeometryPlacements(self.arm.model, self.data, self._geom, self._gdata, q)
+        self._gdata.setActiveCollisionPairs(self._geom, self._all_pairs)
+        return bool(pin.computeCollisions(self._geom, self._gdata, True))
 
     def first_collision(self, configurations: np.ndarray) -> tuple[int, Contact] | None:
         """Index and contact of the first colliding configuration of shape (K, n), or ``None``."""
