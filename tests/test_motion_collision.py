@@ -80,6 +80,20 @@ def test_path_check_finds_a_box_on_the_way(setup) -> None:
     assert 0.0 < res.s < path.length
 
 
+def test_path_check_rejects_a_path_outside_the_joint_limits(setup) -> None:
+    """A path that passes a joint's position limit is not free, whatever the obstacles (and names the joint)."""
+    cell, kin, arm = setup
+    q0 = _q(kin, 0.2, 0.0, 0.08)
+    q1 = q0.copy()
+    q1[4] = kin.upper[4] + 0.05  # the wrist angle past its upper limit
+    path = BlendedPath(np.stack([q0, q1]), [])
+    res = CollisionScene(arm, []).check_path(path, path.length)
+    assert not res.free and res.contact is not None and res.contact.b == "its position limit"
+    assert arm.model.names[5] in res.contact.a and 0.0 < res.s <= path.length
+    inside = BlendedPath(np.stack([q0, np.minimum(q1, kin.upper)]), [])
+    assert CollisionScene(arm, []).check_path(inside, inside.length).free
+
+
 def test_path_check_agrees_with_dense_sampling(setup) -> None:
     """Conservative advancement never misses what checking at 500 configurations finds (seeded paths)."""
     cell, kin, arm = setup

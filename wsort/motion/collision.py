@@ -34,6 +34,7 @@ from wsort.config import Cell, RobotSpec
 from wsort.motion.constants import CARRIED_SHRINK, CHECK_RESOLUTION, CUBE_INFLATION, TABLE_MARGIN
 
 GRIPPER_REACH = 0.07  # [m] how far beyond the tool frame arm geometry or a carried cube can reach (lever bound)
+JOINT_LIMIT_TOL = 1e-6  # [rad] a checked path may pass a joint's position limit by this much (rounding)
 SCOUT_AT = (0.5, 0.25, 0.75, 0.375, 0.625, 0.125, 0.875)  # path fractions probed before a path check's walk
 _PAIRWISE = 3  # a group of at most this many pairs is computed pair by pair (else: activated, one call)
 
@@ -124,6 +125,8 @@ class ArmCollisionModel:
         self.tool_joint = self.model.frames[tool].parentJoint
         self.M_tool_to_joint: pin.SE3 = self.model.frames[tool].placement
         self.self_pairs = self._self_pairs()
+        self.lower = self.model.lowerPositionLimit.copy()  # [rad]
+        self.upper = self.model.upperPositionLimit.copy()  # [rad]
         revolute = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"}
         if self.nq != self.model.njoints - 1 or any(self.model.joints[j].shortname() not in revolute
                                                     for j in range(1, self.model.njoints)):
@@ -461,7 +464,9 @@ class CollisionScene:
         motion bound ``sum_j lever_j |dq_j|`` stays below ``d``; the next check is made there. The bound
         is accumulated on a fine grid of the path (2 mrad of joint-space arc per step), and the step is at
         least ``floor`` [m], which is then the resolution of the check where clearances are smaller than
-        it (obstacle margins must exceed it). The second half is walked first, backwards from the goal.
+        it (obstacle margins must exceed it). The second half is walked first, backwards from the goal. A
+        path that leaves a joint's position range on the grid is reported like a contact (``joint <name>
+        hits its position limit``).
         ``hints``: path positions probed first (where a similar path collided); they only add queries, as do
         the scouts at the fractions ``SCOUT_AT`` of the path, probed next.
         """
@@ -485,6 +490,11 @@ class CollisionScene:
         fine = max(8, int(math.ceil(s_end / 0.002)))
         ss = np.linspace(0.0, s_end, fine + 1)
         qs = path(ss)
+        outside = (qs < self.arm.lower - JOINT_LIMIT_TOL) | (qs > self.arm.upper + JOINT_LIMIT_TOL)
+        if outside.any():  # a profile between two states can overshoot a joint's range: no robot can follow it
+            k, j = np.argwhere(outside)[0]
+            return PathCheck(Contact(f"joint {self.arm.model.names[int(j) + 1]}", "its position limit"), float(ss[k]),
+                             0, -math.inf)
         cum = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(qs, axis=0)) @ self.arm.lever)])
         # the second half first, walking back from the goal: a move's contacts are mostly near its goal (a
         # cube placed beside others, a grasp between neighbours), and a colliding path is then given up
