@@ -22,65 +22,78 @@ import time
 import numpy as np
 
 from wsort.config import load_cell, load_scenarios
+from wsort.errors import PlanningError, UnreachableError
 from wsort.motion.collision import Obstacle, cube_obstacle
 from wsort.motion.constants import PLACED_CUBE_MARGIN
-from wsort.motion.planner import MotionPlanner, PlannerOptions
+from wsort.motion.planner import MotionPlanner, Move, PlannerOptions
 from wsort.scenarios import placements
 
 YAWS_DEG = {"A": 37.0, "B": 0.0, "C": -20.0, "D": 45.0, "E": 10.0}
 
 
-def run(planner: MotionPlanner) -> tuple[list[tuple[str, str, float, float, float, str]], list[float]]:
+Cube = tuple[str, float, float, float, str]  # name, x [m], y [m], yaw [rad], pad colour
+Moves = tuple[Move, Move, Move]  # pick, place, return to the capture pose
+
+
+def plan_sequence(planner: MotionPlanner, cubes: list[Cube], tolerate: bool = False
+                  ) -> list[tuple[str, Moves | None, float]]:
+    """Each cube in turn: picked from where the arm is, placed on its pad, then back to the capture pose, with
+    the other cubes on the table and those already placed as obstacles. Per cube: its name, its moves, and
+    the planning time of the pick and the place [s]. With ``tolerate``, a cube that cannot be planned is left
+    on the table (moves ``None``), as the sort stage would skip it."""
     cell = planner.cell
     q_cap = planner.capture_configuration()
-    on_table = {p: (*cell.points[p], math.radians(YAWS_DEG[p])) for p in "ABCDE"}
+    on_table = {name: (x, y, yaw) for name, x, y, yaw, _pad in cubes}
     placed: list[Obstacle] = []
-    rows, pp_times = [], []
+    out: list[tuple[str, Moves | None, float]] = []
     q = q_cap
-    for p in "ABCDE":
-        x, y, yaw = on_table.pop(p)
+    for name, x, y, yaw, pad in cubes:
+        on_table.pop(name)
         obs = planner.obstacles([(f"cube {k}", *v) for k, v in on_table.items()], placed)
         t0 = time.perf_counter()
-        pick = planner.plan_pick(q, x, y, yaw, obs)
-        place = planner.plan_place(pick.trajectory.end, "red", obs)
-        pp_times.append(time.perf_counter() - t0)
+        try:
+            pick = planner.plan_pick(q, x, y, yaw, obs)
+            place = planner.plan_place(pick.trajectory.end, pad, obs)
+        except (PlanningError, UnreachableError):
+            if not tolerate:
+                raise
+            out.append((name, None, math.nan))
+            continue
+        t = time.perf_counter() - t0
         released = (place.tool_target[0], place.tool_target[1], place.tool_target[3])
-        obs = planner.obstacles([(f"cube {k}", *v) for k, v in on_table.items()], placed)
         back = planner.plan_to(place.trajectory.end, q_cap, obs, name="to capture", released=released)
-        placed.append(cube_obstacle(f"placed {p}", *released, cell.cube.edge, PLACED_CUBE_MARGIN, cell.pad_thickness))
-        for label, m in (("pick", pick), ("place", place), ("return", back)):
-            rows.append((p, label, m.duration_s, m.lower_bound_s, m.ratio, f"{m.route} ({m.timing})"))
+        placed.append(cube_obstacle(f"placed {name}", *released, cell.cube.edge, PLACED_CUBE_MARGIN,
+                                    cell.pad_thickness))
+        out.append((name, (pick, place, back), t))
         q = back.trajectory.end
+    return out
+
+
+def run(planner: MotionPlanner) -> tuple[list[tuple[str, str, float, float, float, str]], list[float]]:
+    """The A-E sequence onto the red pad: a row per move, and the planning time per pick-and-place [s]."""
+    cubes = [(p, *planner.cell.points[p], math.radians(YAWS_DEG[p]), "red") for p in "ABCDE"]
+    rows, pp_times = [], []
+    for p, moves, t in plan_sequence(planner, cubes):
+        assert moves is not None
+        pp_times.append(t)
+        for label, m in zip(("pick", "place", "return"), moves, strict=True):
+            rows.append((p, label, m.duration_s, m.lower_bound_s, m.ratio, f"{m.route} ({m.timing})"))
     return rows, pp_times
 
 
 def run_random(planner: MotionPlanner, seeds: range) -> tuple[list[float], int]:
     """Planning times [s] of every pick-and-place of the random scenes of ``seeds``, and how many cubes
     could not be planned (skipped, as the sort stage would)."""
-    cell = planner.cell
-    scenario = load_scenarios(cell)["random"]
-    q_cap = planner.capture_configuration()
+    scenario = load_scenarios(planner.cell)["random"]
     times, skipped = [], 0
     for seed in seeds:
-        cubes = placements(cell, scenario, seed)
-        on_table = {i: (c.x, c.y, c.yaw) for i, c in enumerate(cubes)}
-        placed: list[Obstacle] = []
-        q = q_cap
-        for i, c in enumerate(cubes):
-            on_table.pop(i)
-            obs = planner.obstacles([(f"cube {k}", *v) for k, v in on_table.items()], placed)
-            t0 = time.perf_counter()
-            try:
-                pick = planner.plan_pick(q, c.x, c.y, c.yaw, obs)
-                place = planner.plan_place(pick.trajectory.end, c.color, obs)
-            except Exception:  # noqa: BLE001 - a benchmark counts what it cannot plan
+        cubes = [(str(i), c.x, c.y, c.yaw, c.color)
+                 for i, c in enumerate(placements(planner.cell, scenario, seed))]
+        for _name, moves, t in plan_sequence(planner, cubes, tolerate=True):
+            if moves is None:
                 skipped += 1
-                continue
-            times.append(time.perf_counter() - t0)
-            released = (place.tool_target[0], place.tool_target[1], place.tool_target[3])
-            q = planner.plan_to(place.trajectory.end, q_cap, obs, name="to capture", released=released).trajectory.end
-            placed.append(cube_obstacle(f"placed {i}", *released, cell.cube.edge, PLACED_CUBE_MARGIN,
-                                        cell.pad_thickness))
+            else:
+                times.append(t)
     return times, skipped
 
 

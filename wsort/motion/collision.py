@@ -330,7 +330,8 @@ class CollisionScene:
         n_objects = len(gm.geometryObjects)
         self._masks = np.zeros((len(groups), n_objects, n_objects), dtype=bool)  # per group: its pairs
         self._masks[group, lo, hi] = True
-        gm.setCollisionPairs(np.any(self._masks, axis=0))  # every pair, in the order (lo, hi) row-major
+        self._all_pairs = np.any(self._masks, axis=0)
+        gm.setCollisionPairs(self._all_pairs)  # every pair, in the order (lo, hi) row-major
         self._group_of: list[int] = group[np.lexsort((hi, lo))].tolist()  # per pair of the model: its group
         self._pairs_of: list[list[int]] = [[] for _ in groups]  # per group: its pairs' indices in the model
         for k, i in enumerate(self._group_of):
@@ -355,7 +356,6 @@ class CollisionScene:
         self._q_at = np.zeros((len(groups), arm.nq))
         self._c_at = np.full(len(groups), -math.inf)
         self._touching = np.zeros(len(groups), dtype=bool)  # the group penetrated at its last query
-        self._all_pairs = np.any(self._masks, axis=0)
         self.data = arm.model.createData()
         self.obstacles = tuple(obstacles)
         self.target = target
