@@ -1,4 +1,5 @@
-"""Collision checking: table, cubes, target straddling, carried cube, self-collision, path checks."""
+"""Collision checking: table, cubes, target straddling, carried cube, self-collision, path checks; every test
+runs on both distance cores (compiled and Python)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,7 @@ import numpy as np
 import pytest
 
 from wsort.config import load_cell
+from wsort.motion import collision
 from wsort.motion.collision import (
     CollisionScene,
     Obstacle,
@@ -18,6 +20,13 @@ from wsort.motion.collision import (
 )
 from wsort.motion.kinematics import arm_kinematics, top_down_pose
 from wsort.motion.path import BlendedPath
+
+
+@pytest.fixture(params=["compiled", "python"], autouse=True)
+def core(request, monkeypatch) -> str:
+    """The distance core every scene of a test uses."""
+    monkeypatch.setattr(collision, "DEFAULT_CORE", request.param)
+    return request.param
 
 
 @pytest.fixture(scope="module")

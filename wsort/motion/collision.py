@@ -22,9 +22,12 @@ computing every pair, for a fraction of the distance queries.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 from functools import cache, lru_cache
+from types import ModuleType
+from typing import Protocol
 
 import coal
 import numpy as np
@@ -36,7 +39,8 @@ from wsort.motion.constants import CARRIED_SHRINK, CHECK_RESOLUTION, CUBE_INFLAT
 GRIPPER_REACH = 0.07  # [m] how far beyond the tool frame arm geometry or a carried cube can reach (lever bound)
 JOINT_LIMIT_TOL = 1e-6  # [rad] a checked path may pass a joint's position limit by this much (rounding)
 SCOUT_AT = (0.5, 0.25, 0.75, 0.375, 0.625, 0.125, 0.875)  # path fractions probed before a path check's walk
-_PAIRWISE = 3  # a group of at most this many pairs is computed pair by pair (else: activated, one call)
+_PAIRWISE = 3  # Python core: a group of at most this many pairs is computed pair by pair (else: activated, one call)
+DEFAULT_CORE = os.environ.get("WSORT_DISTANCE_CORE", "auto")  # see CollisionScene: auto, compiled or python
 
 
 @dataclass(frozen=True)
@@ -136,6 +140,13 @@ class ArmCollisionModel:
                       for j in range(self.model.njoints)]  # [m] from the parent joint's origin
         # per joint index: which coordinates move a body on that joint (the joints supporting it), (nq,)
         self.moved_by = [np.isin(np.arange(1, self.model.njoints), chain) for chain in self._chains]
+        # the chain for the compiled distance core: per joint, its placement in its parent, shape (njoints, 4, 4),
+        # and its rotation axis in its own frame, shape (njoints, 3) (zero for the universe, joint 0)
+        self.joint_placements = np.array([M.homogeneous for M in self.model.jointPlacements])
+        unit = {"JointModelRX": (1.0, 0.0, 0.0), "JointModelRY": (0.0, 1.0, 0.0), "JointModelRZ": (0.0, 0.0, 1.0)}
+        self.joint_axes = np.array([(0.0, 0.0, 0.0)] + [
+            unit.get(self.model.joints[j].shortname()) or tuple(self.model.joints[j].extract().axis)
+            for j in range(1, self.model.njoints)])
         self.lever = self._levers(robot)
         self._parts: dict[CarriedBox | None, _ArmPart] = {}
 
@@ -286,8 +297,7 @@ class CollisionScene:
     self-collision, carried box against the arm); their clearances allow different steps along a path
     (see :meth:`clearance`). The pairs are kept in small groups: per obstacle, the bodies on the tool
     joint apart from the others; arm self-collision pairs by the joints of their two bodies; the carried
-    box against the arm. A group is computed in one pinocchio call with only its pairs active (pair by
-    pair when it has at most ``_PAIRWISE``).
+    box against the arm.
 
     A group remembers its least distance and the configuration where it was computed. Between two
     configurations ``q'`` and ``q`` no point of a body moves more than ``sum_j lever_j |q_j - q'_j|``
@@ -299,16 +309,24 @@ class CollisionScene:
     computing every pair. A remembered penetration gives no bound (the argument is made for separated
     bodies): its group is recomputed.
 
+    The queries run in a distance core: the compiled one (``wsort.motion._distances``, built with the
+    package) when it is importable, was built against the coal that is loaded, and the geometry is coal
+    primitives; else the Python one, :class:`_PyDistances`, on pinocchio's distance queries. Both are the
+    same algorithm on the same coal distances (tests compare them with every pair computed).
+
     Args:
         arm: The arm's collision model.
         obstacles: Boxes to avoid (already inflated as wanted).
         carried: A box attached to the tool, or ``None``.
         target: The cube being picked, checked against everything on the arm, fingers included; pass it
             slightly shrunk (e.g. ``cube_obstacle(..., margin=-TARGET_SHRINK)``). ``None`` when not picking.
+        core: ``"auto"`` (the compiled core when it can be used, else Python; the default comes from the
+            ``WSORT_DISTANCE_CORE`` environment variable), ``"compiled"`` (an error when it cannot be used)
+            or ``"python"``.
     """
 
     def __init__(self, arm: ArmCollisionModel, obstacles: Sequence[Obstacle], carried: CarriedBox | None = None,
-                 target: Obstacle | None = None) -> None:
+                 target: Obstacle | None = None, core: str | None = None) -> None:
         self.arm = arm
         part = arm.scene_part(carried)
         gm = part.model.copy()  # the arm's objects (and the carried box); the obstacles are added here
@@ -320,7 +338,7 @@ class CollisionScene:
             on_tool = part.on_tool + ([part.carried_id] if part.carried_id is not None and ob is not target else [])
             groups += [([(i, oid) for i in part.off_tool], 1.0), ([(i, oid) for i in on_tool], 1.0)]
         groups = [g for g in groups if g[0]]
-        self._n_env = len(groups)
+        n_env = len(groups)
         groups += [(pairs, 0.5) for pairs in part.self_groups]
         pairs = [p for g, _ in groups for p in g]
         first, second = (np.array(pairs, dtype=int).reshape(-1, 2).T if pairs else (np.zeros(0, int),) * 2)
@@ -330,16 +348,10 @@ class CollisionScene:
         n_objects = len(gm.geometryObjects)
         self._masks = np.zeros((len(groups), n_objects, n_objects), dtype=bool)  # per group: its pairs
         self._masks[group, lo, hi] = True
-        self._all_pairs = np.any(self._masks, axis=0)
-        gm.setCollisionPairs(self._all_pairs)  # every pair, in the order (lo, hi) row-major
+        gm.setCollisionPairs(np.any(self._masks, axis=0))  # every pair, in the order (lo, hi) row-major
         self._group_of: list[int] = group[np.lexsort((hi, lo))].tolist()  # per pair of the model: its group
-        self._pairs_of: list[list[int]] = [[] for _ in groups]  # per group: its pairs' indices in the model
-        for k, i in enumerate(self._group_of):
-            self._pairs_of[i].append(k)
         self._geom = gm
-        self._gdata = pin.GeometryData(gm)
-        self._share = np.array([share for _, share in groups])  # step clearance = share * distance
-        self._share_list: list[float] = self._share.tolist()
+        share = np.array([share for _, share in groups])  # step clearance = share * distance
         # per group, the bound [m per rad] on how fast its step clearance changes: the largest of its pairs'
         levers = np.zeros((n_objects, arm.nq))  # per object and joint [m]: see ArmCollisionModel.object_lever
         levers[:len(part.levers)] = part.levers
@@ -348,22 +360,143 @@ class CollisionScene:
         if pairs:
             rel = _relative_levers(levers, moves, pairs)
             starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
-            self._lever = self._share[:, None] * np.maximum.reduceat(rel, starts, axis=0)
+            lever = share[:, None] * np.maximum.reduceat(rel, starts, axis=0)
         else:
-            self._lever = np.zeros((0, arm.nq))
-        # the memory: per group, the configuration [rad] of its last query and its step clearance [m]
-        # there (-inf: nothing known, or a penetration, which bounds nothing)
-        self._q_at = np.zeros((len(groups), arm.nq))
-        self._c_at = np.full(len(groups), -math.inf)
-        self._touching = np.zeros(len(groups), dtype=bool)  # the group penetrated at its last query
-        self.data = arm.model.createData()
+            lever = np.zeros((0, arm.nq))
+        self._core: _DistanceCore = _distance_core(arm, gm, self._masks, self._group_of, share, lever, n_env,
+                                                   core if core is not None else DEFAULT_CORE)
         self.obstacles = tuple(obstacles)
         self.target = target
         self.carried = carried
 
+    @property
+    def core(self) -> str:
+        """The distance core in use: ``"compiled"`` or ``"python"``."""
+        return "python" if isinstance(self._core, _PyDistances) else "compiled"
+
     def in_collision(self, q: np.ndarray) -> bool:
         """True when configuration ``q`` [rad], shape (n,), collides (some pair's distance is <= 0)."""
-        q = np.asarray(q, dtype=float)
+        return bool(self._core.in_collision(np.asarray(q, dtype=float)))
+
+    def contact(self, q: np.ndarray) -> Contact | None:
+        """The closest penetrating pair at ``q`` (a pair with an obstacle first, then arm self-contact),
+        or ``None``.
+
+        Decided on coal distances, not on coal's boolean collision query: with this pinocchio/coal build
+        ``computeCollisions`` missed a 1.5 mm penetration of the carried cube into a neighbour that the
+        distance query (and ``coal.collide`` itself) reported.
+        """
+        k = int(self._core.contact(np.asarray(q, dtype=float)))
+        if k < 0:
+            return None
+        g = self._geom
+        cp = g.collisionPairs[k]
+        return Contact(_pretty(g.geometryObjects[cp.first].name), _pretty(g.geometryObjects[cp.second].name))
+
+    def clearance(self, q: np.ndarray) -> float:
+        """Step clearance [m] at ``q``: min(obstacle clearance, self clearance / 2).
+
+        Any motion from ``q`` during which no point of the arm moves more than this is collision-free:
+        an obstacle is still, two arm bodies may both move (hence the half).
+        """
+        return float(self._core.clearance(np.asarray(q, dtype=float)))
+
+    def check_path(self, path: Callable[[np.ndarray], np.ndarray], s_end: float,
+                   floor: float = CHECK_RESOLUTION, hints: Sequence[float] = ()) -> PathCheck:
+        """Check ``path(s)``, s in [0, s_end] [rad], by conservative advancement.
+
+        At a configuration with clearance ``d`` (see :meth:`clearance`) the path is free as far as the
+        motion bound ``sum_j lever_j |dq_j|`` stays below ``d``; the next check is made there. The bound
+        is accumulated on a fine grid of the path (2 mrad of joint-space arc per step), and the step is at
+        least ``floor`` [m], which is then the resolution of the check where clearances are smaller than
+        it (obstacle margins must exceed it). The second half is walked first, backwards from the goal: a
+        move's contacts are mostly near its goal (a cube placed beside others, a grasp between neighbours),
+        and a colliding path is then given up sooner; a free path costs the same either way. A path that
+        leaves a joint's position range on the grid is reported like a contact (``joint <name> hits its
+        position limit``).
+        ``hints``: path positions probed first (where a similar path collided); they only add queries, as do
+        the scouts at the fractions ``SCOUT_AT`` of the path, probed next (a contact in the middle of a path,
+        fingers or a carried cube passing low over a neighbour, is otherwise reached only after many small
+        steps toward it).
+        """
+        n_probe = 0
+        s_probe = np.concatenate([np.clip(np.asarray(hints, dtype=float), 0.0, s_end), s_end * np.asarray(SCOUT_AT)])
+        for s_i, q in zip(s_probe, path(s_probe), strict=True):
+            n_probe += 1
+            if self._core.in_collision(q):
+                c = self.contact(q)
+                return PathCheck(c if c is not None else Contact("?", "?"), float(s_i), n_probe, -math.inf)
+        fine = max(8, int(math.ceil(s_end / 0.002)))
+        ss = np.linspace(0.0, s_end, fine + 1)
+        qs = path(ss)
+        outside = (qs < self.arm.lower - JOINT_LIMIT_TOL) | (qs > self.arm.upper + JOINT_LIMIT_TOL)
+        if outside.any():  # a profile between two states can overshoot a joint's range: no robot can follow it
+            k, j = np.argwhere(outside)[0]
+            return PathCheck(Contact(f"joint {self.arm.model.names[int(j) + 1]}", "its position limit"), float(ss[k]),
+                             n_probe, -math.inf)
+        cum = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(qs, axis=0)) @ self.arm.lever)])
+        i, n_eval, lowest = self._core.walk(np.ascontiguousarray(qs), cum, float(floor))
+        if i < 0:
+            return PathCheck(None, float(s_end), n_probe + n_eval, lowest)
+        c = self.contact(qs[i])
+        return PathCheck(c if c is not None else Contact("?", "?"), float(ss[i]), n_probe + n_eval, lowest)
+
+    def first_collision(self, configurations: np.ndarray) -> tuple[int, Contact] | None:
+        """Index and contact of the first colliding configuration of shape (K, n), or ``None``."""
+        for k, q in enumerate(configurations):
+            c = self.contact(q)
+            if c is not None:
+                return k, c
+        return None
+
+
+# ---------------------------------------------------------------------------- distance cores
+
+
+class _DistanceCore(Protocol):
+    """The remembered-distance queries of a :class:`CollisionScene` (see its docstring)."""
+
+    def clearance(self, q: np.ndarray) -> float: ...
+
+    def in_collision(self, q: np.ndarray) -> bool: ...
+
+    def contact(self, q: np.ndarray) -> int:
+        """The model pair index of the closest penetrating pair (obstacle groups first), or -1."""
+        ...
+
+    def walk(self, qs: np.ndarray, cum: np.ndarray, floor: float) -> tuple[int, int, float]:
+        """Conservative advancement over the grid ``qs`` (N, nq) with accumulated motion bounds ``cum`` (N,)
+        [m]: the second half back from the end, then the first half from the start. Returns the index of the
+        first grid point found colliding (-1: free), the clearances computed and the least one [m]."""
+        ...
+
+
+class _PyDistances:
+    """The distance core in Python, on pinocchio's distance queries: the reference and the fallback.
+
+    A group of at most ``_PAIRWISE`` pairs is computed pair by pair, a larger one with only its pairs
+    active, in one call.
+    """
+
+    def __init__(self, arm: ArmCollisionModel, geom: pin.GeometryModel, masks: np.ndarray, group_of: list[int],
+                 share: np.ndarray, lever: np.ndarray, n_env: int) -> None:
+        self._model, self._data = arm.model, arm.model.createData()
+        self._geom, self._gdata = geom, pin.GeometryData(geom)
+        self._masks = masks
+        self._group_of = group_of
+        self._pairs_of: list[list[int]] = [[] for _ in range(len(share))]  # per group: its pairs in the model
+        for k, i in enumerate(group_of):
+            self._pairs_of[i].append(k)
+        self._share, self._share_list = share, share.tolist()
+        self._lever = lever
+        self._n_env = n_env
+        # the memory: per group, the configuration [rad] of its last query and its step clearance [m]
+        # there (-inf: nothing known, or a penetration, which bounds nothing)
+        self._q_at = np.zeros((len(share), arm.nq))
+        self._c_at = np.full(len(share), -math.inf)
+        self._touching = np.zeros(len(share), dtype=bool)  # the group penetrated at its last query
+
+    def in_collision(self, q: np.ndarray) -> bool:
         need = self._lower_bounds(q) <= 0.0  # a group with a positive bound is separated
         # the groups that touched at their last query first, one by one (nearby queries often repeat it)
         for i in np.flatnonzero(need & self._touching).tolist():
@@ -372,6 +505,55 @@ class CollisionScene:
             need[i] = False
         rest = np.flatnonzero(need)
         return len(rest) > 0 and self._least_distance(rest, q) <= 0.0
+
+    def contact(self, q: np.ndarray) -> int:
+        need = np.flatnonzero(self._lower_bounds(q) <= 0.0)  # a group with a positive bound is separated
+        if len(need) > 1 and self._least_distance(need, q) > 0.0:  # one call first: usually nothing touches
+            return -1
+        hits = []
+        for i in need.tolist():
+            k, d = self._compute(i, q)
+            if d <= 0.0:
+                hits.append((i >= self._n_env, d, i, k))  # obstacle groups first, then the closest
+        return min(hits)[3] if hits else -1
+
+    def clearance(self, q: np.ndarray) -> float:
+        lower = self._lower_bounds(q)
+        order = np.argsort(lower, kind="stable").tolist()
+        best = math.inf
+        for i, bound in zip(order, lower[order].tolist(), strict=True):
+            if bound >= best:
+                break  # this group, and every later one, is no closer than the least step clearance found
+            best = min(best, self._share_list[i] * self._compute(i, q)[1])
+        return best
+
+    def walk(self, qs: np.ndarray, cum: np.ndarray, floor: float) -> tuple[int, int, float]:
+        fine = len(qs) - 1
+        mid = fine // 2
+        n_eval, lowest = 0, math.inf
+        for i, stop, step in ((fine, mid, -1), (0, mid, 1)):
+            while True:
+                d = self.clearance(qs[i])
+                n_eval += 1
+                lowest = min(lowest, d)
+                if d <= 0.0:
+                    return i, n_eval, lowest
+                if i == stop:
+                    break
+                # the furthest fine point (toward ``stop``) whose motion bound from here stays within the step
+                reach = max(d, floor)
+                if step > 0:
+                    j = int(np.searchsorted(cum, cum[i] + reach, side="right")) - 1
+                    i = min(max(j, i + 1), stop)
+                else:
+                    j = int(np.searchsorted(cum, cum[i] - reach, side="left"))
+                    i = max(min(j, i - 1), stop)
+        return -1, n_eval, lowest
+
+    def _lower_bounds(self, q: np.ndarray) -> np.ndarray:
+        """Place the geometry at ``q``; per group, a lower bound [m] on its step clearance from its memory."""
+        pin.updateGeometryPlacements(self._model, self._data, self._geom, self._gdata, q)
+        return self._c_at - np.einsum("ij,ij->i", np.abs(self._q_at - q), self._lever)
 
     def _least_distance(self, groups: np.ndarray, q: np.ndarray) -> float:
         """The least coal distance [m] over ``groups`` at ``q`` (placed there), in one call; when positive,
@@ -390,51 +572,6 @@ class CollisionScene:
             self._c_at[i] = -math.inf
             self._touching[i] = True
         return d
-
-    def contact(self, q: np.ndarray) -> Contact | None:
-        """The closest penetrating pair at ``q`` (a pair with an obstacle first, then arm self-contact),
-        or ``None``.
-
-        Decided on coal distances (``computeDistances``), not on ``computeCollisions``: with this
-        pinocchio/coal build the boolean query missed a 1.5 mm penetration of the carried cube into a
-        neighbour that the distance query (and ``coal.collide`` itself) reported.
-        """
-        q = np.asarray(q, dtype=float)
-        need = np.flatnonzero(self._lower_bounds(q) <= 0.0)  # a group with a positive bound is separated
-        if len(need) > 1 and self._least_distance(need, q) > 0.0:  # one call first: usually nothing touches
-            return None
-        hits = []
-        for i in need.tolist():
-            k, d = self._compute(i, q)
-            if d <= 0.0:
-                hits.append((i >= self._n_env, d, i, k))  # obstacle groups first, then the closest
-        if not hits:
-            return None
-        _, _, i, k = min(hits)
-        g = self._geom
-        cp = g.collisionPairs[k]
-        return Contact(_pretty(g.geometryObjects[cp.first].name), _pretty(g.geometryObjects[cp.second].name))
-
-    def clearance(self, q: np.ndarray) -> float:
-        """Step clearance [m] at ``q``: min(obstacle clearance, self clearance / 2).
-
-        Any motion from ``q`` during which no point of the arm moves more than this is collision-free:
-        an obstacle is still, two arm bodies may both move (hence the half).
-        """
-        q = np.asarray(q, dtype=float)
-        lower = self._lower_bounds(q)
-        order = np.argsort(lower, kind="stable").tolist()
-        best = math.inf
-        for i, bound in zip(order, lower[order].tolist(), strict=True):
-            if bound >= best:
-                break  # this group, and every later one, is no closer than the least step clearance found
-            best = min(best, self._share_list[i] * self._compute(i, q)[1])
-        return best
-
-    def _lower_bounds(self, q: np.ndarray) -> np.ndarray:
-        """Place the geometry at ``q``; per group, a lower bound [m] on its step clearance from its memory."""
-        pin.updateGeometryPlacements(self.arm.model, self.data, self._geom, self._gdata, q)
-        return self._c_at - np.einsum("ij,ij->i", np.abs(self._q_at - q), self._lever)
 
     def _compute(self, i: int, q: np.ndarray) -> tuple[int, float]:
         """Group ``i``'s closest pair and its coal distance [m] at ``q`` (placed there), remembered."""
@@ -456,85 +593,60 @@ class CollisionScene:
         self._touching[i] = d <= 0.0
         return k, d
 
-    def check_path(self, path: Callable[[np.ndarray], np.ndarray], s_end: float,
-                   floor: float = CHECK_RESOLUTION, hints: Sequence[float] = ()) -> PathCheck:
-        """Check ``path(s)``, s in [0, s_end] [rad], by conservative advancement.
 
-        At a configuration with clearance ``d`` (see :meth:`clearance`) the path is free as far as the
-        motion bound ``sum_j lever_j |dq_j|`` stays below ``d``; the next check is made there. The bound
-        is accumulated on a fine grid of the path (2 mrad of joint-space arc per step), and the step is at
-        least ``floor`` [m], which is then the resolution of the check where clearances are smaller than
-        it (obstacle margins must exceed it). The second half is walked first, backwards from the goal. A
-        path that leaves a joint's position range on the grid is reported like a contact (``joint <name>
-        hits its position limit``).
-        ``hints``: path positions probed first (where a similar path collided); they only add queries, as do
-        the scouts at the fractions ``SCOUT_AT`` of the path, probed next.
-        """
-        if len(hints):  # where a similar path collided: one query each may find the contact at once
-            s_h = np.clip(np.asarray(hints, dtype=float), 0.0, s_end)
-            for k, (s_i, q) in enumerate(zip(s_h, path(s_h), strict=True)):
-                d = self.clearance(q)
-                if d <= 0.0:
-                    c = self.contact(q)
-                    return PathCheck(c if c is not None else Contact("?", "?"), float(s_i), k + 1, d)
-        # scouts: a few points spread over the path, by coal's boolean query over every pair (cheap: no
-        # distances). A contact in the middle of a path (fingers or a carried cube passing low over a
-        # neighbour) is otherwise reached only after many small steps toward it. A hit is confirmed by the
-        # distances; a miss proves nothing: the walk below decides.
-        s_scout = s_end * np.asarray(SCOUT_AT)
-        for k, (s_i, q) in enumerate(zip(s_scout, path(s_scout), strict=True)):
-            if self._collides_roughly(q):
-                c = self.contact(q)
-                if c is not None:
-                    return PathCheck(c, float(s_i), len(hints) + k + 1, -math.inf)
-        fine = max(8, int(math.ceil(s_end / 0.002)))
-        ss = np.linspace(0.0, s_end, fine + 1)
-        qs = path(ss)
-        outside = (qs < self.arm.lower - JOINT_LIMIT_TOL) | (qs > self.arm.upper + JOINT_LIMIT_TOL)
-        if outside.any():  # a profile between two states can overshoot a joint's range: no robot can follow it
-            k, j = np.argwhere(outside)[0]
-            return PathCheck(Contact(f"joint {self.arm.model.names[int(j) + 1]}", "its position limit"), float(ss[k]),
-                             0, -math.inf)
-        cum = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(qs, axis=0)) @ self.arm.lever)])
-        # the second half first, walking back from the goal: a move's contacts are mostly near its goal (a
-        # cube placed beside others, a grasp between neighbours), and a colliding path is then given up
-        # sooner; a free path costs the same either way
-        mid = fine // 2
-        n_eval, lowest = 0, math.inf
-        for i, stop, step in ((fine, mid, -1), (0, mid, 1)):
-            while True:
-                d = self.clearance(qs[i])
-                n_eval += 1
-                lowest = min(lowest, d)
-                if d <= 0.0:
-                    c = self.contact(qs[i])
-                    return PathCheck(c if c is not None else Contact("?", "?"), float(ss[i]), n_eval, lowest)
-                if i == stop:
-                    break
-                # the furthest fine point (toward ``stop``) whose motion bound from here stays within the step
-                reach = max(d, floor)
-                if step > 0:
-                    j = int(np.searchsorted(cum, cum[i] + reach, side="right")) - 1
-                    i = min(max(j, i + 1), stop)
-                else:
-                    j = int(np.searchsorted(cum, cum[i] - reach, side="left"))
-                    i = max(min(j, i - 1), stop)
-        return PathCheck(None, float(s_end), n_eval, lowest)
+def _distance_core(arm: ArmCollisionModel, geom: pin.GeometryModel, masks: np.ndarray, group_of: list[int],
+                   share: np.ndarray, lever: np.ndarray, n_env: int, core: str) -> _DistanceCore:
+    """The compiled core for this scene when ``core`` allows it and it can be used, else the Python one."""
+    if core not in ("auto", "compiled", "python"):
+        raise ValueError(f"distance core {core!r}: expected auto, compiled or python")
+    if core == "python":
+        return _PyDistances(arm, geom, masks, group_of, share, lever, n_env)
+    why = compiled_core_unavailable()
+    shapes = [_shape_spec(obj.geometry) for obj in geom.geometryObjects]
+    if why is None and any(s is None for s in shapes):
+        why = "the geometry has shapes other than boxes, cylinders, spheres and capsules"
+    if why is not None:
+        if core == "compiled":
+            raise RuntimeError(f"the compiled distance core cannot be used: {why}")
+        return _PyDistances(arm, geom, masks, group_of, share, lever, n_env)
+    pairs = geom.collisionPairs
+    objs = geom.geometryObjects
+    return _compiled.Distances(  # type: ignore[union-attr]
+        np.array(arm.model.parents, dtype=int), arm.joint_placements, arm.joint_axes,
+        np.array([o.parentJoint for o in objs], dtype=int), np.array([o.placement.homogeneous for o in objs]),
+        shapes, np.array([cp.first for cp in pairs], dtype=int), np.array([cp.second for cp in pairs], dtype=int),
+        np.array(group_of, dtype=int), share, np.ascontiguousarray(lever), n_env)
 
-    def _collides_roughly(self, q: np.ndarray) -> bool:
-        """Coal's boolean collision query at ``q`` over every pair, stopping at the first hit: fast, but only
-        a hint (with this build it can miss a shallow penetration that the distances see, see :meth:`contact`)."""
-        pin.updateGeometryPlacements(self.arm.model, self.data, self._geom, self._gdata, q)
-        self._gdata.setActiveCollisionPairs(self._geom, self._all_pairs)
-        return bool(pin.computeCollisions(self._geom, self._gdata, True))
 
-    def first_collision(self, configurations: np.ndarray) -> tuple[int, Contact] | None:
-        """Index and contact of the first colliding configuration of shape (K, n), or ``None``."""
-        for k, q in enumerate(configurations):
-            c = self.contact(q)
-            if c is not None:
-                return k, c
-        return None
+def _import_compiled() -> tuple[ModuleType | None, str | None]:
+    try:
+        from wsort.motion import _distances  # type: ignore[attr-defined]
+    except ImportError as exc:
+        return None, f"wsort.motion._distances did not import ({exc}); reinstall wsort with a C++ compiler"
+    if coal.__version__ != _distances.COAL_VERSION:
+        return None, f"built against coal {_distances.COAL_VERSION}, but coal {coal.__version__} is loaded"
+    return _distances, None
+
+
+_compiled, _compiled_why = _import_compiled()
+
+
+def compiled_core_unavailable() -> str | None:
+    """Why the compiled distance core cannot be used, or ``None`` when it can."""
+    return _compiled_why
+
+
+def _shape_spec(g: coal.CollisionGeometry) -> tuple[str | float, ...] | None:
+    """The compiled core's description of a coal primitive (full lengths [m]), ``None`` for other shapes."""
+    if isinstance(g, coal.Box):
+        return ("box", *(2.0 * np.asarray(g.halfSide)).tolist())
+    if isinstance(g, coal.Cylinder):
+        return ("cylinder", float(g.radius), 2.0 * float(g.halfLength))
+    if isinstance(g, coal.Capsule):
+        return ("capsule", float(g.radius), 2.0 * float(g.halfLength))
+    if isinstance(g, coal.Sphere):
+        return ("sphere", float(g.radius))
+    return None
 
 
 def _relative_levers(levers: np.ndarray, moves: np.ndarray, pairs: Sequence[tuple[int, int]]) -> np.ndarray:

@@ -1,0 +1,69 @@
+"""The compiled distance core is built, and it answers exactly as the Python one (the reference)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from wsort.config import load_cell
+from wsort.motion.collision import (
+    CollisionScene,
+    arm_collision_model,
+    carried_cube,
+    cell_obstacles,
+    compiled_core_unavailable,
+    cube_obstacle,
+)
+from wsort.motion.kinematics import arm_kinematics, top_down_pose
+from wsort.motion.path import BlendedPath
+
+
+@pytest.fixture(scope="module")
+def setup():
+    cell = load_cell()
+    return cell, arm_kinematics(cell.robot), arm_collision_model(cell.robot, cell.gripper.open_gap)
+
+
+def test_the_compiled_core_is_built(setup) -> None:
+    """The package's install builds it (hatch_build.py); without it planning is slower, not different."""
+    assert compiled_core_unavailable() is None
+    cell, _kin, arm = setup
+    assert CollisionScene(arm, cell_obstacles(cell)).core == "compiled"
+    assert CollisionScene(arm, cell_obstacles(cell), core="python").core == "python"
+
+
+def test_an_unknown_core_is_refused(setup) -> None:
+    cell, _kin, arm = setup
+    with pytest.raises(ValueError, match="distance core 'fast'"):
+        CollisionScene(arm, cell_obstacles(cell), core="fast")
+
+
+@pytest.mark.parametrize("carrying", [False, True])
+def test_both_cores_check_paths_alike(setup, carrying: bool) -> None:
+    """Seeded paths among cubes, free and colliding, with and without a carried cube or a target: the same
+    verdicts, contacts, positions, query counts and clearances from both cores (same coal distances, same
+    pair order, same memory)."""
+    cell, kin, arm = setup
+    rng = np.random.default_rng(7)
+    cubes = [cube_obstacle(f"cube {i}", *rng.uniform([0.14, -0.14], [0.32, 0.14]), float(rng.uniform(0, math.pi)),
+                           cell.cube.edge) for i in range(5)]
+    obstacles = cell_obstacles(cell) + cubes
+    target = None if carrying else cube_obstacle("target", 0.22, 0.0, 0.3, cell.cube.edge, -0.001)
+    carried = carried_cube(cell.cube.edge, 0.0115) if carrying else None
+    scenes = [CollisionScene(arm, obstacles, carried, target, core=c) for c in ("compiled", "python")]
+    seed = np.array([0.0, 0.0, 0.0, 0.0, 1.5708, 0.0])
+    n_free = 0
+    for _ in range(25):
+        a, b = (kin.ik(top_down_pose(*rng.uniform([0.14, -0.16, 0.01], [0.32, 0.16, 0.12]), 0.0), seed)
+                for _ in range(2))
+        path = BlendedPath(np.stack([a, b]), [])
+        fast, ref = (s.check_path(path, path.length) for s in scenes)
+        assert fast == ref
+        n_free += fast.free
+        for q in path(np.linspace(0.0, path.length, 7)):
+            assert scenes[0].clearance(q) == scenes[1].clearance(q)
+            assert scenes[0].in_collision(q) == scenes[1].in_collision(q)
+            assert scenes[0].contact(q) == scenes[1].contact(q)
+    assert 0 < n_free < 25  # both kinds of path were compared
