@@ -34,4 +34,4 @@ type: $(STAMP)
 check: lint type test
 
 clean:
-	rm -rf $(VENV) .pytest_cache capture.png capture.yaml results.yaml joints.csv bench
+	rm -rf $(VENV) wsort/motion/_distances*.so .pytest_cache capture.png capture.yaml results.yaml joints.csv bench

@@ -59,6 +59,7 @@ class DistanceCoreHook(BuildHookInterface):  # type: ignore[type-arg]
         name = MODULE + sysconfig.get_config_var("EXT_SUFFIX")
         if version == "editable":
             out = Path(self.root) / SOURCE.parent / name
+            out.unlink(missing_ok=True)  # never leave a module built from an older source
         else:
             out = Path(tempfile.mkdtemp(prefix="wsort-build-")) / name
         try:

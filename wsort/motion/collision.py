@@ -17,6 +17,9 @@ the path the next check can be; the step never falls below ``CHECK_RESOLUTION``,
 must exceed. A scene remembers its pair groups' distances and recomputes only those that per-body lever
 bounds cannot show to be farther than the closest one (:class:`CollisionScene`): the same answers as
 computing every pair, for a fraction of the distance queries.
+
+Those queries and the walk run in a distance core: compiled (``_distances.cpp``, coal from C++, built at
+install by ``hatch_build.py``) when it can be used, else in Python (:class:`_PyDistances`, the reference).
 """
 
 from __future__ import annotations
