@@ -24,7 +24,10 @@ from wsort.motion.path import BlendedPath
 
 @pytest.fixture(params=["compiled", "python"], autouse=True)
 def core(request, monkeypatch) -> str:
-    """The distance core every scene of a test uses."""
+    """The distance core every scene of a test uses (test_motion_distance_cores.py fails when the compiled one
+    is missing)."""
+    if request.param == "compiled" and collision.compiled_core_unavailable() is not None:
+        pytest.skip(f"compiled distance core: {collision.compiled_core_unavailable()}")
     monkeypatch.setattr(collision, "DEFAULT_CORE", request.param)
     return request.param
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -27,7 +28,10 @@ def setup():
 
 
 def test_the_compiled_core_is_built(setup) -> None:
-    """The package's install builds it (hatch_build.py); without it planning is slower, not different."""
+    """The package's install builds it (hatch_build.py); without it planning is slower, not different. Set
+    WSORT_DISTANCE_CORE=python to run the suite knowingly without it."""
+    if os.environ.get("WSORT_DISTANCE_CORE") == "python":
+        pytest.skip("WSORT_DISTANCE_CORE=python: the Python core was chosen")
     assert compiled_core_unavailable() is None
     cell, _kin, arm = setup
     assert CollisionScene(arm, cell_obstacles(cell)).core == "compiled"
@@ -45,6 +49,8 @@ def test_both_cores_check_paths_alike(setup, carrying: bool) -> None:
     """Seeded paths among cubes, free and colliding, with and without a carried cube or a target: the same
     verdicts, contacts, positions, query counts and clearances from both cores (same coal distances, same
     pair order, same memory)."""
+    if compiled_core_unavailable() is not None:
+        pytest.skip(f"compiled distance core: {compiled_core_unavailable()}")
     cell, kin, arm = setup
     rng = np.random.default_rng(7)
     cubes = [cube_obstacle(f"cube {i}", *rng.uniform([0.14, -0.14], [0.32, 0.14]), float(rng.uniform(0, math.pi)),
