@@ -78,7 +78,7 @@ class Distances {
       placement_.push_back(transform_from(joint_placement.data() + 16 * j));
       const double* a = joint_axis.data() + 3 * j;
       axis_.emplace_back(a[0], a[1], a[2]);
-      int aligned = -1;
+      int aligned = -1;  // RX, RY, RZ (a unit axis): the rotation as pinocchio computes those joints
       for (int k = 0; k < 3; ++k)
         if (a[k] == 1.0 && a[(k + 1) % 3] == 0.0 && a[(k + 2) % 3] == 0.0) aligned = k;
       aligned_.push_back(aligned);

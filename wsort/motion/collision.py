@@ -41,7 +41,6 @@ from wsort.motion.constants import CARRIED_SHRINK, CHECK_RESOLUTION, CUBE_INFLAT
 
 GRIPPER_REACH = 0.07  # [m] how far beyond the tool frame arm geometry or a carried cube can reach (lever bound)
 JOINT_LIMIT_TOL = 1e-6  # [rad] a checked path may pass a joint's position limit by this much (rounding)
-SCOUT_AT = (0.5, 0.25, 0.75, 0.375, 0.625, 0.125, 0.875)  # path fractions probed before a path check's walk
 _PAIRWISE = 3  # Python core: a group of at most this many pairs is computed pair by pair (else: activated, one call)
 DEFAULT_CORE = os.environ.get("WSORT_DISTANCE_CORE", "auto")  # see CollisionScene: auto, compiled or python
 
@@ -145,6 +144,7 @@ class ArmCollisionModel:
         self.moved_by = [np.isin(np.arange(1, self.model.njoints), chain) for chain in self._chains]
         # the chain for the compiled distance core: per joint, its placement in its parent, shape (njoints, 4, 4),
         # and its rotation axis in its own frame, shape (njoints, 3) (zero for the universe, joint 0)
+        self.joint_parents = np.array(self.model.parents, dtype=int)
         self.joint_placements = np.array([M.homogeneous for M in self.model.jointPlacements])
         unit = {"JointModelRX": (1.0, 0.0, 0.0), "JointModelRY": (0.0, 1.0, 0.0), "JointModelRZ": (0.0, 0.0, 1.0)}
         self.joint_axes = np.array([(0.0, 0.0, 0.0)] + [
@@ -219,6 +219,9 @@ class _ArmPart:
             carried box against the arm.
         levers: Per object and joint, :meth:`ArmCollisionModel.object_lever` [m], shape (n_objects, nq).
         moves: Per object and joint, whether the joint moves the object, shape (n_objects, nq).
+        parents: Per object, its joint, shape (n_objects,).
+        placements: Per object, its pose in its joint's frame, shape (n_objects, 4, 4).
+        shapes: Per object, its description for the compiled distance core (``None``: not a primitive).
     """
 
     model: pin.GeometryModel
@@ -228,6 +231,9 @@ class _ArmPart:
     self_groups: list[list[tuple[int, int]]]
     levers: np.ndarray
     moves: np.ndarray
+    parents: np.ndarray
+    placements: np.ndarray
+    shapes: list[tuple[str | float, ...] | None]
 
     @staticmethod
     def build(arm: ArmCollisionModel, carried: CarriedBox | None) -> _ArmPart:
@@ -251,8 +257,11 @@ class _ArmPart:
                           + [(i, carried_id) for i in range(arm.n_arm_geoms) if parents[i] == 0])
         levers = np.array([arm.object_lever(obj) for obj in gm.geometryObjects]).reshape(len(parents), arm.nq)
         moves = np.array([arm.moved_by[p] for p in parents]).reshape(len(parents), arm.nq)
+        objs = gm.geometryObjects
         return _ArmPart(gm, carried_id, [i for i in moving if parents[i] != arm.tool_joint],
-                        [i for i in moving if parents[i] == arm.tool_joint], [g for g in groups if g], levers, moves)
+                        [i for i in moving if parents[i] == arm.tool_joint], [g for g in groups if g], levers, moves,
+                        np.array(parents, dtype=int), np.array([o.placement.homogeneous for o in objs]),
+                        [_shape_spec(o.geometry) for o in objs])
 
 
 @cache
@@ -280,7 +289,7 @@ class PathCheck:
         contact: The first colliding pair, or ``None`` when the path is free.
         s: Path position [rad] of the first collision (the path's end when free).
         evaluations: Distance queries made.
-        min_clearance: Smallest clearance met [m] (negative: penetration; ``-inf`` when a scout found it).
+        min_clearance: Smallest clearance met [m] (negative: penetration; ``-inf`` when a hint found it).
     """
 
     contact: Contact | None
@@ -336,7 +345,8 @@ class CollisionScene:
         # groups of pairs: per obstacle, the bodies on the tool joint (the fastest, and the nearest at a
         # grasp or a release) apart from the others; then the arm's self-collision groups (see _ArmPart)
         groups: list[tuple[list[tuple[int, int]], float]] = []
-        for ob in list(obstacles) + ([target] if target is not None else []):
+        boxes = list(obstacles) + ([target] if target is not None else [])
+        for ob in boxes:
             oid = gm.addGeometryObject(_obstacle_object(ob))
             on_tool = part.on_tool + ([part.carried_id] if part.carried_id is not None and ob is not target else [])
             groups += [([(i, oid) for i in part.off_tool], 1.0), ([(i, oid) for i in on_tool], 1.0)]
@@ -352,7 +362,8 @@ class CollisionScene:
         self._masks = np.zeros((len(groups), n_objects, n_objects), dtype=bool)  # per group: its pairs
         self._masks[group, lo, hi] = True
         gm.setCollisionPairs(np.any(self._masks, axis=0))  # every pair, in the order (lo, hi) row-major
-        self._group_of: list[int] = group[np.lexsort((hi, lo))].tolist()  # per pair of the model: its group
+        in_model = np.lexsort((hi, lo))  # the pairs in the model's order
+        self._group_of: list[int] = group[in_model].tolist()  # per pair of the model: its group
         self._geom = gm
         share = np.array([share for _, share in groups])  # step clearance = share * distance
         # per group, the bound [m per rad] on how fast its step clearance changes: the largest of its pairs'
@@ -366,7 +377,10 @@ class CollisionScene:
             lever = share[:, None] * np.maximum.reduceat(rel, starts, axis=0)
         else:
             lever = np.zeros((0, arm.nq))
-        self._core: _DistanceCore = _distance_core(arm, gm, self._masks, self._group_of, share, lever, n_env,
+        objects = _Objects(np.concatenate([part.parents, np.zeros(len(boxes), dtype=int)]),
+                           np.concatenate([part.placements, np.array([ob.T_box_to_base() for ob in boxes]).reshape(-1, 4, 4)]),
+                           part.shapes + [("box", *ob.size) for ob in boxes], lo[in_model], hi[in_model])
+        self._core: _DistanceCore = _distance_core(arm, gm, objects, self._masks, self._group_of, share, lever, n_env,
                                                    core if core is not None else DEFAULT_CORE)
         self.obstacles = tuple(obstacles)
         self.target = target
@@ -417,18 +431,16 @@ class CollisionScene:
         and a colliding path is then given up sooner; a free path costs the same either way. A path that
         leaves a joint's position range on the grid is reported like a contact (``joint <name> hits its
         position limit``).
-        ``hints``: path positions probed first (where a similar path collided); they only add queries, as do
-        the scouts at the fractions ``SCOUT_AT`` of the path, probed next (a contact in the middle of a path,
-        fingers or a carried cube passing low over a neighbour, is otherwise reached only after many small
-        steps toward it).
+        ``hints``: path positions probed first (where a similar path collided); they only add queries.
         """
         n_probe = 0
-        s_probe = np.concatenate([np.clip(np.asarray(hints, dtype=float), 0.0, s_end), s_end * np.asarray(SCOUT_AT)])
-        for s_i, q in zip(s_probe, path(s_probe), strict=True):
-            n_probe += 1
-            if self._core.in_collision(q):
-                c = self.contact(q)
-                return PathCheck(c if c is not None else Contact("?", "?"), float(s_i), n_probe, -math.inf)
+        if len(hints):
+            s_probe = np.clip(np.asarray(hints, dtype=float), 0.0, s_end)
+            for s_i, q in zip(s_probe, path(s_probe), strict=True):
+                n_probe += 1
+                if self._core.in_collision(q):
+                    c = self.contact(q)
+                    return PathCheck(c if c is not None else Contact("?", "?"), float(s_i), n_probe, -math.inf)
         fine = max(8, int(math.ceil(s_end / 0.002)))
         ss = np.linspace(0.0, s_end, fine + 1)
         qs = path(ss)
@@ -597,28 +609,42 @@ class _PyDistances:
         return k, d
 
 
-def _distance_core(arm: ArmCollisionModel, geom: pin.GeometryModel, masks: np.ndarray, group_of: list[int],
-                   share: np.ndarray, lever: np.ndarray, n_env: int, core: str) -> _DistanceCore:
+@dataclass(frozen=True)
+class _Objects:
+    """A scene's geometry as the compiled distance core takes it (the objects of its geometry model, in order).
+
+    Attributes:
+        parents: Per object, its joint (0: fixed in the base frame), shape (n,).
+        placements: Per object, its pose in its joint's frame, shape (n, 4, 4).
+        shapes: Per object, ``("box", sx, sy, sz)``, ``("cylinder", r, length)``, ... [m] (``None``: not a
+            primitive).
+        first, second: The model's collision pairs, in its order, shape (n_pairs,) each.
+    """
+
+    parents: np.ndarray
+    placements: np.ndarray
+    shapes: list[tuple[str | float, ...] | None]
+    first: np.ndarray
+    second: np.ndarray
+
+
+def _distance_core(arm: ArmCollisionModel, geom: pin.GeometryModel, objects: _Objects, masks: np.ndarray,
+                   group_of: list[int], share: np.ndarray, lever: np.ndarray, n_env: int, core: str) -> _DistanceCore:
     """The compiled core for this scene when ``core`` allows it and it can be used, else the Python one."""
     if core not in ("auto", "compiled", "python"):
         raise ValueError(f"distance core {core!r}: expected auto, compiled or python")
     if core == "python":
         return _PyDistances(arm, geom, masks, group_of, share, lever, n_env)
     why = compiled_core_unavailable()
-    shapes = [_shape_spec(obj.geometry) for obj in geom.geometryObjects]
-    if why is None and any(s is None for s in shapes):
+    if why is None and any(s is None for s in objects.shapes):
         why = "the geometry has shapes other than boxes, cylinders, spheres and capsules"
     if why is not None:
         if core == "compiled":
             raise RuntimeError(f"the compiled distance core cannot be used: {why}")
         return _PyDistances(arm, geom, masks, group_of, share, lever, n_env)
-    pairs = geom.collisionPairs
-    objs = geom.geometryObjects
     return _compiled.Distances(  # type: ignore[union-attr]
-        np.array(arm.model.parents, dtype=int), arm.joint_placements, arm.joint_axes,
-        np.array([o.parentJoint for o in objs], dtype=int), np.array([o.placement.homogeneous for o in objs]),
-        shapes, np.array([cp.first for cp in pairs], dtype=int), np.array([cp.second for cp in pairs], dtype=int),
-        np.array(group_of, dtype=int), share, np.ascontiguousarray(lever), n_env)
+        arm.joint_parents, arm.joint_placements, arm.joint_axes, objects.parents, objects.placements, objects.shapes,
+        objects.first, objects.second, np.array(group_of, dtype=int), share, np.ascontiguousarray(lever), n_env)
 
 
 def _import_compiled() -> tuple[ModuleType | None, str | None]:
