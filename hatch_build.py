@@ -1,7 +1,7 @@
 """Build hook: compile wsort's distance core (``wsort/motion/_distances.cpp``) against coal's headers.
 
 The extension is optional. When it cannot be built (no C++ compiler, no coal headers), the build goes on
-and wsort uses its Python distance core: the same results, about 1.5x slower planning. An editable install
+and wsort uses its Python distance core: the same results, about 1.8x slower planning. An editable install
 puts the module beside its source; a wheel gets it as a platform-specific file.
 """
 
