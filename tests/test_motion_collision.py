@@ -153,3 +153,12 @@ def test_remembered_distances_give_the_exact_minimum(setup) -> None:
         assert (hit is not None) == bool(np.min(d) <= 0.0) == scene.in_collision(q)
         n_contacts += hit is not None
     assert 0 < n_contacts < 1500
+
+
+def test_a_configuration_of_the_wrong_size_is_refused(setup) -> None:
+    """Both cores raise ValueError (the compiled one must not read past the end of the array)."""
+    cell, _kin, arm = setup
+    scene = CollisionScene(arm, cell_obstacles(cell))
+    for query in (scene.clearance, scene.in_collision, scene.contact):
+        with pytest.raises(ValueError):
+            query(np.zeros(arm.nq - 1))

@@ -119,11 +119,13 @@ class Distances {
   }
 
   double clearance(Array q) {
+    check_size(q);
     place(q.data());
     return clearance_placed(q.data());
   }
 
   bool in_collision(Array q) {
+    check_size(q);
     const double* qd = q.data();
     place(qd);
     const long ng = static_cast<long>(share_.size());
@@ -141,6 +143,7 @@ class Distances {
 
   // The pair index of the closest penetrating pair (obstacle pairs first), or -1.
   long contact(Array q) {
+    check_size(q);
     const double* qd = q.data();
     place(qd);
     const long ng = static_cast<long>(share_.size());
@@ -200,6 +203,11 @@ class Distances {
   }
 
  private:
+  void check_size(const Array& q) const {
+    if (q.ndim() != 1 || q.shape(0) != nq_)
+      throw std::invalid_argument("configuration: expected shape (" + std::to_string(nq_) + ",)");
+  }
+
   void place(const double* q) {
     oMi_[0] = Transform3s::Identity();
     for (long j = 1; j <= nq_; ++j) {
