@@ -89,12 +89,16 @@ class Distances {
       throw std::invalid_argument("object arrays: expected (n_objects,), (n_objects, 4, 4) and n_objects shapes");
     for (long o = 0; o < no; ++o) {
       object_joint_.push_back(object_parent.at(o));
+      if (object_joint_.back() < 0 || object_joint_.back() >= nj)
+        throw std::invalid_argument("object_parent: expected joint indices in [0, njoints)");
       object_placement_.push_back(transform_from(object_placement.data() + 16 * o));
       geometry_.push_back(shape_from(shapes[o].cast<py::tuple>()));
     }
     const long np = pair_first.shape(0);
     const long ng = share.shape(0);
     if (lever.size() != ng * nq_) throw std::invalid_argument("lever: expected (n_groups, nq)");
+    if (pair_second.shape(0) != np || pair_group.shape(0) != np)
+      throw std::invalid_argument("pairs: expected pair_first, pair_second and pair_group of one length");
     pairs_of_.resize(ng);
     for (long k = 0; k < np; ++k) {
       first_.push_back(pair_first.at(k));
