@@ -129,12 +129,9 @@ class Distances {
   }
 
   bool in_collision(Array q) {
-    check_size(q);
     const double* qd = q.data();
-    place(qd);
-    const long ng = static_cast<long>(share_.size());
-    std::vector<char> need(ng);
-    for (long i = 0; i < ng; ++i) need[i] = lower_[i] <= 0.0;
+    std::vector<char> need = place_and_select(q);
+    const long ng = static_cast<long>(need.size());
     for (long i = 0; i < ng; ++i) {  // the groups that touched at their last query first
       if (need[i] && touching_[i]) {
         if (compute(i, qd).second <= 0.0) return true;
@@ -147,13 +144,10 @@ class Distances {
 
   // The pair index of the closest penetrating pair (obstacle pairs first), or -1.
   long contact(Array q) {
-    check_size(q);
     const double* qd = q.data();
-    place(qd);
-    const long ng = static_cast<long>(share_.size());
-    std::vector<char> need(ng);
-    long n_need = 0;
-    for (long i = 0; i < ng; ++i) n_need += (need[i] = lower_[i] <= 0.0);
+    std::vector<char> need = place_and_select(q);
+    const long ng = static_cast<long>(need.size());
+    const long n_need = std::count(need.begin(), need.end(), 1);
     if (n_need > 1 && least_distance(need, qd) > 0.0) return -1;
     bool found = false;
     std::tuple<bool, double, long, long> best;
@@ -210,6 +204,15 @@ class Distances {
   void check_size(const Array& q) const {
     if (q.ndim() != 1 || q.shape(0) != nq_)
       throw std::invalid_argument("configuration: expected shape (" + std::to_string(nq_) + ",)");
+  }
+
+  // Place the geometry at q; per group, whether its lower bound leaves it possibly touching (<= 0).
+  std::vector<char> place_and_select(const Array& q) {
+    check_size(q);
+    place(q.data());
+    std::vector<char> need(share_.size());
+    for (size_t i = 0; i < need.size(); ++i) need[i] = lower_[i] <= 0.0;
+    return need;
   }
 
   void place(const double* q) {
