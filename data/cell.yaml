@@ -1,14 +1,12 @@
-# The sorting cell of the original course task. Base frame: x forward, y left, z up; metres; table top z = 0.
+# The sorting cell of the original course task. Cell frame: x forward, y left, z up; metres; table top z = 0;
+# the origin is where the wx250s stands (each robot's robot.yaml places its base in this frame).
 version: 1
-robot: wx250s                      # data/robots/<robot>.yaml
+robot: wx250s                      # the default robot: data/robots/<robot>/ (--robot chooses another)
 table:
   x: [-0.15, 0.45]
   y: [-0.30, 0.30]
   thickness: 0.02
   rgba: [0.78, 0.77, 0.74, 1.0]
-footprint:                         # the robot's mounting plate, kept clear
-  x: [-0.06, 0.06]
-  y: [-0.125, 0.125]
 recognition_area:                  # 18 x 30 cm
   x: [0.13, 0.31]
   y: [-0.15, 0.15]
@@ -34,28 +32,11 @@ points:                            # named points of the course task (x, y)
   C: [0.17, -0.10]
   D: [0.27, -0.10]
   E: [0.22, 0.00]
-capture_pose:                      # tool (ee_gripper_link) pose from which the wrist camera sees the recognition area
-  position: [0.15, 0.00, 0.30]
-  yaw_deg: 0.0                     # tool pointing straight down
-camera:
-  width: 640
-  height: 480
-  hfov_deg: 60.0
-  near: 0.01
-  far: 2.0
-limits:                            # the competition's "same maximum joint speed and acceleration", every arm joint
-  velocity: 1.5                    # rad/s
-  acceleration: 3.0                # rad/s^2
-gripper:
-  open_gap: 0.040                  # m, pad-to-pad, while approaching a cube
-  actuation_time: 0.25             # s, to close on a cube or open to release it
-  force: 1.0                       # N, finger force limit: 2.4 N of friction hold a 10 g cube with >15x margin,
-                                   # and a gentle squeeze keeps the contact solver converging (see simulation:)
 simulation:
   rate_hz: 240
   # Constraint-solver iterations per step (the residual threshold is ~0, so all of them run). The arm
   # alone converges in a few; the closed contact loop finger-cube-finger does not: with 150 the wrist lagged
   # a step at lift-off and caught up (measured |qdd| up to 10x the limit over 100 random runs). 500 while
-  # gripping, with the gentle 1 N squeeze above, keeps it within a few percent. See wsort/sim/world.py.
+  # gripping, with the gripper's gentle 1 N squeeze (its robot.yaml), keeps it within a few percent. See wsort/sim/world.py.
   solver_iterations: 40
   solver_iterations_gripping: 500

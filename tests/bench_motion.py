@@ -26,7 +26,7 @@ from wsort.errors import PlanningError, UnreachableError
 from wsort.motion.collision import Obstacle, cube_obstacle
 from wsort.motion.constants import PLACED_CUBE_MARGIN
 from wsort.motion.planner import MotionPlanner, Move, PlannerOptions
-from wsort.scenarios import placements
+from wsort.sim.scenarios import placements
 
 YAWS_DEG = {"A": 37.0, "B": 0.0, "C": -20.0, "D": 45.0, "E": 10.0}
 
@@ -137,7 +137,7 @@ def main() -> None:
     tot = sum(r[2] for r in rows)
     btot = sum(r[2] for r in base_rows)
     print(f"total arm time: wsort {tot:.2f} s, stop-and-go {btot:.2f} s (gripper: "
-          f"{2 * 5 * cell.gripper.actuation_time:.2f} s more in both)")
+          f"{2 * 5 * cell.tool.actuation_time:.2f} s more in both)")
     if args.random > 0:
         rt, skipped = run_random(fast, range(args.random))
         print(f"random scenes, seeds 0-{args.random - 1}: {len(rt)} pick-and-place planned ({skipped} skipped): "

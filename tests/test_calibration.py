@@ -16,9 +16,9 @@ from wsort.calibration import (
     save_calibration,
     spread_points,
 )
-from wsort.capture import capture_sim
 from wsort.config import Cell
 from wsort.resources import calib_path
+from wsort.sim.capture import capture_sim
 from wsort.vision import detect, load_vision
 
 

@@ -11,10 +11,10 @@ import pytest
 import yaml
 
 from wsort.camera import Frame, load_frame
-from wsort.capture import capture_sim
 from wsort.config import Cell, CubePlacement, get_scenario
-from wsort.scenarios import placements
 from wsort.sim import SimWorld
+from wsort.sim.capture import capture_sim
+from wsort.sim.scenarios import placements
 
 
 def top_face_centroid(frame: Frame, uv_guess: np.ndarray, half: int = 30) -> tuple[np.ndarray, float]:
@@ -48,7 +48,7 @@ def test_cubes_appear_where_the_camera_model_projects_them(cell: Cell, scenario:
 def test_capture_pose_looks_straight_down_at_the_recognition_area(cell: Cell) -> None:
     frame = capture_sim(cell, "ABC")
     assert frame.T_camera_to_base is not None and frame.T_tool_to_base is not None
-    np.testing.assert_allclose(frame.T_tool_to_base[:3, 3], cell.capture_position, atol=1e-4)
+    np.testing.assert_allclose(frame.T_tool_to_base[:3, 3], cell.robot.file.capture.position, atol=1e-4)
     np.testing.assert_allclose(frame.T_camera_to_base[:3, 2], [0, 0, -1], atol=1e-4)
     area = cell.recognition_area
     corners = np.array([[x, y, 0.0] for x in area.x for y in area.y])
@@ -151,12 +151,12 @@ def test_invalid_key_names_the_file_and_key(run_cli, tmp_path: Path) -> None:
     from wsort.resources import data_path
 
     doc = yaml.safe_load(data_path("cell.yaml").read_text())
-    doc["camera"]["hfov_deg"] = "wide"
+    doc["table"]["thickness"] = "thick"
     bad = tmp_path / "cell.yaml"
     bad.write_text(yaml.safe_dump(doc))
     r = run_cli("capture", "--cell", bad, "--out", tmp_path / "x.png")
     assert r.exit_code == 2
-    assert f"{bad}: camera.hfov_deg: expected a number" in r.err
+    assert f"{bad}: table.thickness: expected a number" in r.err
 
 
 def test_yaml_is_read_safely(run_cli, tmp_path: Path) -> None:

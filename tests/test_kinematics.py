@@ -9,7 +9,8 @@ import pytest
 
 from wsort.config import Cell
 from wsort.errors import UnreachableError
-from wsort.motion.kinematics import arm_kinematics, top_down_pose
+from wsort.motion.kinematics import arm_kinematics, capture_pose, top_down_pose
+from wsort.robots.model import camera_frame_name
 from wsort.sim import SimWorld
 from wsort.sim._pybullet import p
 
@@ -26,7 +27,7 @@ def test_pinocchio_and_pybullet_agree_on_tool_and_camera_frames(cell: Cell) -> N
     rng = np.random.default_rng(0)
     with SimWorld(cell) as world:
         tool = world.link_index[cell.robot.tool_frame]
-        cam = world.link_index[cell.robot.camera_frame]
+        cam = world.link_index[camera_frame_name(cell.robot)]
         worst = 0.0
         for _ in range(100):
             q = rng.uniform(kin.lower, kin.upper)
@@ -41,8 +42,7 @@ def test_pinocchio_and_pybullet_agree_on_tool_and_camera_frames(cell: Cell) -> N
 
 
 def _targets(cell: Cell) -> list[tuple[str, np.ndarray]]:
-    x, y, z = cell.capture_position
-    out = [("capture", top_down_pose(x, y, z, math.radians(cell.capture_yaw_deg)))]
+    out = [("capture", capture_pose(cell, arm_kinematics(cell.robot)))]
     for name, (px, py) in cell.points.items():
         for yaw_deg in (0.0, 37.0, -60.0):
             out.append((f"{name}@{yaw_deg:g}", top_down_pose(px, py, 0.03, math.radians(yaw_deg))))

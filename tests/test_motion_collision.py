@@ -35,7 +35,7 @@ def core(request, monkeypatch) -> str:
 @pytest.fixture(scope="module")
 def setup():
     cell = load_cell()
-    return cell, arm_kinematics(cell.robot), arm_collision_model(cell.robot, cell.gripper.open_gap)
+    return cell, arm_kinematics(cell.robot), arm_collision_model(cell.robot)
 
 
 def _q(kin, x, y, z, yaw=0.0):

@@ -24,7 +24,7 @@ from wsort.motion.path import BlendedPath
 @pytest.fixture(scope="module")
 def setup():
     cell = load_cell()
-    return cell, arm_kinematics(cell.robot), arm_collision_model(cell.robot, cell.gripper.open_gap)
+    return cell, arm_kinematics(cell.robot), arm_collision_model(cell.robot)
 
 
 def test_the_compiled_core_is_built(setup) -> None:

@@ -46,7 +46,7 @@ def test_cube_at_37_degrees_is_gripped_squarely(planner: MotionPlanner, q_captur
         q = q_end.copy()
         q[5] = (q[5] - k * math.pi / 2 + math.pi) % (2 * math.pi) - math.pi
         assert lower_bound(q_capture, q, planner.vmax, planner.amax) >= move.lower_bound_s - 1e-9
-    assert move.gripper_after == "close"
+    assert move.tool_after == "grip"
     assert move.lower_bound_s == pytest.approx(lower_bound(q_capture, move.trajectory.end, planner.vmax,
                                                            planner.amax))
 
@@ -68,7 +68,7 @@ def test_pick_and_place_to_every_pad_within_limits(planner: MotionPlanner, q_cap
             assert np.all(m.trajectory.qd[-1] == 0)
         T = planner.kin.T_tool_to_base(place.trajectory.end)
         assert planner.cell.pads[pad].area.contains(T[0, 3], T[1, 3], margin=planner.cell.cube.edge / 2)
-        assert place.gripper_after == "open" and place.gripper_s == planner.cell.gripper.actuation_time
+        assert place.tool_after == "release" and place.tool_s == planner.cell.tool.actuation_time
 
 
 def test_blocked_path_is_replanned(planner: MotionPlanner, q_capture: np.ndarray) -> None:

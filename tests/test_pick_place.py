@@ -9,9 +9,9 @@ import pytest
 
 from wsort.config import Cell, CubePlacement, load_cell
 from wsort.motion.planner import MotionPlanner
-from wsort.robot import Robot
-from wsort.scoring import ContactAudit, cube_in_tool, cube_on_pad, inside_margin
 from wsort.sim import SimWorld
+from wsort.sim.executor import Robot
+from wsort.sim.scoring import ContactAudit, cube_in_tool, cube_on_pad, inside_margin
 
 POINTS = ["A", "B", "C", "D", "E"]
 PADS = ["blue", "red", "green"]
@@ -36,12 +36,12 @@ def pick_and_place(cell: Cell, x: float, y: float, yaw: float, pad: str, obstacl
         obstacles = planner.obstacles(extra=extra)
         pick = planner.plan_pick(world.arm_q(), x, y, yaw, obstacles)
         robot.execute(pick.trajectory)
-        robot.close_gripper()
-        held = robot.grasp_holds()
+        robot.grip()
+        held = robot.holds()
         T_cube_in_tool = cube_in_tool(world, cube)
         place = planner.plan_place(world.arm_q(), pad, obstacles)
         robot.execute(place.trajectory)
-        robot.open_gripper()
+        robot.release()
         tx, ty, _, tyaw = place.tool_target
         back = planner.plan_to(world.arm_q(), planner.capture_configuration(), obstacles, released=(tx, ty, tyaw))
         robot.execute(back.trajectory)

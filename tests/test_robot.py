@@ -1,4 +1,4 @@
-"""Executing trajectories and grasping in physics: wsort.robot on SimWorld.
+"""Executing trajectories and grasping in physics: wsort.sim.executor on SimWorld.
 
 The trajectories here are simple stand-ins for the planner's: straight joint-space segments between IK
 waypoints, each timed rest-to-rest by the time-optimal synchronized trapezoid (bang-bang when short) at
@@ -17,12 +17,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from wsort.cell import ExecutionResult, JointLog, StepEvent
 from wsort.config import Cell, CubePlacement, load_cell
 from wsort.errors import ExecutionError
 from wsort.motion.kinematics import top_down_pose
 from wsort.motion.trajectory import Trajectory
-from wsort.robot import ExecutionResult, JointLog, Robot, StepEvent
-from wsort.scoring import contacts, cube_in_tool, cube_on_pad, inside_margin
+from wsort.sim.executor import Robot
+from wsort.sim.scoring import contacts, cube_in_tool, cube_on_pad, inside_margin
 from wsort.sim.world import SimWorld
 
 Z_ABOVE = 0.07  # [m] tool height above a cube or pad
@@ -112,7 +113,7 @@ class PickPlaceRun:
     world: SimWorld
     robot: Robot
     results: list[ExecutionResult]  # per move
-    holds: list[bool]  # grasp_holds() after each close
+    holds: list[bool]  # holds() after each grip
     slip_m: list[float]  # max displacement of each held cube in the tool frame while carried [m]
     bad_contacts: set[tuple[str, str]]  # contacts other than the fingers on the held cube
     events: list[StepEvent]
@@ -157,8 +158,8 @@ def pick_and_place(picks: list[tuple[int, tuple[float, float]]], extra: list[Cub
         q_grasp = kin.ik(top_down_pose(cx, cy, Z_GRASP, yaw), q_above)
         _move(robot, [q_above, q_grasp], results)
         held[0] = i  # fingers may touch this cube from now on
-        robot.close_gripper()
-        holds.append(robot.grasp_holds())
+        robot.grip()
+        holds.append(robot.holds())
         ref[0] = cube_in_tool(world, world.cubes[i])[:3, 3]
         slip.append(0.0)
         q_lift = kin.ik(top_down_pose(cx, cy, Z_ABOVE, yaw), q_grasp)
@@ -166,7 +167,7 @@ def pick_and_place(picks: list[tuple[int, tuple[float, float]]], extra: list[Cub
         q_place = kin.ik(top_down_pose(px, py, Z_PLACE, 0.0), q_over)
         _move(robot, [q_lift, q_over, q_place], results)
         ref[0] = None
-        robot.open_gripper()
+        robot.release()
         _move(robot, [q_over], results)
         held[0] = None
     _move(robot, [np.array(cell.robot.home)], results)
@@ -234,15 +235,15 @@ def test_log_csv_has_a_header_and_one_row_per_step(run: PickPlaceRun, tmp_path: 
     back = JointLog.read_csv(path)
     assert np.allclose(back.q, run.robot.log.q, atol=1e-9)
     assert np.allclose(np.diff(back.t), run.world.dt, atol=2e-6)
-    assert set(np.round(back.gripper, 4)) == {round(run.world.closed_gap, 4), run.world.cell.gripper.open_gap}
+    assert set(np.round(back.gripper, 4)) == {round(run.world.closed_gap, 4), run.world.cell.tool.open_gap}
 
 
 def test_gripper_actuation_takes_the_configured_time(run: PickPlaceRun) -> None:
     cell = run.world.cell
-    steps = round(cell.gripper.actuation_time * cell.sim_rate_hz)
+    steps = round(cell.tool.actuation_time * cell.sim_rate_hz)
     phases = [e.phase for e in run.events]
-    assert phases.count("close") == 2 * steps
-    assert phases.count("open") == 2 * steps
+    assert phases.count("grip") == 2 * steps
+    assert phases.count("release") == 2 * steps
 
 
 def test_closing_centres_an_offset_cube_without_shoving_or_tipping_it() -> None:
@@ -254,8 +255,8 @@ def test_closing_centres_an_offset_cube_without_shoving_or_tipping_it() -> None:
         q_above = world.kin.ik(top_down_pose(0.17, 0.10, Z_ABOVE, 0.0), world.arm_q())
         q_grasp = world.kin.ik(top_down_pose(0.17, 0.10, Z_GRASP, 0.0), q_above)
         robot.execute(timed_waypoints([world.arm_q(), q_above, q_grasp], cell, world.dt))
-        robot.close_gripper()
-        assert robot.grasp_holds()
+        robot.grip()
+        assert robot.holds()
         T = world.body_pose(cube.body)
         assert T[0, 3] == pytest.approx(0.17, abs=3e-4)  # not pushed along the approach direction
         assert T[1, 3] == pytest.approx(0.10, abs=5e-4)  # centred between the pads
@@ -268,10 +269,10 @@ def test_closing_centres_an_offset_cube_without_shoving_or_tipping_it() -> None:
 def test_closing_on_nothing_is_not_a_hold() -> None:
     with SimWorld(load_cell()) as world:
         robot = Robot(world)
-        assert not robot.grasp_holds()  # open
-        gap = robot.close_gripper()
+        assert not robot.holds()  # open
+        gap = robot.grip().gap_m
         assert gap == pytest.approx(world.closed_gap, abs=5e-4)
-        assert not robot.grasp_holds()
+        assert not robot.holds()
 
 
 def test_a_trajectory_must_start_where_the_arm_is() -> None:

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 import yaml
 
+from wsort.cell.joint_log import JointLog
 from wsort.config import Cell, load_cell
-from wsort.robot import JointLog
-from wsort.sortrun import SortResult, run_sort
+from wsort.sim.episode import SortResult, run_sort
 
 VEL_TOL, ACC_TOL = 1.02, 1.05  # measured / limit
 
@@ -66,7 +66,7 @@ def test_cli_writes_the_results_contract_and_a_joint_log_within_limits(run_cli, 
     assert np.max(np.abs(qdd) / np.array(cell.limits.acceleration)) <= ACC_TOL
     gripper = np.array([float(r[-1]) for r in rows[1:]])
     assert doc["max_velocity_ratio"] <= VEL_TOL and doc["max_acceleration_ratio"] <= ACC_TOL
-    assert gripper.min() == pytest.approx(0.010) and gripper.max() == pytest.approx(cell.gripper.open_gap)
+    assert gripper.min() == pytest.approx(0.010) and gripper.max() == pytest.approx(cell.tool.open_gap)
     assert "all sorted" in r.out and "lower bound" in r.out
 
 
@@ -86,7 +86,7 @@ def test_lower_limits_from_the_command_line_are_obeyed(run_cli, tmp_path: Path) 
     fdoc = yaml.safe_load((tmp_path / "f.yaml").read_text())
     # half the limits: every motion takes >= sqrt(2) as long; the gripper's actuations (close + open per
     # pick) do not scale, so they are taken out of both task times
-    grip = 2 * load_cell().gripper.actuation_time
+    grip = 2 * load_cell().tool.actuation_time
     slow_motion, fast_motion = doc["task_time_s"] - grip * doc["picks"], fdoc["task_time_s"] - grip * fdoc["picks"]
     assert slow_motion > 1.4 * fast_motion and doc["lower_bound_s"] > 1.4 * fdoc["lower_bound_s"]
 
@@ -166,9 +166,9 @@ def test_json_output_is_machine_readable(run_cli, tmp_path: Path) -> None:
 def test_video_records_scene_and_wrist_inset(cell: Cell, tmp_path: Path) -> None:
     import cv2
 
-    from wsort.robot import Robot
     from wsort.sim import SimWorld
-    from wsort.video import FPS, VideoRecorder
+    from wsort.sim.executor import Robot
+    from wsort.sim.video import FPS, VideoRecorder
 
     with SimWorld(cell) as world:
         rec = VideoRecorder(world, tmp_path / "run.mp4")

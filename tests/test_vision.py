@@ -18,9 +18,9 @@ import pytest
 import yaml
 
 from wsort.camera import Frame
-from wsort.capture import capture_sim
 from wsort.config import Cell, CubePlacement, load_cell
 from wsort.errors import ConfigError, InputError
+from wsort.sim.capture import capture_sim
 from wsort.vision import (
     ColorRange,
     Detection,
@@ -484,7 +484,7 @@ def test_cli_bad_input_is_one_line_and_exit_2(run_cli, neutral_png: Path, tmp_pa
 
 
 def test_failed_write_leaves_the_old_file_whole(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import wsort.config
+    import wsort.config.io
 
     path = tmp_path / "vision.yaml"
     save_vision(tuned(), path)
@@ -493,7 +493,7 @@ def test_failed_write_leaves_the_old_file_whole(tmp_path: Path, monkeypatch: pyt
     def boom(src: str, dst: str) -> None:
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(wsort.config.os, "replace", boom)
+    monkeypatch.setattr(wsort.config.io.os, "replace", boom)
     with pytest.raises(InputError, match="cannot write"):
         save_vision(tuned().with_color("yellow", ColorRange(45, 70)), path)
     assert path.read_bytes() == before

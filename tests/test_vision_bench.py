@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from wsort.capture import capture_sim
 from wsort.config import Cell
+from wsort.sim.capture import capture_sim
 from wsort.vision import auto_tune, canonical_hues, detect, roi_from_frame
 
 MAX_MEDIAN_S = 0.005  # [s]

@@ -1,4 +1,4 @@
-"""Locating the data shipped with wsort (``data/``, ``urdf/``), in a checkout or an installed wheel."""
+"""Locating the data shipped with wsort (``data/``, robots included, and ``calib/``), in a checkout or an installed wheel."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ _PACKAGE_DIR = Path(__file__).resolve().parent
 
 @cache
 def project_root() -> Path:
-    """The folder that holds ``data/`` and ``urdf/``.
+    """The folder that holds ``data/`` and ``calib/``.
 
     ``$WSORT_ROOT`` wins; then a wheel's bundled copy (``wsort/_shipped``); then the source checkout.
     """
@@ -30,7 +30,7 @@ def data_path(*parts: str) -> Path:
 
 
 def resolve(path: str | Path) -> Path:
-    """Resolve a path named inside a data file (e.g. ``urdf/wx250s.urdf``) against the project root."""
+    """Resolve a path named inside a data file against the project root."""
     p = Path(path)
     return p if p.is_absolute() else project_root() / p
 

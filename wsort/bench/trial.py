@@ -1,7 +1,7 @@
 """One bench trial: its :class:`TrialResult`, and the trial functions that produce one.
 
 A trial function is ``(trial, settings) -> TrialResult``; it must be a module-level function so that it can be
-sent to a worker process. :func:`run_trial` is the real one (a physics-scored :func:`~wsort.sortrun.run_sort`);
+sent to a worker process. :func:`run_trial` is the real one (a physics-scored :func:`~wsort.sim.episode.run_sort`);
 :func:`synthetic_trial` is a deterministic stand-in without physics, for tests and for checking the outputs.
 """
 
@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 from wsort.bench.spec import Trial
 
 if TYPE_CHECKING:
-    from wsort.sortrun import SortResult
+    from wsort.sim.episode import SortResult
 
 
 @dataclass(frozen=True)
@@ -44,6 +44,7 @@ class TrialSettings:
         calibration_path: Pixel -> table calibration (``None``: calib/calibration.yaml).
         cubes: Cube count of the random scenario (``None``: the scenario's own).
         joint_log: Write one trial's joint log, or ``None``.
+        robot: The robot (a name under data/robots or a folder; ``None``: the cell's).
     """
 
     cell_path: Path | None = None
@@ -51,6 +52,7 @@ class TrialSettings:
     calibration_path: Path | None = None
     cubes: int | None = None
     joint_log: JointLogRequest | None = None
+    robot: str | None = None
 
 
 @dataclass(frozen=True)
@@ -135,7 +137,7 @@ class TrialResult:
 
     @classmethod
     def from_sort_result(cls, trial: Trial, res: SortResult) -> TrialResult:
-        """The figures of a :class:`~wsort.sortrun.SortResult`."""
+        """The figures of a :class:`~wsort.sim.episode.SortResult`."""
         return cls(trial=trial, success=bool(res.success), sorted_count=res.sorted_count, cube_count=len(res.cubes),
                    task_time_s=float(res.task_time_s), lower_bound_s=float(res.lower_bound_s), picks=res.picks,
                    retries=res.retries, detection_error_mm=tuple(float(e) for e in res.detection_error_mm),
@@ -165,13 +167,13 @@ TrialFn = Callable[[Trial, TrialSettings], TrialResult]
 
 
 def run_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
-    """The real trial: :func:`~wsort.sortrun.run_sort` in this process's own headless PyBullet client."""
+    """The real trial: :func:`~wsort.sim.episode.run_sort` in this process's own headless PyBullet client."""
     from wsort.config import load_cell
     from wsort.motion.baselines import planner_options
-    from wsort.sortrun import run_sort
+    from wsort.sim.episode import run_sort
 
     log = settings.joint_log
-    res = run_sort(load_cell(settings.cell_path), trial.scenario, seed=trial.seed, cubes=settings.cubes,
+    res = run_sort(load_cell(settings.cell_path, settings.robot), trial.scenario, seed=trial.seed, cubes=settings.cubes,
                    lighting=trial.lighting, vision_path=settings.vision_path,
                    calibration_path=settings.calibration_path, planner=planner_options(trial.planner),
                    log_path=log.path if log is not None and log.trial == trial else None)

@@ -11,7 +11,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from rich.table import Table
 
 from wsort.cli.app import app, console
-from wsort.cli.options import CellFile, Cubes
+from wsort.cli.options import CellFile, Cubes, Robot
 
 if TYPE_CHECKING:
     from collections.abc import Sequence
@@ -37,6 +37,7 @@ def bench(
     calib: Annotated[Path | None, typer.Option("--calib", help="Pixel -> table calibration (default: calib/calibration.yaml).")] = None,
     dry_run: Annotated[bool, typer.Option("--dry-run", help="Synthetic trials without physics, to check the outputs.")] = False,
     cell_file: CellFile = None,
+    robot: Robot = None,
 ) -> None:
     """Run the competition: each planner on the same trials, task time against the lower bound, side by side.
 
@@ -60,7 +61,7 @@ def bench(
     from wsort.config import atomic_write_text, lighting_names, load_cell, load_scenarios, write_yaml
     from wsort.errors import InputError
 
-    cell = load_cell(cell_file)
+    cell = load_cell(cell_file, robot)
     scns = load_scenarios(cell)
     spec = make_spec(scenarios=scenarios, seeds=seeds, lighting=lighting, planners=planners, moveit_seeds=moveit_seeds,
                      cubes=cubes, known_scenarios=list(scns), known_lighting=lighting_names(),
@@ -81,7 +82,7 @@ def bench(
             log_trial = next((t for t in trials if t.planner == "wsort"), trials[0])
             log_req = JointLogRequest(log_trial, Path(tmp) / "joint_log.csv")
         settings = TrialSettings(cell_path=cell_file, vision_path=vision, calibration_path=calib, cubes=cubes,
-                                 joint_log=log_req)
+                                 joint_log=log_req, robot=robot)
         t0 = time.perf_counter()
         results = _run_with_progress(trials, settings, n_jobs, synthetic_trial if dry_run else run_trial)
         wall_time_s = time.perf_counter() - t0

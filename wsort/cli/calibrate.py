@@ -9,7 +9,7 @@ import typer
 from rich.table import Table
 
 from wsort.cli.app import app, console
-from wsort.cli.options import CellFile, Distortion, Lighting, Noise, Seed
+from wsort.cli.options import CellFile, Distortion, Lighting, Noise, Robot, Seed
 
 
 @app.command()
@@ -25,8 +25,9 @@ def calibrate(
     color: Annotated[str, typer.Option("--color", help="Colour of the calibration cube.")] = "red",
     vision: Annotated[Path | None, typer.Option("--vision", help="HSV thresholds (default: calib/vision.yaml).")] = None,
     interactive: Annotated[bool, typer.Option("--interactive", help="Prompt a person to place the cube at each point (real rig).")] = False,
-    out: Annotated[Path, typer.Option("--out", "-o", help="Calibration file to write.")] = Path("calib/calibration.yaml"),
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="Calibration file to write (default: calib/calibration.yaml; calib/calibration-<robot>.yaml for another robot than the cell's).")] = None,
     cell_file: CellFile = None,
+    robot: Robot = None,
 ) -> None:
     """Calibrate pixel -> table automatically: visit points, place the cube, detect it, fit, verify on held-out points."""
     from wsort.calibration import METHODS, PUBLISHED_MM, run_calibration, save_calibration
@@ -35,9 +36,10 @@ def calibrate(
 
     if method not in METHODS:
         raise InputError(f"--method: {method!r} is not one of: {', '.join(METHODS)}")
-    cell = load_cell(cell_file)
+    cell = load_cell(cell_file, robot)
     k = parse_float_list(distortion, "--distortion", 2)
-    if out == Path("calib/calibration.yaml"):
+    if out is None:
+        out = Path("calib") / cell.calibration_name
         out.parent.mkdir(exist_ok=True)
 
     def prompt(message: str) -> None:

@@ -11,7 +11,7 @@ import typer
 from rich.table import Table
 
 from wsort.cli.app import app, console
-from wsort.cli.options import CellFile, Cubes, Distortion, Lighting, Noise, Scenario, Seed
+from wsort.cli.options import CellFile, Cubes, Distortion, Lighting, Noise, Robot, Scenario, Seed
 
 
 @app.command()
@@ -25,12 +25,14 @@ def capture(
     camera: Annotated[str | None, typer.Option("--camera", help="Read from a real camera index N or a video/image file instead.")] = None,
     out: Annotated[Path, typer.Option("--out", "-o", help="PNG to write; the sidecar YAML goes beside it.")] = Path("capture.png"),
     cell_file: CellFile = None,
+    robot: Robot = None,
 ) -> None:
     """Move the arm to the capture pose and take a wrist-camera image (PNG + sidecar YAML)."""
-    from wsort.capture import capture_device, capture_sim
+    from wsort.cell.device import capture_device
     from wsort.config import load_cell, parse_float_list
+    from wsort.sim.capture import capture_sim
 
-    cell = load_cell(cell_file)
+    cell = load_cell(cell_file, robot)
     k = parse_float_list(distortion, "--distortion", 2)
     if camera is not None:
         frame = capture_device(cell, camera)

@@ -12,7 +12,7 @@ from rich.live import Live
 from rich.table import Table
 
 from wsort.cli.app import app, console
-from wsort.cli.options import CellFile, Cubes, Lighting, Seed
+from wsort.cli.options import CellFile, Cubes, Lighting, Robot, Seed
 
 COURSE_TASKS = ("ABC", "E", "BCD", "random")  # --scenario all, in the course's order
 def parse_limit(text: str | None, option: str) -> float | list[float] | None:
@@ -40,15 +40,16 @@ def sort(
     video: Annotated[Path | None, typer.Option("--video", help="Record the run (scene camera + wrist inset, 30 fps).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON instead of tables.")] = False,
     cell_file: CellFile = None,
+    robot: Robot = None,
 ) -> None:
     """See, pick and place every cube on the pad of its colour until the recognition area is empty.
 
     Exit code 0 when every cube ended on its pad (measured in physics), 1 when any did not, 2 for bad input.
     """
     from wsort.config import atomic_write_text, dump_yaml, get_scenario, load_cell
-    from wsort.sortrun import run_sort
+    from wsort.sim.episode import run_sort
 
-    cell = load_cell(cell_file).with_limits(parse_limit(vmax, "--vmax"), parse_limit(amax, "--amax"))
+    cell = load_cell(cell_file, robot).with_limits(parse_limit(vmax, "--vmax"), parse_limit(amax, "--amax"))
     names = list(COURSE_TASKS) if scenario == "all" else [scenario]
     for n in names:
         get_scenario(cell, n)  # fail early, before anything runs

@@ -11,7 +11,7 @@ import typer
 from rich.table import Table
 
 from wsort.cli.app import app, console, err_console
-from wsort.cli.options import CellFile, Cubes, Distortion, Lighting, Noise, Scenario, Seed
+from wsort.cli.options import CellFile, Cubes, Distortion, Lighting, Noise, Robot, Scenario, Seed
 from wsort.errors import InputError
 
 if TYPE_CHECKING:
@@ -200,6 +200,7 @@ def detect(
     distortion: Distortion = "0,0",
     noise: Noise = 0.0,
     cell_file: CellFile = None,
+    robot: Robot = None,
 ) -> None:
     """Find every cube of every colour in vision.yaml: colour, top-face centre, area, yaw (and table x, y)."""
     from wsort.camera import read_image
@@ -216,11 +217,11 @@ def detect(
 
         to_table = load_calibration(calib).pixel_to_table
     if capture:
-        from wsort.capture import capture_sim
         from wsort.config import load_cell, parse_float_list
+        from wsort.sim.capture import capture_sim
 
         k = parse_float_list(distortion, "--distortion", 2)
-        frame = capture_sim(load_cell(cell_file), scenario, seed, lighting, cubes, (k[0], k[1]), noise)
+        frame = capture_sim(load_cell(cell_file, robot), scenario, seed, lighting, cubes, (k[0], k[1]), noise)
         rgb, source = frame.image, f"capture: scenario {scenario}, seed {seed}, {lighting} light"
     else:
         assert image is not None

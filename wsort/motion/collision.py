@@ -36,10 +36,11 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from wsort.config import Cell, RobotSpec
+from wsort.config import Cell
 from wsort.motion.constants import CARRIED_SHRINK, CHECK_RESOLUTION, CUBE_INFLATION, TABLE_MARGIN
+from wsort.robots.model import build_models
+from wsort.robots.spec import RobotSpec
 
-GRIPPER_REACH = 0.07  # [m] how far beyond the tool frame arm geometry or a carried cube can reach (lever bound)
 JOINT_LIMIT_TOL = 1e-6  # [rad] a checked path may pass a joint's position limit by this much (rounding)
 _PAIRWISE = 3  # Python core: a group of at most this many pairs is computed pair by pair (else: activated, one call)
 DEFAULT_CORE = os.environ.get("WSORT_DISTANCE_CORE", "auto")  # see CollisionScene: auto, compiled or python
@@ -92,11 +93,11 @@ def cell_obstacles(cell: Cell, margin: float = TABLE_MARGIN) -> list[Obstacle]:
 
 @dataclass(frozen=True)
 class CarriedBox:
-    """A box held by the gripper, centred ``offset`` [m] along the tool's approach axis (+x) from the tool frame.
+    """A box held by the tool, centred ``offset`` [m] along the tool's approach axis from the tool frame.
 
     Attributes:
-        size: Edge lengths [m] (x along the approach axis).
-        offset: Centre along the tool's +x [m] (positive: below the tool when it points down).
+        size: Edge lengths [m], along the tool frame's x, y, z axes.
+        offset: Centre along the approach axis [m] (positive: below the tool when it points down).
     """
 
     size: tuple[float, float, float]
@@ -104,7 +105,7 @@ class CarriedBox:
 
 
 def carried_cube(edge: float, grasp_height: float, shrink: float = CARRIED_SHRINK) -> CarriedBox:
-    """The gripped cube: gripped with the tool at ``grasp_height`` [m] above the table, its centre at edge / 2."""
+    """The held cube: held with the tool frame at ``grasp_height`` [m] above the table, its centre at edge / 2."""
     e = edge - 2 * shrink
     return CarriedBox((e, e, e), grasp_height - edge / 2)
 
@@ -113,18 +114,17 @@ def carried_cube(edge: float, grasp_height: float, shrink: float = CARRIED_SHRIN
 
 
 class ArmCollisionModel:
-    """The arm's Pinocchio model and collision geometry, fingers locked at ``finger_gap`` [m]."""
+    """The arm's Pinocchio model and collision geometry (:func:`wsort.robots.model.build_models`), the tool's
+    joints locked where it approaches an object (a gripper open)."""
 
-    def __init__(self, robot: RobotSpec, finger_gap: float) -> None:
-        full = pin.buildModelFromUrdf(str(robot.urdf))
-        geom = pin.buildGeomFromUrdf(full, str(robot.urdf), pin.GeometryType.COLLISION)
-        q_ref = pin.neutral(full)
-        for name, value in zip(robot.finger_joints, robot.finger_positions(finger_gap), strict=True):
-            q_ref[full.joints[full.getJointId(name)].idx_q] = value
-        lock = [full.getJointId(name) for name in robot.finger_joints]
-        self.model, geoms = pin.buildReducedModel(full, [geom], lock, q_ref)
-        self.geom: pin.GeometryModel = geoms[0]
+    def __init__(self, robot: RobotSpec) -> None:
+        self.model, geom = build_models(robot, robot.tool.lock_positions(), geometry=True)
+        assert geom is not None
+        self.geom: pin.GeometryModel = geom
         self.data = self.model.createData()
+        self.approach = robot.approach  # the tool's approach axis in the tool frame, shape (3,)
+        self.reach = robot.tool.reach  # [m] how far past the tool frame the tool or a held object reaches
+        self._ignored = {frozenset(pair) for pair in robot.file.self_collision_ignore}
         self.nq = self.model.nq
         self.n_arm_geoms = len(self.geom.geometryObjects)
         tool = self.model.getFrameId(robot.tool_frame)
@@ -154,13 +154,16 @@ class ArmCollisionModel:
         self._parts: dict[CarriedBox | None, _ArmPart] = {}
 
     def _self_pairs(self) -> list[tuple[int, int]]:
+        """Pairs of arm objects to check: not on one joint, not on a parent and its child joint, and not a pair
+        of links robot.yaml's ``self_collision_ignore`` lists."""
         parents = self.model.parents
         objs = self.geom.geometryObjects
+        link = [self.model.frames[o.parentFrame].name for o in objs]
         pairs = []
         for i in range(len(objs)):
             for j in range(i + 1, len(objs)):
                 a, b = objs[i].parentJoint, objs[j].parentJoint
-                if a == b or parents[a] == b or parents[b] == a:
+                if a == b or parents[a] == b or parents[b] == a or frozenset((link[i], link[j])) in self._ignored:
                     continue
                 pairs.append((i, j))
         return pairs
@@ -195,15 +198,15 @@ class ArmCollisionModel:
     def _levers(self, robot: RobotSpec) -> np.ndarray:
         """Per joint, a bound [m] on the distance from its axis to any point it moves.
 
-        The sum of the distances between the origins of the joints after it, plus the tool offset and
-        ``GRIPPER_REACH`` (a straight chain is the longest it can be).
+        The sum of the distances between the origins of the joints after it, plus the tool offset and the
+        tool's ``reach`` (a straight chain is the longest it can be).
         """
         q = pin.neutral(self.model)
         pin.forwardKinematics(self.model, self.data, q)
         origins = [self.data.oMi[j].translation.copy() for j in range(1, self.model.njoints)]
         hops = [float(np.linalg.norm(origins[k + 1] - origins[k])) for k in range(len(origins) - 1)]
         tool_hop = float(np.linalg.norm(self.M_tool_to_joint.translation))
-        return np.array([sum(hops[j:]) + tool_hop + GRIPPER_REACH for j in range(len(origins))])
+        return np.array([sum(hops[j:]) + tool_hop + self.reach for j in range(len(origins))])
 
 
 @dataclass(frozen=True)
@@ -248,7 +251,7 @@ class _ArmPart:
         groups = list(by_joints.values())
         carried_id = None
         if carried is not None:
-            M = arm.M_tool_to_joint * pin.SE3(np.eye(3), np.array([carried.offset, 0.0, 0.0]))
+            M = arm.M_tool_to_joint * pin.SE3(np.eye(3), carried.offset * arm.approach)
             carried_id = gm.addGeometryObject(pin.GeometryObject("carried cube", arm.tool_joint, M,
                                                                  _box(carried.size)))
             parents.append(arm.tool_joint)
@@ -265,9 +268,9 @@ class _ArmPart:
 
 
 @cache
-def arm_collision_model(robot: RobotSpec, finger_gap: float) -> ArmCollisionModel:
-    """A cached model per robot and finger opening."""
-    return ArmCollisionModel(robot, finger_gap)
+def arm_collision_model(robot: RobotSpec) -> ArmCollisionModel:
+    """A cached model per robot."""
+    return ArmCollisionModel(robot)
 
 
 @dataclass(frozen=True)

@@ -32,6 +32,7 @@ VERTICAL_PIECES = 2  # IK waypoints per straight vertical part (a joint-space li
 VERTICAL_BLEND = 0.25  # blend of the nearly collinear corners inside a vertical part
 ABOVE_CACHE_SIZE = 4096  # remembered IK solutions of points straight above a stop
 IK_FAST_SEEDS = 2  # nearest-neighbour seeds tried before the robot's full seed set
+BRANCH_DISTINCT = 1e-3  # [rad] two IK solutions farther apart than this (max-norm, yaw joint left out) are two branches
 GOAL_POSITION_TOL = 1e-5  # [m] a grasp / place goal's tool frame is this close to its target (checked by FK)
 GOAL_DOWN_TOL = 1e-6  # a goal's approach axis has a vertical component below -1 + this (~1.4 mrad of tilt at most)
 
@@ -46,7 +47,6 @@ RELEASED_MARGIN = 0.003  # [m] sideways margin of a cube just released between t
 CARRIED_SHRINK = 0.001  # [m] the carried cube is shrunk by this per side (it rests on the table when gripped)
 
 # ------------------------------------------------------------------ pick and place
-GRASP_HEIGHT = 0.0115  # [m] tool frame above the table top at a grasp (pad tips ~3.5 mm above the table)
 RELEASE_CLEARANCE = 0.002  # [m] cube bottom above the pad top at the release
 LIFT_STRAIGHT = 0.003  # [m] straight vertical lift of a gripped cube: it leaves the table before moving sideways
 RELEASE_STRAIGHT = 0.003  # [m] straight vertical descent of a carried cube onto a pad
@@ -63,8 +63,8 @@ SHAPED_CHECKS = 40  # collision checks of shaped paths per move before the searc
 SHAPED_SHAPES = 200  # shaped (candidate, route) pairs per move, likewise
 SHAPING_JERK = 300.0  # [rad/s^3] jerk limit of the shaping profiles while carrying (smooth accelerations for the
 # gripped cube, for ~1 % of a place's time; moves without a cube keep steps of acceleration)
-CARRY_WRIST_JOINTS = (3, 4, 5)  # forearm roll, wrist angle, wrist rotation: the joints next to a gripped cube
-CARRY_WRIST_ACCEL_SCALE = 0.9  # their acceleration limit while carrying, as planned. PyBullet's finger-cube contact
+CARRY_WRIST_ACCEL_SCALE = 0.9  # the wrist joints' acceleration limit while carrying, as planned (the wrist joints are
+# derived from the kinematics: wsort.robots.derived; for the wx250s forearm roll, wrist angle, wrist rotation). PyBullet's finger-cube contact
 # adds single-step noise to these joints' measured acceleration; planned at the limit, 5-7 of 100 random runs went
 # over +5 % in the joint log (worst +20 %, at jerk limits 150-300 rad/s^3 or none); with 10 % room, none of them
 CLEAR_HEIGHT = 0.05  # [m] least tool height at the middle of a shaped transfer (carried cube over inflated cubes)

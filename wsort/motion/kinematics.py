@@ -1,8 +1,12 @@
 """Forward and inverse kinematics of the arm, with Pinocchio.
 
-The model is built from the robot's URDF with the finger joints locked (they do not move the tool frame),
-so configurations ``q`` are the arm joints only, shape ``(n,)``, in rad, in the order of
-``RobotSpec.arm_joints``. Transforms are 4x4 homogeneous matrices named ``T_<frame>_to_<frame>``.
+The model comes from :func:`wsort.robots.model.build_models`: the robot's URDF with its base placed in the
+cell frame and the tool's joints locked (they do not move the tool frame), so configurations ``q`` are the
+arm joints only, shape ``(n,)``, in rad, in the order of robot.yaml's ``arm_joints``. Transforms are 4x4
+homogeneous matrices named ``T_<frame>_to_<frame>``; ``cell`` is the world frame (table top z = 0).
+
+A *top-down* tool pose has the tool's approach axis (robot.yaml ``approach_axis``) pointing straight down and
+its reference axis (``reference_axis``) horizontal at an angle ``yaw`` from the cell's +y axis.
 """
 
 from __future__ import annotations
@@ -10,12 +14,18 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
-from wsort.config import RobotSpec
 from wsort.errors import UnreachableError
+from wsort.robots.derived import BranchSeeds, RobotFacts, arm_azimuth, derive_facts, find_branches, turn_seed
+from wsort.robots.model import build_models, camera_frame_name
+from wsort.robots.spec import RobotSpec
+
+if TYPE_CHECKING:
+    from wsort.config.cell import Cell
 
 IK_POSITION_TOL = 1e-7  # [m] convergence threshold on the position error
 IK_ROTATION_TOL = 1e-6  # [rad] convergence threshold on the orientation error
@@ -23,19 +33,24 @@ IK_MAX_ITERATIONS = 60
 IK_DAMPING = 1e-4  # Levenberg-Marquardt damping of the least-squares step
 DUPLICATE_TOL = 1e-3  # [rad] two IK solutions closer than this (max-norm) are one branch
 _DAMPING = IK_DAMPING * np.eye(6)
+_X, _Y = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
 
 
-def top_down_rotation(yaw: float) -> np.ndarray:
+def top_down_rotation(yaw: float, approach: np.ndarray = _X, reference: np.ndarray = _Y) -> np.ndarray:
     """Rotation of a tool frame pointing straight down, turned by ``yaw`` [rad] about the vertical.
 
-    The tool's approach axis (+x) points along -z of the base; its closing axis (+y) is
-    ``(-sin yaw, cos yaw, 0)``; at yaw 0 the tool's +z points along the base's +x.
+    The tool's ``approach`` axis (a unit vector of the tool frame, default +x) points along -z of the cell;
+    its ``reference`` axis (default +y) along ``(-sin yaw, cos yaw, 0)``. With the defaults, at yaw 0 the
+    tool's +z points along the cell's +x.
 
     Returns:
-        R_tool_to_base, shape (3, 3).
+        R_tool_to_cell, shape (3, 3).
     """
     c, s = math.cos(yaw), math.sin(yaw)
-    return np.array([[0.0, -s, c], [0.0, c, s], [-1.0, 0.0, 0.0]])
+    down, ref = np.array([0.0, 0.0, -1.0]), np.array([-s, c, 0.0])
+    world = np.column_stack([down, ref, np.cross(down, ref)])
+    tool = np.column_stack([approach, reference, np.cross(approach, reference)])
+    return world @ tool.T
 
 
 def pose_matrix(rotation: np.ndarray, position: np.ndarray) -> np.ndarray:
@@ -45,9 +60,10 @@ def pose_matrix(rotation: np.ndarray, position: np.ndarray) -> np.ndarray:
     return T
 
 
-def top_down_pose(x: float, y: float, z: float, yaw: float) -> np.ndarray:
-    """T_tool_to_base for a top-down tool at (x, y, z) [m] with ``yaw`` [rad]."""
-    return pose_matrix(top_down_rotation(yaw), np.array([x, y, z]))
+def top_down_pose(x: float, y: float, z: float, yaw: float, approach: np.ndarray = _X,
+                  reference: np.ndarray = _Y) -> np.ndarray:
+    """T_tool_to_cell for a top-down tool at (x, y, z) [m] with ``yaw`` [rad] (axes as :func:`top_down_rotation`)."""
+    return pose_matrix(top_down_rotation(yaw, approach, reference), np.array([x, y, z]))
 
 
 @dataclass(frozen=True)
@@ -72,21 +88,40 @@ class ArmKinematics:
 
     def __init__(self, robot: RobotSpec) -> None:
         self.robot = robot
-        full = pin.buildModelFromUrdf(str(robot.urdf))
-        lock = [full.getJointId(name) for name in robot.finger_joints]
-        q_ref = pin.neutral(full)
-        for name, value in zip(robot.finger_joints, robot.finger_positions(0.02), strict=True):
-            q_ref[full.joints[full.getJointId(name)].idx_q] = value
-        self.model: pin.Model = pin.buildReducedModel(full, lock, q_ref)
+        self.model: pin.Model = build_models(robot, robot.tool.lock_positions())[0]
         self.data: pin.Data = self.model.createData()
-        names = [self.model.names[i] for i in range(1, self.model.njoints)]
-        if names != list(robot.arm_joints):
-            raise ValueError(f"URDF arm joints {names} differ from the robot data's arm_joints {robot.arm_joints}")
         self.nq = self.model.nq
         self.lower = self.model.lowerPositionLimit.copy()  # [rad]
         self.upper = self.model.upperPositionLimit.copy()  # [rad]
         self.tool_frame = self.model.getFrameId(robot.tool_frame)
-        self.camera_frame = self.model.getFrameId(robot.camera_frame)
+        self.camera_frame = self.model.getFrameId(camera_frame_name(robot))
+        self.approach = robot.approach  # the tool's approach axis in the tool frame, shape (3,)
+        self.reference = robot.reference  # its reference (yaw) axis, shape (3,)
+        self._facts: RobotFacts | None = None
+        self._branches: dict[tuple[float, float], BranchSeeds] = {}
+
+    # ---------------------------------------------------------------- top-down tool poses
+    def top_down(self, x: float, y: float, z: float, yaw: float) -> np.ndarray:
+        """T_tool_to_cell of this robot's tool pointing straight down at (x, y, z) [m], turned by ``yaw`` [rad]."""
+        return top_down_pose(x, y, z, yaw, self.approach, self.reference)
+
+    def yaw_of(self, T_tool_to_cell: np.ndarray) -> float:
+        """The yaw [rad] of a top-down tool pose: the angle of its reference axis from the cell's +y."""
+        r = T_tool_to_cell[:3, :3] @ self.reference
+        return math.atan2(-r[0], r[1])
+
+    def yaws_of(self, Ts: np.ndarray) -> np.ndarray:
+        """:meth:`yaw_of` of poses of shape (K, 4, 4) -> (K,)."""
+        r = Ts[:, :3, :3] @ self.reference
+        return np.arctan2(-r[:, 0], r[:, 1])
+
+    def down_components(self, Ts: np.ndarray) -> np.ndarray:
+        """The vertical component of the approach axis of poses (K, 4, 4) -> (K,) (-1: straight down)."""
+        return (Ts[:, :3, :3] @ self.approach)[:, 2]
+
+    def points_down(self, T_tool_to_cell: np.ndarray, tol: float = 0.01) -> bool:
+        """The tool's approach axis points (within ``tol`` of its vertical component) straight down."""
+        return bool((T_tool_to_cell[:3, :3] @ self.approach)[2] < -1.0 + tol)
 
     # ---------------------------------------------------------------- forward kinematics
     def frame_pose(self, q: np.ndarray, frame: str | int) -> np.ndarray:
@@ -156,19 +191,44 @@ class ArmKinematics:
             q = np.minimum(np.maximum(q + dq, lower), upper)
         return None
 
-    def solve_all(self, T_target_to_base: np.ndarray, seeds: list[np.ndarray] | None = None) -> list[IKSolution]:
-        """Every distinct IK branch found from the robot's seeds (and ``seeds``), within the joint limits.
+    # ---------------------------------------------------------------- derived facts
+    @property
+    def facts(self) -> RobotFacts:
+        """The yaw, azimuth and wrist joints (:mod:`wsort.robots.derived`)."""
+        if self._facts is None:
+            self._facts = derive_facts(self.model, self.tool_frame, self.approach, np.asarray(self.robot.home, float),
+                                       str(self.robot.folder / "robot.yaml"))
+        return self._facts
 
-        The robot's seeds have their first (waist) joint turned toward the target, front and back.
-        """
-        x, y = T_target_to_base[0, 3], T_target_to_base[1, 3]
-        azimuth = math.atan2(y, x)
-        all_seeds: list[np.ndarray] = list(seeds or [])
-        for s in self.robot.ik_seeds:
-            for a in (azimuth, _wrap(azimuth + math.pi)):
-                q = np.array(s, dtype=float)
-                q[0] = a
-                all_seeds.append(q)
+    def branches(self, x: float, y: float) -> BranchSeeds:
+        """IK branch seeds found at a top-down pose over (x, y) [m] (cached per point, rounded to 1 cm)."""
+        key = (round(x, 2), round(y, 2))
+        if key not in self._branches:
+            z0 = float(self.T_tool_to_base(np.asarray(self.robot.home, float))[2, 3])
+            targets = [self.top_down(key[0], key[1], z, 0.0) for z in (0.05, max(0.05, min(z0, 0.3)))]
+            self._branches[key] = find_branches(self.model, self.facts, self.tool_frame,
+                                                np.asarray(self.robot.home, float), self.solve, targets,
+                                                [np.asarray(s, float) for s in self.robot.ik_seeds])
+        return self._branches[key]
+
+    def azimuth_of(self, q: np.ndarray) -> float:
+        """The arm azimuth [rad] of the tool position at ``q`` about the azimuth joint's axis."""
+        return arm_azimuth(self.T_tool_to_base(q)[:2, 3], self.facts.azimuth_axis_xy)
+
+    def turned_toward(self, q: np.ndarray, x: float, y: float, azimuth: float | None = None) -> np.ndarray:
+        """``q`` turned about the azimuth joint so that the tool points toward (x, y) [m]."""
+        az = self.azimuth_of(q) if azimuth is None else azimuth
+        return turn_seed(self.facts, q, az, (x, y))
+
+    def solve_all(self, T_target_to_base: np.ndarray, seeds: list[np.ndarray] | None = None) -> list[IKSolution]:
+        """Every distinct IK branch found from ``seeds`` and the branch seeds, each turned toward the target,
+        within the joint limits."""
+        x, y = float(T_target_to_base[0, 3]), float(T_target_to_base[1, 3])
+        all_seeds: list[np.ndarray] = []
+        for s in seeds or []:
+            all_seeds += [np.asarray(s, dtype=float), self.turned_toward(np.asarray(s, dtype=float), x, y)]
+        br = self.branches(x, y)
+        all_seeds += [turn_seed(self.facts, q, az, (x, y)) for q, az in zip(br.q, br.azimuths, strict=True)]
         found: list[IKSolution] = []
         for seed in all_seeds:
             sol = self.solve(T_target_to_base, seed)
@@ -197,6 +257,42 @@ class ArmKinematics:
 
 def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+CAPTURE_MARGIN = 0.04  # [m] the derived capture view shows this much table around the recognition area
+
+
+def capture_pose(cell: Cell, kin: ArmKinematics) -> np.ndarray:
+    """T_tool_to_cell of the capture pose: robot.yaml's ``capture`` (the tool pointing down at a position, turned
+    by a yaw), or, when it has none, the tool pose that puts the wrist camera straight above the recognition
+    area's centre, image right along the cell's -y, at the height where the area and ``CAPTURE_MARGIN`` fit the
+    image (the camera's mount relative to the tool is read from the model at home)."""
+    cap = cell.robot.file.capture
+    if cap is not None:
+        x, y, z = cap.position
+        return kin.top_down(x, y, z, math.radians(cap.yaw_deg))
+    home = np.asarray(cell.robot.home, dtype=float)
+    T_cam_in_tool = np.linalg.inv(kin.T_tool_to_base(home)) @ kin.T_camera_to_base(home)
+    cam = cell.camera
+    tan_h = math.tan(math.radians(cam.hfov_deg) / 2)
+    tan_v = tan_h * cam.height / cam.width
+    (sx, sy), (cx, cy) = cell.recognition_area.size, cell.recognition_area.center
+    height = max((sy / 2 + CAPTURE_MARGIN) / tan_h, (sx / 2 + CAPTURE_MARGIN) / tan_v)
+    T_cam = np.eye(4)
+    T_cam[:3, :3] = np.array([[0.0, -1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])  # x -> -y, y -> -x, z -> -z
+    T_cam[:3, 3] = (cx, cy, height)
+    return T_cam @ np.linalg.inv(T_cam_in_tool)
+
+
+def capture_configuration(cell: Cell, kin: ArmKinematics, q_near: np.ndarray | None = None) -> np.ndarray:
+    """The arm configuration of the capture pose (:func:`capture_pose`), the IK solution closest to ``q_near``
+    (default: home).
+
+    Raises:
+        UnreachableError: The robot cannot reach its capture pose.
+    """
+    seed = np.asarray(q_near if q_near is not None else cell.robot.home, dtype=float)
+    return kin.ik(capture_pose(cell, kin), seed, target="capture pose")
 
 
 @cache

@@ -57,17 +57,18 @@ from wsort.motion.collision import (
     cell_obstacles,
     cube_obstacle,
 )
-from wsort.motion.kinematics import arm_kinematics, top_down_pose
+from wsort.motion.kinematics import arm_kinematics, capture_configuration
 from wsort.motion.limits import check_limits, lower_bound, lower_bound_many
 from wsort.motion.path import BlendedPath, merge_waypoints
 from wsort.motion.rrt import rrt_connect
 from wsort.motion.shaping import ShapedPath, VerticalPart, ruckig_segment, vertical_part
 from wsort.motion.timing import rest_to_rest, time_geometric_path
 from wsort.motion.trajectory import Trajectory
+from wsort.robots.derived import arm_azimuth
 
 logger = logging.getLogger(__name__)
 
-GripperAction = Literal["close", "open"]
+ToolAction = Literal["grip", "release"]
 Timing = Literal["toppra", "design", "rest-to-rest"]
 
 
@@ -87,7 +88,8 @@ class PlannerOptions:
         jerk: Jerk limit of the shaping profiles while carrying a cube [rad/s^3] (``math.inf``: accelerations
             change in steps, as in every move without a cube).
         blend_height: Vertical travel above a straight part in which a corner blend may turn [m].
-        grasp_height: Tool frame above the table top at a grasp [m].
+        grasp_height: Tool frame above the table top at a grasp [m] (``None``: the object's height less the
+            tool's ``grasp_depth``).
         inflation: Margin by which :meth:`MotionPlanner.obstacles` inflates cubes [m].
         transfer_heights: Tool heights [m] of the up-over-down detours, tried in turn.
         candidates_timed: Grasp / place candidates fully timed per attempt.
@@ -104,7 +106,7 @@ class PlannerOptions:
     clear_height: float = K.CLEAR_HEIGHT
     jerk: float = K.SHAPING_JERK
     blend_height: float = K.BLEND_HEIGHT
-    grasp_height: float = K.GRASP_HEIGHT
+    grasp_height: float | None = None
     inflation: float = K.CUBE_INFLATION
     transfer_heights: tuple[float, ...] = K.TRANSFER_HEIGHTS
     candidates_timed: int = K.CANDIDATES_TIMED
@@ -118,13 +120,14 @@ class Move:
     Attributes:
         name: e.g. ``"pick (0.170, 0.100)"``.
         trajectory: The timed joint trajectory (starts and ends at rest).
-        duration_s: Arm motion time [s] (the gripper's actuation comes after it).
+        duration_s: Arm motion time [s] (the tool's actuation comes after it).
         lower_bound_s: Slowest joint's bang-bang time between the two stops [s].
         planning_time_s: Wall-clock planning time [s].
         waypoints: Joint waypoints of the path [rad], shape (M, n).
         tool_target: Tool pose at the end (x [m], y [m], z [m], yaw [rad]).
-        gripper_after: Gripper action at the end, or ``None``.
-        gripper_s: Modelled gripper actuation time after the motion [s].
+        tool_after: Tool action at the end (``"grip"``: close the fingers or switch the vacuum on;
+            ``"release"``), or ``None``.
+        tool_s: Modelled tool actuation time after the motion [s].
         route: How the path was found: ``"direct"``; after a collision e.g. ``"straight start 3 mm, end 20 mm,
             over 0.05 m at 0.60"``, ``"blended over 0.12 m"``, ``"rrt"``.
         candidates: Grasp/place candidates considered (for a place: not counting goals found colliding).
@@ -139,8 +142,8 @@ class Move:
     planning_time_s: float
     waypoints: np.ndarray
     tool_target: tuple[float, float, float, float]
-    gripper_after: GripperAction | None = None
-    gripper_s: float = 0.0
+    tool_after: ToolAction | None = None
+    tool_s: float = 0.0
     route: str = "direct"
     candidates: int = 1
     timing: Timing = "toppra"
@@ -152,8 +155,8 @@ class Move:
 
     @property
     def total_s(self) -> float:
-        """Motion plus gripper time [s]."""
-        return self.duration_s + self.gripper_s
+        """Motion plus tool time [s]."""
+        return self.duration_s + self.tool_s
 
 
 @dataclass
@@ -232,17 +235,23 @@ class MotionPlanner:
         self.options = options if options is not None else PlannerOptions()
         o = self.options
         self.kin = arm_kinematics(cell.robot)
-        self.arm = arm_collision_model(cell.robot, cell.gripper.open_gap)
+        self.facts = self.kin.facts
+        self.arm = arm_collision_model(cell.robot)
         self.vmax = np.array(cell.limits.velocity) * o.velocity_scale  # [rad/s]
         self.amax = np.array(cell.limits.acceleration) * o.acceleration_scale  # [rad/s^2]
         self._amax_plan = self.amax  # the limits a move is planned with (lower for the wrist while carrying)
         self._jerk_plan = math.inf  # the shaping jerk limit of a move (finite while carrying)
-        self._amax_carry = self.amax * np.where(np.isin(np.arange(len(self.amax)), K.CARRY_WRIST_JOINTS),
+        self._amax_carry = self.amax * np.where(np.isin(np.arange(len(self.amax)), self.facts.wrist_joints),
                                                 K.CARRY_WRIST_ACCEL_SCALE, 1.0)
+        self._yj = self.facts.yaw_joint  # the joint that turns the tool about its approach axis
         self.rate_hz = cell.sim_rate_hz
-        self.z_grasp = o.grasp_height  # [m]
-        self.z_release = cell.pad_thickness + K.RELEASE_CLEARANCE + o.grasp_height  # [m]
-        self._carried = carried_cube(cell.cube.edge, o.grasp_height)
+        grasp = o.grasp_height if o.grasp_height is not None else cell.cube.edge - cell.tool.grasp_depth
+        self.z_grasp = grasp  # [m]
+        self.z_release = cell.pad_thickness + K.RELEASE_CLEARANCE + grasp  # [m]
+        self._carried = carried_cube(cell.cube.edge, grasp)
+        period = cell.tool.yaw_period("cube")  # tool yaws that grasp a cube the same (None: any yaw)
+        self._grasp_yaw_count = None if period is None else max(1, round(2 * math.pi / period))
+        self._grasp_yaw_period = period
         self._rng = np.random.default_rng(K.RRT_SEED)
         self._above_memo: dict[tuple[tuple[float, ...], float], np.ndarray] = {}  # see _above_cached
         # IK waypoints per vertical part: the baseline stops only at the key waypoints
@@ -257,11 +266,8 @@ class MotionPlanner:
                 + list(extra))
 
     def capture_configuration(self, q_near: np.ndarray | None = None) -> np.ndarray:
-        """Joint configuration [rad] of the capture pose."""
-        x, y, z = self.cell.capture_position
-        seed = np.asarray(q_near if q_near is not None else self.cell.robot.home, dtype=float)
-        return self.kin.ik(top_down_pose(x, y, z, math.radians(self.cell.capture_yaw_deg)), seed,
-                           target="capture pose")
+        """Joint configuration [rad] of the capture pose (the IK solution nearest ``q_near``, default home)."""
+        return capture_configuration(self.cell, self.kin, q_near)
 
     # ------------------------------------------------------------------ public planning API
     def plan_pick(self, q_start: np.ndarray, x: float, y: float, yaw: float,
@@ -289,12 +295,17 @@ class MotionPlanner:
         if released is not None:
             obstacles.append(self._released_obstacle(released))
         scene = CollisionScene(self.arm, obstacles, None, target)
-        cands = self._candidates(q_start, x, y, self.z_grasp, [yaw + k * math.pi / 2 for k in range(4)],
-                                 f"grasp of cube at ({x:.3f}, {y:.3f}) m", None)
+        what = f"grasp of cube at ({x:.3f}, {y:.3f}) m"
+        if self._grasp_yaw_count is None:  # any yaw grasps it: the tool turns as little as it can
+            cands = self._candidates(q_start, x, y, self.z_grasp, None, what, self._free_wrists(q_start))
+        else:
+            period = self._grasp_yaw_period or 0.0
+            cands = self._candidates(q_start, x, y, self.z_grasp, [yaw + k * period for k in
+                                                                   range(self._grasp_yaw_count)], what, None)
         move = self._plan_best(name, q_start, cands, scene, x, y, self.z_grasp,
                                straight_end=self.options.approach_straight,
                                straight_start=self.options.retreat_straight if self._near_table(q_start) else None)
-        return self._finish(move, t0, "close")
+        return self._finish(move, t0, "grip")
 
     def plan_place(self, q_start: np.ndarray, pad_color: str, obstacles: Sequence[Obstacle] | None = None,
                    carried: bool = True, xy: tuple[float, float] | None = None) -> Move:
@@ -320,7 +331,8 @@ class MotionPlanner:
             slots = [(pad.center[0] + dx, pad.center[1] + dy) for dx in K.PAD_SLOT_OFFSETS
                      for dy in K.PAD_SLOT_OFFSETS]
             # the waist usually dominates a transfer: solve IK only for the slots it reaches soonest
-            slots.sort(key=lambda p: abs(_wrap(math.atan2(p[1], p[0]) - q_start[0])))
+            az = self.kin.azimuth_of(q_start)
+            slots.sort(key=lambda p: abs(_wrap(arm_azimuth(np.asarray(p), self.facts.azimuth_axis_xy) - az)))
         cands: list[_Candidate] = []
         n_free = 0
         for sx, sy in slots:
@@ -329,9 +341,8 @@ class MotionPlanner:
             if carried and self._slot_blocked(sx, sy, obstacles):
                 continue  # every goal there collides: no IK, no goal checks
             try:
-                wrists = [_wrap(q_start[5] + d) for d in K.PLACE_WRIST_TURNS]
                 got = self._candidates(q_start, sx, sy, self.z_release, None, f"{pad_color} pad at ({sx:.3f}, "
-                                       f"{sy:.3f}) m", wrists)
+                                       f"{sy:.3f}) m", self._free_wrists(q_start))
             except UnreachableError:
                 continue
             # a slot counts once one of its goals is collision-free; the goals after that one are checked
@@ -348,7 +359,7 @@ class MotionPlanner:
             raise UnreachableError(f"placing on the {pad_color} pad", "no free slot reachable inside the joint "
                                    "limits")
         T = self.kin.T_tool_to_base(q_start)
-        lift = (T[0, 3], T[1, 3], T[2, 3]) if _points_down(T) else None
+        lift = (T[0, 3], T[1, 3], T[2, 3]) if self.kin.points_down(T) else None
         if carried:  # see CARRY_WRIST_ACCEL_SCALE and SHAPING_JERK
             self._amax_plan, self._jerk_plan = self._amax_carry, self.options.jerk
         try:
@@ -358,7 +369,7 @@ class MotionPlanner:
                                    group_wrists=True)
         finally:
             self._amax_plan, self._jerk_plan = self.amax, math.inf
-        return self._finish(move, t0, "open")
+        return self._finish(move, t0, "release")
 
     def plan_to(self, q_start: np.ndarray, q_goal: np.ndarray, obstacles: Sequence[Obstacle] | None = None,
                 carried: bool = False, name: str = "move",
@@ -380,7 +391,7 @@ class MotionPlanner:
         target = self._released_obstacle(released) if released is not None else None
         scene = CollisionScene(self.arm, obstacles, self._carried if carried else None, target)
         Tg = self.kin.T_tool_to_base(q_goal)
-        cand = _Candidate(q_goal, lower_bound(q_start, q_goal, self.vmax, self.amax), _yaw_of(Tg))
+        cand = _Candidate(q_goal, lower_bound(q_start, q_goal, self.vmax, self.amax), self.kin.yaw_of(Tg))
         near = self._near_table(q_start)
         move = self._plan_best(name, q_start, [cand], scene, None, None, float(Tg[2, 3]), straight_end=None,
                                straight_start=self.options.retreat_straight if near else None)
@@ -425,51 +436,84 @@ class MotionPlanner:
     def _near_table(self, q: np.ndarray) -> bool:
         """The tool points down close to the table: leave vertically."""
         T = self.kin.T_tool_to_base(q)
-        return _points_down(T) and T[2, 3] < K.NEAR_TABLE_Z
+        return self.kin.points_down(T) and T[2, 3] < K.NEAR_TABLE_Z
 
     # ------------------------------------------------------------------ candidates
+    def _free_wrists(self, q_start: np.ndarray) -> list[float]:
+        """Yaw-joint positions [rad] tried where any tool yaw will do: turns of ``PLACE_WRIST_TURNS`` from the
+        start, wrapped into the joint's range."""
+        lo, hi = self.kin.lower[self._yj], self.kin.upper[self._yj]
+        out = []
+        for d in K.PLACE_WRIST_TURNS:
+            v = float(q_start[self._yj] + d)
+            if v > hi + 1e-9 or v < lo - 1e-9:
+                v = _wrap(v)
+            out.append(v)
+        return out
+
     def _candidates(self, q_start: np.ndarray, x: float, y: float, z: float, yaws: list[float] | None,
                     what: str, wrists: list[float] | None) -> list[_Candidate]:
         """Goal configurations for a top-down tool at (x, y, z): every IK branch x every yaw in ``yaws``
-        (or, with ``yaws=None``, any yaw: the wrist rotation set to each of ``wrists``), ranked by lower
-        bound."""
-        yaw0 = yaws[0] if yaws is not None else math.atan2(y, x)
-        q0 = self._ik(top_down_pose(x, y, z, yaw0), q_start, what)
-        base = [q0] + _flips(q0, self.kin.lower, self.kin.upper)
+        (or, with ``yaws=None``, any yaw: the yaw joint set to each of ``wrists``), ranked by lower bound.
+
+        One IK solve per branch (from the start turned toward the target, then from each of the robot's
+        branch seeds, :meth:`ArmKinematics.branches`); the yaw joint then gives every other tool yaw without
+        another solve, in each of its turns that the joint's range allows (one more turn each way for a
+        joint of more than a turn).
+        """
+        yj, sign = self._yj, self.facts.yaw_sign
+        yaw0 = yaws[0] if yaws is not None else arm_azimuth(np.array([x, y]), self.facts.azimuth_axis_xy)
+        T = self.kin.top_down(x, y, z, yaw0)
+        base = self._branch_solutions(T, q_start, what)
+        lo, hi = self.kin.lower - 1e-9, self.kin.upper + 1e-9  # as kin.within_limits
         blocks = []
         for q in base:
             if yaws is None:
-                variants = list(wrists) if wrists is not None else [q[5]]
+                variants = list(wrists) if wrists is not None else [q[yj]]
             else:
-                variants = [_wrap(q[5] - (yw - yaw0)) for yw in yaws]  # tool yaw + d <=> wrist rotate - d
+                variants = [_wrap(q[yj] + sign * (yw - yaw0)) for yw in yaws]  # tool yaw + d <=> yaw joint + sign d
+            if hi[yj] - lo[yj] > 2 * math.pi + 1e-6 and yaws is not None:  # the same tool yaws a turn away
+                variants += [v + k * 2 * math.pi for v in variants for k in (-1, 1)]
             rows = np.repeat(q[None, :], len(variants), axis=0)
-            rows[:, 5] = variants
+            rows[:, yj] = variants
             blocks.append(rows)
         qs = np.concatenate(blocks)
-        lo, hi = self.kin.lower - 1e-9, self.kin.upper + 1e-9  # as kin.within_limits
         qs = qs[np.all((qs >= lo) & (qs <= hi), axis=1)]
         qs = qs[_unique(qs)]
-        # verify the branch algebra once per goal by forward kinematics (cheap, and it catches a URDF change)
+        # verify each goal by forward kinematics (cheap, and it catches a model or IK mistake)
         Ts = self.kin.tool_poses(qs)
         ok = ((np.linalg.norm(Ts[:, :3, 3] - (x, y, z), axis=1) < K.GOAL_POSITION_TOL)
-              & (Ts[:, 2, 0] < -1 + K.GOAL_DOWN_TOL))
+              & (self.kin.down_components(Ts) < -1 + K.GOAL_DOWN_TOL))
         good, poses = qs[ok], Ts[ok]
         if not len(good):
             raise UnreachableError(what, "no inverse-kinematics branch inside the joint limits")
         lbs = lower_bound_many(q_start, good, self.vmax, self.amax)
-        yaws_out = [math.atan2(-a, b) for a, b in zip(poses[:, 0, 1].tolist(), poses[:, 1, 1].tolist(),
-                                                       strict=True)]  # _yaw_of of each pose
+        yaws_out = self.kin.yaws_of(poses).tolist()
         return [_Candidate(good[i], float(lbs[i]), yaws_out[i]) for i in np.argsort(lbs).tolist()]
 
+    def _branch_solutions(self, T: np.ndarray, q_start: np.ndarray, what: str) -> list[np.ndarray]:
+        """IK solutions of ``T``, one per branch: the one nearest the start first (:meth:`_ik`), then one from
+        each branch seed turned toward the target, distinct in the joints other than the yaw joint."""
+        q0 = self._ik(T, q_start, what)
+        out = [q0]
+        keep = np.ones(len(q0), dtype=bool)
+        keep[self._yj] = False
+        x, y = float(T[0, 3]), float(T[1, 3])
+        br = self.kin.branches(x, y)
+        for seed, az in zip(br.q, br.azimuths, strict=True):
+            sol = self.kin.solve(T, self.kin.turned_toward(seed, x, y, az))
+            if sol is not None and all(np.max(np.abs((sol.q - q)[keep])) > K.BRANCH_DISTINCT for q in out):
+                out.append(sol.q)
+        return out
+
     def _ik(self, T: np.ndarray, q_near: np.ndarray, what: str) -> np.ndarray:
-        """IK from a few good seeds first (the start with its waist turned to the target, the elbow-up
-        wrist-down seed), then from the robot's full seed set."""
-        az = math.atan2(T[1, 3], T[0, 3])
-        seeds = []
-        for s in (q_near, np.array(self.cell.robot.ik_seeds[0])):
-            s = np.array(s, dtype=float)
-            s[0] = az
-            seeds.append(s)
+        """IK from a few good seeds first (the start with its azimuth joint turned to the target, the first
+        branch seed), then from the robot's full seed set."""
+        x, y = float(T[0, 3]), float(T[1, 3])
+        br = self.kin.branches(x, y)
+        seeds = [self.kin.turned_toward(np.asarray(q_near, dtype=float), x, y)]
+        if len(br.q):
+            seeds.append(self.kin.turned_toward(br.q[0], x, y, float(br.azimuths[0])))
         for s in seeds[:K.IK_FAST_SEEDS]:
             sol = self.kin.solve(T, s)
             if sol is not None:
@@ -590,7 +634,7 @@ class MotionPlanner:
         shaped: list[tuple[float, float, int, int, _Route, ShapedPath]] = []  # (time, wrist turn, tie, cand, ..)
         # a place's wrist turns of one slot and branch are one family (see the rules below); a grasp's yaws are
         # not: their wrist turns decide the move's time and where the fingers go beside the cube
-        families = ([tuple(row) for row in np.round(np.array([c.q_goal[:5] for c in cands]), 6).tolist()]
+        families = ([tuple(row) for row in np.round(np.array([np.delete(c.q_goal, self._yj) for c in cands]), 6).tolist()]
                     if group_wrists and cands else [(float(i),) for i in range(len(cands))])
         collided: dict[tuple[tuple[float, ...], _Route], tuple[float, float]] = {}  # family -> (where, design time)
         pending: dict[tuple[tuple[float, ...], _Route], float] = {}  # design time of a family's first shape
@@ -621,7 +665,7 @@ class MotionPlanner:
                     continue
                 pending.setdefault(family, round(path.duration, 6))
                 # equal times (a wrist turn that does not limit the move): the least turn, not rounding noise
-                heapq.heappush(shaped, (round(path.duration, 6), _wrist_turn(cands[i], q_start), next(seq), i,
+                heapq.heappush(shaped, (round(path.duration, 6), _wrist_turn(cands[i], q_start, self._yj), next(seq), i,
                                         route, path))
                 continue
             _dur, _sq, _t, i, route, path = heapq.heappop(shaped)
@@ -712,19 +756,20 @@ class MotionPlanner:
         return vertical_part(q_stop, q_mid, q_top, height, self.vmax, self._amax_plan)
 
     def _above_cached(self, q: np.ndarray, height: float) -> np.ndarray:
-        """:meth:`_above`, remembered. The wrist rotation turns the tool about its vertical approach axis, so
+        """:meth:`_above`, remembered. The yaw joint turns the tool about its vertical approach axis, so
         configurations differing only in it share one IK solve: the cache is keyed by the other joints and
-        the result carries the wrist rotation's offset."""
-        key = (tuple(np.round(q[:5], 10).tolist()), round(height, 6))
+        the result carries the yaw joint's offset."""
+        yj = self._yj
+        key = (tuple(np.round(np.delete(q, yj), 10).tolist()), round(height, 6))
         hit = self._above_memo.get(key)
         if hit is None:
-            hit = self._above(q, height)
-            hit = hit - np.eye(len(q))[5] * q[5]  # stored relative to the wrist rotation of the stop
+            hit = self._above(q, height).copy()
+            hit[yj] -= q[yj]  # stored relative to the yaw joint of the stop
             if len(self._above_memo) >= K.ABOVE_CACHE_SIZE:
                 self._above_memo.pop(next(iter(self._above_memo)))
             self._above_memo[key] = hit
         out = hit.copy()
-        out[5] += q[5]
+        out[yj] += q[yj]
         return out
 
     def _check_vertical_shaped(self, path: ShapedPath) -> None:
@@ -875,13 +920,13 @@ class MotionPlanner:
         return Move(name=name, trajectory=plan.trajectory, duration_s=plan.trajectory.duration,
                     lower_bound_s=lower_bound(q_start, cand.q_goal, self.vmax, self.amax), planning_time_s=0.0,
                     waypoints=plan.waypoints, tool_target=(float(T[0, 3]), float(T[1, 3]), float(T[2, 3]),
-                                                           _yaw_of(T)),
+                                                           self.kin.yaw_of(T)),
                     route=plan.route, candidates=n_cands,
                     timing="rest-to-rest" if self.options.stop_at_waypoints else plan.timing)
 
-    def _finish(self, move: Move, t0: float, gripper: GripperAction | None) -> Move:
-        return dataclasses.replace(move, planning_time_s=time.perf_counter() - t0, gripper_after=gripper,
-                                   gripper_s=self.cell.gripper.actuation_time if gripper else 0.0)
+    def _finish(self, move: Move, t0: float, action: ToolAction | None) -> Move:
+        return dataclasses.replace(move, planning_time_s=time.perf_counter() - t0, tool_after=action,
+                                   tool_s=self.cell.tool.actuation_time if action else 0.0)
 
 
 # ---------------------------------------------------------------------------- helpers
@@ -891,35 +936,9 @@ def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-def _wrist_turn(cand: _Candidate, q_start: np.ndarray) -> float:
-    """|wrist rotation| [rad] of a candidate from the start: among equally fast moves the least turn wins."""
-    return abs(_wrap(float(cand.q_goal[5] - q_start[5])))
-
-
-def _yaw_of(T: np.ndarray) -> float:
-    """Yaw [rad] of a top-down tool: its closing axis (+y) is (-sin yaw, cos yaw, 0)."""
-    return math.atan2(-T[0, 1], T[1, 1])
-
-
-def _points_down(T: np.ndarray) -> bool:
-    return bool(T[2, 0] < -0.99)
-
-
-def _flips(q: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> list[np.ndarray]:
-    """The other top-down branches of ``q``: forearm rolled by +-pi, wrist angle negated, wrist rotated by pi.
-
-    R_x(pi) R_y(-a) R_x(pi) = R_y(a): rolling the forearm over and bending the wrist the other way gives
-    the same wrist orientation up to a half turn about the approach axis, which the wrist rotation undoes.
-    """
-    out = []
-    for d in (math.pi, -math.pi):
-        f = q.copy()
-        f[3] = q[3] + d
-        f[4] = -q[4]
-        f[5] = _wrap(q[5] + math.pi)
-        if ((f >= lower - 1e-9) & (f <= upper + 1e-9)).all():
-            out.append(np.minimum(np.maximum(f, lower), upper))  # (np.clip, with less overhead)
-    return out
+def _wrist_turn(cand: _Candidate, q_start: np.ndarray, yaw_joint: int) -> float:
+    """|yaw joint turn| [rad] of a candidate from the start: among equally fast moves the least turn wins."""
+    return abs(_wrap(float(cand.q_goal[yaw_joint] - q_start[yaw_joint])))
 
 
 def _unique(qs: np.ndarray) -> list[int]:

@@ -9,14 +9,16 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from wsort.camera import CubeTruth, Frame, PinholeCamera
 from wsort.config import Cell, CubePlacement, Lighting, Scenario, load_lighting
-from wsort.motion.kinematics import arm_kinematics, top_down_pose
-from wsort.scenarios import placements
+from wsort.motion.kinematics import arm_kinematics, capture_configuration
 from wsort.sim._pybullet import p
+from wsort.sim.scenarios import placements
+from wsort.sim.tools import SimTool, make_tool
 
 # The solver stops iterating once its residual drops below this. PyBullet's default (1e-7) stops early and
 # leaves ~5e-6 rad of noise on the arm joints, which second differences at 240 Hz turn into up to 8 % of the
@@ -28,15 +30,11 @@ ARM_FORCE = 200.0  # [N m] position-control force limit of the arm joints (the s
 # PyBullet's joint motor asks the solver for the joint velocity
 #     v_next = kp * (q_target - q) / dt + qd + kd * (qd_target - qd)     (qd: the current velocity)
 # so with kd = 1 the current velocity drops out and with kp = 1 the position error is removed in one step:
-# the joint ends the step at q_target + dt * qd_target. wsort.robot feeds q(t_k) and the secant velocity
+# the joint ends the step at q_target + dt * qd_target. wsort.sim.executor feeds q(t_k) and the secant velocity
 # (q(t_k+1) - q(t_k)) / dt, so the arm lands on every 240 Hz sample of the trajectory (measured error ~2e-8 rad)
 # and the measured motion keeps the trajectory's velocity and acceleration bounds (see tests/test_robot.py).
 ARM_POSITION_GAIN = 1.0
 ARM_VELOCITY_GAIN = 1.0
-FINGER_SPEED = 0.08  # [m/s] per finger: closes on a cube in ~0.13 s, slow enough not to shove it
-# The real gripper drives both fingers from one servo. Without that coupling two force-limited fingers
-# squeezing a cube float freely along the closing axis and the arm's accelerations shake the cube loose.
-FINGER_COUPLING_FORCE = 100.0  # [N] force limit of the gear constraint that mirrors the fingers
 
 
 @dataclass
@@ -86,32 +84,25 @@ class SimWorld:
             rgba = list(cell.colors[name])
             rgba[:3] = [v * cell.pad_color_scale for v in rgba[:3]]
             self.pads[name] = self._static_box(pad.area.center, pad.area.size, cell.pad_thickness, 0.0, rgba)
-        self.robot = p.loadURDF(str(cell.robot.urdf), useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE,
-                                physicsClientId=c)
+        robot = cell.robot
+        if robot.package_dirs:
+            p.setAdditionalSearchPath(str(robot.package_dirs[-1]), physicsClientId=c)
+        T_base = robot.T_base_to_cell()
+        base_quat = p.getQuaternionFromEuler([0.0, 0.0, math.atan2(T_base[1, 0], T_base[0, 0])])
+        self.robot = p.loadURDF(str(robot.urdf), basePosition=T_base[:3, 3].tolist(), baseOrientation=base_quat,
+                                useFixedBase=True, flags=p.URDF_USE_INERTIA_FROM_FILE, physicsClientId=c)
         self.joint_index: dict[str, int] = {}
-        self.link_index: dict[str, int] = {"base_link": -1}
+        self.link_index: dict[str, int] = {p.getBodyInfo(self.robot, physicsClientId=c)[0].decode(): -1}
         for j in range(p.getNumJoints(self.robot, physicsClientId=c)):
             info = p.getJointInfo(self.robot, j, physicsClientId=c)
             self.joint_index[info[1].decode()] = j
             self.link_index[info[12].decode()] = j
             p.changeDynamics(self.robot, j, linearDamping=0, angularDamping=0, physicsClientId=c)
-        self.arm_ids = [self.joint_index[n] for n in cell.robot.arm_joints]
-        self.finger_ids = [self.joint_index[n] for n in cell.robot.finger_joints]
-        for j in self.finger_ids:
-            # friction anchors keep the static-friction contact points in place from step to step; without them a
-            # squeezed cube creeps in the grasp under the arm's accelerations (~9 mm over a carry, then drops)
-            p.changeDynamics(self.robot, j, lateralFriction=cell.cube.lateral_friction, frictionAnchor=1,
-                             physicsClientId=c)
-        if len(self.finger_ids) == 2:  # mirror the fingers (gear ratio 1 on opposite joint signs)
-            left, right = self.finger_ids
-            gear = p.createConstraint(self.robot, left, self.robot, right, p.JOINT_GEAR, [0, 1, 0], [0, 0, 0],
-                                      [0, 0, 0], physicsClientId=c)
-            ratio = -cell.robot.finger_sign[1] / cell.robot.finger_sign[0]
-            p.changeConstraint(gear, gearRatio=ratio, maxForce=FINGER_COUPLING_FORCE, erp=0.2, physicsClientId=c)
-        self.gripper_gap = cell.gripper.open_gap  # commanded pad-to-pad opening [m]
-        self.set_arm(np.array(cell.robot.home))
-        self.set_gripper(self.gripper_gap, instant=True)
+        self._mounts = self._frame_mounts()
+        self.arm_ids = [self.joint_index[n] for n in robot.arm_joints]
         self.cubes: list[SimCube] = []
+        self.tool: SimTool = make_tool(self)
+        self.set_arm(np.array(robot.home))
         self.obstacles: list[int] = []  # bodies added by add_obstacle
         self._queue: list[CubePlacement] = []
         self.scenario = scenario
@@ -179,35 +170,35 @@ class SimWorld:
                                     positionGains=[ARM_POSITION_GAIN] * n, velocityGains=[ARM_VELOCITY_GAIN] * n,
                                     physicsClientId=self.client)
 
-    def set_gripper(self, gap: float, instant: bool = False, speed: float = FINGER_SPEED) -> None:
-        """Command the pad-to-pad opening [m]; the fingers move under the configured force limit.
-
-        Args:
-            gap: Pad-to-pad opening [m]; below :attr:`closed_gap` the fingers stop at their joint limits.
-            instant: Teleport the fingers there (set-up only).
-            speed: Finger speed limit [m/s] per finger.
-        """
-        self.gripper_gap = gap
-        # the finger-cube-finger contact loop needs far more solver iterations than the free arm
-        gripping = gap < self.cell.cube.edge
-        iterations = self.cell.solver_iterations_gripping if gripping else self.cell.solver_iterations
+    def set_solver_iterations(self, iterations: int) -> None:
+        """Constraint-solver iterations per step (more while the tool holds an object: see cell.yaml)."""
         p.setPhysicsEngineParameter(numSolverIterations=iterations, physicsClientId=self.client)
-        targets = self.cell.robot.finger_positions(gap)
-        for j, t in zip(self.finger_ids, targets, strict=True):
-            if instant:
-                p.resetJointState(self.robot, j, t, 0.0, physicsClientId=self.client)
-            p.setJointMotorControl2(self.robot, j, p.POSITION_CONTROL, targetPosition=t, force=self.cell.gripper.force,
-                                    maxVelocity=speed, physicsClientId=self.client)
+
+    def set_gripper(self, gap: float, instant: bool = False) -> None:
+        """Command a two-finger tool's pad-to-pad opening [m] (a suction cup: releases)."""
+        self.tool.set(gap, instant)
+
+    @property
+    def gripper_gap(self) -> float:
+        """The tool's commanded state as logged: the opening [m] of a gripper, 1/0 for a cup's vacuum."""
+        return self.tool.log_value
 
     @property
     def closed_gap(self) -> float:
-        """Pad-to-pad opening [m] of the fully closed gripper (fingers at their joint limits)."""
-        r = self.cell.robot
-        closed = []
-        for j, sign in zip(self.finger_ids, r.finger_sign, strict=True):
-            lower, upper = p.getJointInfo(self.robot, j, physicsClientId=self.client)[8:10]
-            closed.append(min(sign * lower, sign * upper))
-        return sum(closed) - 2 * r.finger_pad_offset
+        """Pad-to-pad opening [m] of the fully closed gripper (0 for a suction cup)."""
+        return self.tool.closed_gap
+
+    def finger_gap(self) -> float:
+        """Measured pad-to-pad opening [m] (0 for a suction cup)."""
+        return self.tool.gap()
+
+    def object_bodies(self) -> list[int]:
+        """The bodies of the objects on the table (what a tool may hold)."""
+        return [c.body for c in self.cubes]
+
+    def link_name(self, joint: int) -> str:
+        """The name of the link that joint index ``joint`` moves."""
+        return p.getJointInfo(self.robot, joint, physicsClientId=self.client)[12].decode()
 
     def arm_q(self) -> np.ndarray:
         """Measured arm joint positions [rad]."""
@@ -219,14 +210,9 @@ class SimWorld:
         states = p.getJointStates(self.robot, self.arm_ids, physicsClientId=self.client)
         return np.array([s[1] for s in states])
 
-    def finger_gap(self) -> float:
-        """Measured pad-to-pad opening [m]."""
-        states = p.getJointStates(self.robot, self.finger_ids, physicsClientId=self.client)
-        r = self.cell.robot
-        return sum(s[0] * sg for s, sg in zip(states, r.finger_sign, strict=True)) - 2 * r.finger_pad_offset
-
     def step(self, n: int = 1) -> None:
         for _ in range(n):
+            self.tool.before_step()
             p.stepSimulation(physicsClientId=self.client)
             self.time += self.dt
         if self._queue:
@@ -255,8 +241,29 @@ class SimWorld:
         yaw = p.getEulerFromQuaternion(orn)[2]
         return np.array(pos), yaw
 
+    def _frame_mounts(self) -> dict[str, tuple[str, np.ndarray]]:
+        """Frames robot.yaml mounts on links (a tool frame, a camera): name -> (parent link, T_frame_to_parent)."""
+        out = {}
+        r = self.cell.robot.file
+        mounts: list[tuple[str, Any]] = [(r.tool_frame, r.tool_mount)]
+        if r.cameras.wrist.parent is not None:
+            from wsort.robots.model import CAMERA_FRAME
+
+            mounts.append((CAMERA_FRAME, r.cameras.wrist))
+        for name, m in mounts:
+            if m is None:
+                continue
+            T = np.eye(4)
+            T[:3, :3] = np.array(p.getMatrixFromQuaternion(p.getQuaternionFromEuler(list(m.rpy)))).reshape(3, 3)
+            T[:3, 3] = m.xyz
+            out[name] = (str(m.parent), T)
+        return out
+
     def link_pose(self, link: str) -> np.ndarray:
-        """Ground-truth T_link_to_base [m] of a robot link (URDF link frame), shape (4, 4)."""
+        """Ground-truth T_link_to_cell [m] of a robot link (URDF link frame) or mounted frame, shape (4, 4)."""
+        if link in self._mounts:
+            parent, T_frame_to_parent = self._mounts[link]
+            return self.link_pose(parent) @ T_frame_to_parent
         if link not in self.link_index:
             raise ValueError(f"unknown robot link {link!r}; links: {', '.join(self.link_index)}")
         i = self.link_index[link]
@@ -316,9 +323,7 @@ class SimWorld:
     # ------------------------------------------------------------------ cameras
     def capture_configuration(self) -> np.ndarray:
         """The arm configuration of the capture pose (IK, closest to home)."""
-        x, y, z = self.cell.capture_position
-        T = top_down_pose(x, y, z, math.radians(self.cell.capture_yaw_deg))
-        return self.kin.ik(T, np.array(self.cell.robot.home), target="capture pose")
+        return capture_configuration(self.cell, self.kin)
 
     def render(self, T_camera_to_base: np.ndarray, camera: PinholeCamera) -> np.ndarray:
         """Render an RGB image (H, W, 3) uint8 with the TinyRenderer from an optical-frame pose."""

@@ -1,4 +1,4 @@
-"""Taking an image: from the simulated cell at the capture pose, or from a real camera or video file."""
+"""Taking an image from a real camera (an OpenCV index) or a video/image file."""
 
 from __future__ import annotations
 
@@ -8,20 +8,8 @@ from pathlib import Path
 import numpy as np
 
 from wsort.camera import Frame, PinholeCamera
-from wsort.config import Cell, get_scenario
+from wsort.config import Cell
 from wsort.errors import InputError
-
-
-def capture_sim(cell: Cell, scenario: str = "ABC", seed: int = 0, lighting: str = "neutral",
-                cubes: int | None = None, distortion: tuple[float, float] = (0.0, 0.0), noise: float = 0.0) -> Frame:
-    """Populate the simulated cell, move the arm to the capture pose and take a wrist-camera image."""
-    from wsort.sim import SimWorld
-
-    scn = get_scenario(cell, scenario)
-    with SimWorld(cell, lighting, scn, seed=seed, cubes=cubes, distortion=distortion, noise=noise) as world:
-        world.set_arm(world.capture_configuration())
-        world.step(4)
-        return world.capture()
 
 
 def capture_device(cell: Cell, source: str) -> Frame:

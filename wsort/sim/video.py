@@ -9,8 +9,8 @@ import cv2
 import numpy as np
 
 from wsort.camera import PinholeCamera
+from wsort.cell.results import StepEvent
 from wsort.errors import InputError
-from wsort.robot import StepEvent
 from wsort.sim.world import SimWorld
 
 FPS = 30

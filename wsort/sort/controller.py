@@ -1,10 +1,10 @@
-"""The closed sorting loop: an explicit state machine over a :class:`~wsort.cellapi.CellInterface`.
+"""The closed sorting loop: an explicit state machine over a :class:`~wsort.cell.interface.CellInterface`.
 
     CAPTURE -> DETECT -> CHOOSE -> PICK -> VERIFY_GRASP -> PLACE -> VERIFY_PLACE -> (PICK | CAPTURE) ... DONE
 
 The controller decides from what the camera sees (detections mapped to the table by the calibration)
 and from the arm's and gripper's own readings. It never reads the simulator's ground truth; scoring
-(:mod:`wsort.scoring`) does that afterwards.
+(:mod:`wsort.sim.scoring`) does that afterwards.
 """
 
 from __future__ import annotations
@@ -21,12 +21,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wsort.calibration import Calibration
-from wsort.cellapi import CellInterface
+from wsort.cell.interface import CellInterface
 from wsort.config import Cell
 from wsort.errors import PlanningError, UnreachableError
 from wsort.motion import constants as K
 from wsort.motion.collision import Obstacle, cube_obstacle
-from wsort.motion.kinematics import top_down_pose
 from wsort.motion.limits import lower_bound
 from wsort.motion.planner import MotionPlanner, Move, PlannerOptions
 from wsort.vision import Detection, VisionConfig, detect
@@ -180,9 +179,9 @@ class SortController:
         self.outcome.stops.append(self.iface.arm_q())
         self.outcome.actuations += 1
         if close:
-            self.iface.close_gripper()
+            self.iface.grip()
         else:
-            self.iface.open_gripper()
+            self.iface.release()
 
     def _order(self, q: np.ndarray, dets: list[Detection]) -> list[Detection]:
         """The pick order with the least total lower-bound time (every order up to MAX_ORDER_SEARCH cubes).
@@ -191,16 +190,16 @@ class SortController:
         with one IK solution per grasp and pad (cheap, and what the real moves are close to).
         """
         vmax, amax = np.asarray(self.cell.limits.velocity), np.asarray(self.cell.limits.acceleration)
-        kin, z = self.planner.kin, self.planner.options.grasp_height
+        kin, z = self.planner.kin, self.planner.z_grasp
         grasp: dict[int, np.ndarray] = {}
         for i, d in enumerate(dets):
             x, y = _xy(d)
             with contextlib.suppress(UnreachableError):  # unreachable: tried last, its pick plan reports it
-                grasp[i] = kin.ik(top_down_pose(x, y, z, math.radians(d.yaw_deg)), q)
+                grasp[i] = kin.ik(kin.top_down(x, y, z, math.radians(d.yaw_deg)), q)
         place = {}
         for c in {d.color for d in dets}:
             px, py = self.cell.pads[c].area.center
-            place[c] = kin.ik(top_down_pose(px, py, z, math.atan2(py, px)), q, target=f"{c} pad")
+            place[c] = kin.ik(kin.top_down(px, py, z, math.atan2(py, px)), q, target=f"{c} pad")
         idx = sorted(grasp)
 
         def cost(order: Iterable[int]) -> float:
@@ -331,7 +330,7 @@ class SortController:
             elif state is State.VERIFY_GRASP:
                 rec = o.picks[-1]
                 assert target is not None  # set by PICK, which always precedes this state
-                rec.held = iface.grasp_holds()
+                rec.held = iface.holds()
                 if rec.held:
                     self._picked.append(target)
                     self._event(state, "holding the cube")
@@ -364,7 +363,7 @@ class SortController:
                 state = State.VERIFY_PLACE
             elif state is State.VERIFY_PLACE:
                 rec = o.picks[-1]
-                still = iface.grasp_holds()
+                still = iface.holds()
                 self._gripper_stop(close=False)
                 o.last_release_t = iface.time
                 rec.placed = still
@@ -387,7 +386,7 @@ class SortController:
         """Sum over moves between gripper stops of the slowest joint's bang-bang time, plus actuation times."""
         vmax, amax = np.asarray(self.cell.limits.velocity), np.asarray(self.cell.limits.acceleration)
         moves = sum((lower_bound(a, b, vmax, amax) for a, b in itertools.pairwise(self.outcome.stops)), 0.0)
-        return moves + self.outcome.actuations * self.cell.gripper.actuation_time
+        return moves + self.outcome.actuations * self.cell.tool.actuation_time
 
 
 def _xy(d: Detection) -> tuple[float, float]:

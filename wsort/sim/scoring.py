@@ -114,14 +114,14 @@ def _upright(R_cube_to_base: np.ndarray, tol_rad: float = math.radians(5)) -> bo
 class ContactAudit:
     """Watches every physics step for contacts the arm must not make (scoring and tests only).
 
-    Allowed: the finger pads on one cube at a time (the one being gripped). Anything else — any arm
-    link on the table, a pad, an obstacle or a cube, the fingers on the table or on two cubes — is a
-    violation, recorded as ``(time [s], robot link, other body)``.
+    Allowed: the tool's links (finger pads, or the suction cup) on one cube at a time (the one being
+    held). Anything else — any arm link on the table, a pad, an obstacle or a cube, the tool on the table or
+    on two cubes — is a violation, recorded as ``(time [s], robot link, other body)``.
     """
 
     def __init__(self, world: SimWorld) -> None:
         self.world = world
-        self.fingers = {f"{j}_link" for j in world.cell.robot.finger_joints}
+        self.fingers = set(world.tool.links)  # the tool's links: the finger pads, or the suction cup
         self.violations: list[tuple[float, str, str]] = []
         self.steps = 0
 

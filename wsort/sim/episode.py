@@ -12,7 +12,7 @@ from typing import Any
 import numpy as np
 
 from wsort.config import Cell, get_scenario, write_yaml
-from wsort.scoring import ContactAudit, CubeScore
+from wsort.sim.scoring import ContactAudit, CubeScore
 
 
 @dataclass(frozen=True)
@@ -108,21 +108,21 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
     """
     from wsort.calibration import check_valid_for, load_calibration
     from wsort.resources import calib_path
-    from wsort.scoring import score
     from wsort.sim import SimWorld
     from wsort.sim.cell import SimCell
-    from wsort.sorting import SortController, SortOptions
+    from wsort.sim.scoring import score
+    from wsort.sort.controller import SortController, SortOptions
     from wsort.vision import load_vision
 
     t0 = time.perf_counter()
     scn = get_scenario(cell, scenario)
     vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
-    cal_path = calibration_path if calibration_path is not None else calib_path("calibration.yaml")
+    cal_path = calibration_path if calibration_path is not None else calib_path(cell.calibration_name)
     cal = load_calibration(cal_path)
     with SimWorld(cell, lighting, scn, seed=seed, cubes=cubes) as world:
         recorder = None
         if video_path is not None:
-            from wsort.video import VideoRecorder
+            from wsort.sim.video import VideoRecorder
 
             recorder = VideoRecorder(world, video_path)
         audit = ContactAudit(world)
@@ -134,9 +134,9 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
 
         sim = SimCell(world, on_step=on_step)
         q_capture = world.capture_configuration()
-        check_valid_for(cal, q_capture, cal_path)  # a pixel -> table map holds only at its capture pose
+        check_valid_for(cal, q_capture, cal_path, robot=cell.robot.name)  # a pixel -> table map holds only at its capture pose
         world.set_arm(q_capture)  # the run starts at the capture pose (set-up, not timed)
-        world.set_gripper(cell.gripper.open_gap, instant=True)
+        world.tool.reset()
         t_start = world.time
         starts = {id(c): world.cube_pose(c)[0] for c in world.cubes}
         first_capture: list[Any] = []

@@ -1,0 +1,59 @@
+"""The suction cup: any yaw, a seal that needs the cup flat on a face, a holding force that is bounded.
+
+A vacuum cup holds with at most ``F = area * vacuum`` (cup area [m^2] times the vacuum [Pa] below ambient).
+It seals only when its rim lies flat on a face, within ``tilt_tolerance_deg`` of the face's normal; its
+vacuum sensor (the published human-robot sorting work's grasp detector) says whether it is sealed. A held
+object whose load (weight plus inertia under the arm's acceleration) exceeds ``F`` breaks the seal and is
+lost, exactly as on a real cell; the simulation models that from contact and a bounded force, never a weld
+(:mod:`wsort.sim.tools`).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Literal
+
+from pydantic import Field
+
+from wsort.config.validate import FileModel
+
+
+class SuctionCup(FileModel):
+    """``tool:`` of a robot.yaml with ``kind: suction``.
+
+    Attributes:
+        link: The URDF link of the cup (its contacts with an object are the seal's).
+        diameter: Cup diameter [m] (its rim must fit on the object's face).
+        vacuum_kpa: Vacuum below ambient [kPa].
+        tilt_tolerance_deg: Largest angle between the cup axis and a face's normal that still seals [deg].
+        seal_distance: Gap [m] between the cup and the face beyond which the seal is lost.
+        actuation_time: Time to build up or release the vacuum [s].
+        grasp_depth: How far below the object's top face the tool frame is at a grasp [m] (cup compression).
+        reach: How far past the tool frame the cup or a held object can reach [m] (collision lever bound).
+    """
+
+    kind: Literal["suction"] = "suction"
+    link: str
+    diameter: float = Field(gt=0)
+    vacuum_kpa: float = Field(gt=0, le=101.325)
+    tilt_tolerance_deg: float = Field(10.0, gt=0, lt=90)
+    seal_distance: float = Field(0.002, gt=0)
+    actuation_time: float = Field(ge=0)
+    grasp_depth: float = Field(0.001, ge=0)
+    reach: float = Field(0.07, gt=0)
+
+    @property
+    def locked_joints(self) -> tuple[str, ...]:
+        return ()
+
+    def lock_positions(self) -> dict[str, float]:
+        return {}
+
+    @property
+    def holding_force(self) -> float:
+        """The most the cup can pull [N]: area x vacuum."""
+        return math.pi * (self.diameter / 2) ** 2 * self.vacuum_kpa * 1e3
+
+    def yaw_period(self, object_shape: str) -> float | None:
+        """A round cup grasps at any yaw."""
+        return None
