@@ -32,6 +32,7 @@ VERTICAL_PIECES = 2  # IK waypoints per straight vertical part (a joint-space li
 VERTICAL_BLEND = 0.25  # blend of the nearly collinear corners inside a vertical part
 ABOVE_CACHE_SIZE = 4096  # remembered IK solutions of points straight above a stop
 IK_FAST_SEEDS = 2  # nearest-neighbour seeds tried before the robot's full seed set
+IK_BRANCH_ITERATIONS = 20  # IK iterations from a branch seed turned toward a goal (converging ones take ~5)
 BRANCH_DISTINCT = 1e-3  # [rad] two IK solutions farther apart than this (max-norm, yaw joint left out) are two branches
 GOAL_POSITION_TOL = 1e-5  # [m] a grasp / place goal's tool frame is this close to its target (checked by FK)
 GOAL_DOWN_TOL = 1e-6  # a goal's approach axis has a vertical component below -1 + this (~1.4 mrad of tilt at most)

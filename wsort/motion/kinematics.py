@@ -34,6 +34,8 @@ IK_DAMPING = 1e-4  # Levenberg-Marquardt damping of the least-squares step
 DUPLICATE_TOL = 1e-3  # [rad] two IK solutions closer than this (max-norm) are one branch
 _DAMPING = IK_DAMPING * np.eye(6)
 _X, _Y = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
+BRANCH_HEIGHTS = (0.08,)  # [m] tool height of the top-down pose at which the IK branches are found (one pose: a
+# branch is one solution there; solutions of one branch at other heights would count twice)
 
 
 def top_down_rotation(yaw: float, approach: np.ndarray = _X, reference: np.ndarray = _Y) -> np.ndarray:
@@ -47,10 +49,17 @@ def top_down_rotation(yaw: float, approach: np.ndarray = _X, reference: np.ndarr
         R_tool_to_cell, shape (3, 3).
     """
     c, s = math.cos(yaw), math.sin(yaw)
-    down, ref = np.array([0.0, 0.0, -1.0]), np.array([-s, c, 0.0])
-    world = np.column_stack([down, ref, np.cross(down, ref)])
-    tool = np.column_stack([approach, reference, np.cross(approach, reference)])
-    return world @ tool.T
+    # columns: the approach axis down, the reference axis at the yaw, their cross product (c, s, 0)
+    world = np.array([[0.0, -s, c], [0.0, c, s], [-1.0, 0.0, 0.0]])
+    if approach is _X and reference is _Y:
+        return world
+    return world @ tool_basis(approach, reference)
+
+
+def tool_basis(approach: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """The rows (approach, reference, approach x reference) of a tool frame's axes, shape (3, 3)."""
+    a, r = np.asarray(approach, dtype=float), np.asarray(reference, dtype=float)
+    return np.array([a, r, np.cross(a, r)])
 
 
 def pose_matrix(rotation: np.ndarray, position: np.ndarray) -> np.ndarray:
@@ -97,13 +106,18 @@ class ArmKinematics:
         self.camera_frame = self.model.getFrameId(camera_frame_name(robot))
         self.approach = robot.approach  # the tool's approach axis in the tool frame, shape (3,)
         self.reference = robot.reference  # its reference (yaw) axis, shape (3,)
+        self._basis = tool_basis(self.approach, self.reference)
         self._facts: RobotFacts | None = None
-        self._branches: dict[tuple[float, float], BranchSeeds] = {}
+        self._branches: BranchSeeds | None = None
 
     # ---------------------------------------------------------------- top-down tool poses
     def top_down(self, x: float, y: float, z: float, yaw: float) -> np.ndarray:
         """T_tool_to_cell of this robot's tool pointing straight down at (x, y, z) [m], turned by ``yaw`` [rad]."""
-        return top_down_pose(x, y, z, yaw, self.approach, self.reference)
+        c, s = math.cos(yaw), math.sin(yaw)
+        T = np.eye(4)
+        T[:3, :3] = np.array([[0.0, -s, c], [0.0, c, s], [-1.0, 0.0, 0.0]]) @ self._basis
+        T[:3, 3] = (x, y, z)
+        return T
 
     def yaw_of(self, T_tool_to_cell: np.ndarray) -> float:
         """The yaw [rad] of a top-down tool pose: the angle of its reference axis from the cell's +y."""
@@ -117,7 +131,7 @@ class ArmKinematics:
 
     def down_components(self, Ts: np.ndarray) -> np.ndarray:
         """The vertical component of the approach axis of poses (K, 4, 4) -> (K,) (-1: straight down)."""
-        return (Ts[:, :3, :3] @ self.approach)[:, 2]
+        return Ts[:, 2, :3] @ self.approach
 
     def points_down(self, T_tool_to_cell: np.ndarray, tol: float = 0.01) -> bool:
         """The tool's approach axis points (within ``tol`` of its vertical component) straight down."""
@@ -164,8 +178,9 @@ class ArmKinematics:
         return bool(np.all(q >= self.lower - tol) and np.all(q <= self.upper + tol))
 
     # ---------------------------------------------------------------- inverse kinematics
-    def solve(self, T_target_to_base: np.ndarray, q_seed: np.ndarray) -> IKSolution | None:
-        """Damped least-squares IK from one seed, clamped to the joint limits.
+    def solve(self, T_target_to_base: np.ndarray, q_seed: np.ndarray, max_iterations: int = IK_MAX_ITERATIONS
+              ) -> IKSolution | None:
+        """Damped least-squares IK from one seed, clamped to the joint limits, in at most ``max_iterations``.
 
         Returns:
             The converged solution, or ``None`` when it does not converge inside the limits.
@@ -175,7 +190,7 @@ class ArmKinematics:
         lower, upper = self.lower, self.upper
         q = np.minimum(np.maximum(np.asarray(q_seed, dtype=float), lower), upper)  # np.clip, with less overhead
         target_p = target.translation
-        for it in range(IK_MAX_ITERATIONS):
+        for it in range(max_iterations):
             pin.forwardKinematics(model, data, q)
             M = pin.updateFramePlacement(model, data, fid)  # (only the tool frame is needed)
             err_T = M.actInv(target)  # target expressed in the current tool frame
@@ -200,16 +215,21 @@ class ArmKinematics:
                                        str(self.robot.folder / "robot.yaml"))
         return self._facts
 
-    def branches(self, x: float, y: float) -> BranchSeeds:
-        """IK branch seeds found at a top-down pose over (x, y) [m] (cached per point, rounded to 1 cm)."""
-        key = (round(x, 2), round(y, 2))
-        if key not in self._branches:
-            z0 = float(self.T_tool_to_base(np.asarray(self.robot.home, float))[2, 3])
-            targets = [self.top_down(key[0], key[1], z, 0.0) for z in (0.05, max(0.05, min(z0, 0.3)))]
-            self._branches[key] = find_branches(self.model, self.facts, self.tool_frame,
-                                                np.asarray(self.robot.home, float), self.solve, targets,
-                                                [np.asarray(s, float) for s in self.robot.ik_seeds])
-        return self._branches[key]
+    def branches(self) -> BranchSeeds:
+        """The IK branch seeds (:func:`wsort.robots.derived.find_branches`), found once per robot at top-down
+        poses over its capture position (or, without one, 0.35 m in front of its base) and used everywhere
+        after, each seed turned toward its target by the azimuth joint."""
+        if self._branches is None:
+            cap = self.robot.file.capture
+            if cap is not None:
+                x, y = cap.position[0], cap.position[1]
+            else:
+                T = self.robot.T_base_to_cell()
+                x, y = (T[:3, :3] @ np.array([0.35, 0.0, 0.0]) + T[:3, 3])[:2]
+            targets = [self.top_down(float(x), float(y), z, 0.0) for z in BRANCH_HEIGHTS]
+            self._branches = find_branches(self.model, self.facts, self.tool_frame, np.asarray(self.robot.home, float),
+                                           self.solve, targets, [np.asarray(s, float) for s in self.robot.ik_seeds])
+        return self._branches
 
     def azimuth_of(self, q: np.ndarray) -> float:
         """The arm azimuth [rad] of the tool position at ``q`` about the azimuth joint's axis."""
@@ -227,7 +247,7 @@ class ArmKinematics:
         all_seeds: list[np.ndarray] = []
         for s in seeds or []:
             all_seeds += [np.asarray(s, dtype=float), self.turned_toward(np.asarray(s, dtype=float), x, y)]
-        br = self.branches(x, y)
+        br = self.branches()
         all_seeds += [turn_seed(self.facts, q, az, (x, y)) for q, az in zip(br.q, br.azimuths, strict=True)]
         found: list[IKSolution] = []
         for seed in all_seeds:

@@ -269,6 +269,37 @@ class MotionPlanner:
         """Joint configuration [rad] of the capture pose (the IK solution nearest ``q_near``, default home)."""
         return capture_configuration(self.cell, self.kin, q_near)
 
+    def grasp_goals(self, q_start: np.ndarray, x: float, y: float, z: float | None = None, yaw: float = 0.0
+                    ) -> np.ndarray:
+        """Every goal configuration [rad] of a top-down grasp at (x, y, z) [m] (default z: the grasp height)
+        with the cube's ``yaw`` [rad] (and every yaw the tool's symmetry makes the same), shape (K, n), fastest
+        from ``q_start`` first. Collisions are not checked.
+
+        Raises:
+            UnreachableError: No IK branch inside the joint limits.
+        """
+        z = self.z_grasp if z is None else z
+        what = f"grasp at ({x:.3f}, {y:.3f}, {z:.3f}) m"
+        return np.array([c.q_goal for c in self._grasp_candidates(q_start, x, y, z, yaw, what)])
+
+    def release_goals(self, q_start: np.ndarray, x: float, y: float) -> np.ndarray:
+        """Every goal configuration [rad] of a release over (x, y) [m] at any yaw, shape (K, n), fastest first.
+
+        Raises:
+            UnreachableError: No IK branch inside the joint limits.
+        """
+        cands = self._candidates(q_start, x, y, self.z_release, None, f"release at ({x:.3f}, {y:.3f}) m",
+                                 self._free_wrists(q_start))
+        return np.array([c.q_goal for c in cands])
+
+    def _grasp_candidates(self, q_start: np.ndarray, x: float, y: float, z: float, yaw: float, what: str
+                          ) -> list[_Candidate]:
+        """The grasp candidates: yaw + k x the tool's yaw period, or any yaw (free yaw-joint turns)."""
+        if self._grasp_yaw_count is None:  # any yaw grasps it: the tool turns as little as it can
+            return self._candidates(q_start, x, y, z, None, what, self._free_wrists(q_start))
+        period = self._grasp_yaw_period or 0.0
+        return self._candidates(q_start, x, y, z, [yaw + k * period for k in range(self._grasp_yaw_count)], what, None)
+
     # ------------------------------------------------------------------ public planning API
     def plan_pick(self, q_start: np.ndarray, x: float, y: float, yaw: float,
                   obstacles: Sequence[Obstacle] | None = None,
@@ -295,13 +326,7 @@ class MotionPlanner:
         if released is not None:
             obstacles.append(self._released_obstacle(released))
         scene = CollisionScene(self.arm, obstacles, None, target)
-        what = f"grasp of cube at ({x:.3f}, {y:.3f}) m"
-        if self._grasp_yaw_count is None:  # any yaw grasps it: the tool turns as little as it can
-            cands = self._candidates(q_start, x, y, self.z_grasp, None, what, self._free_wrists(q_start))
-        else:
-            period = self._grasp_yaw_period or 0.0
-            cands = self._candidates(q_start, x, y, self.z_grasp, [yaw + k * period for k in
-                                                                   range(self._grasp_yaw_count)], what, None)
+        cands = self._grasp_candidates(q_start, x, y, self.z_grasp, yaw, f"grasp of cube at ({x:.3f}, {y:.3f}) m")
         move = self._plan_best(name, q_start, cands, scene, x, y, self.z_grasp,
                                straight_end=self.options.approach_straight,
                                straight_start=self.options.retreat_straight if self._near_table(q_start) else None)
@@ -492,25 +517,46 @@ class MotionPlanner:
         return [_Candidate(good[i], float(lbs[i]), yaws_out[i]) for i in np.argsort(lbs).tolist()]
 
     def _branch_solutions(self, T: np.ndarray, q_start: np.ndarray, what: str) -> list[np.ndarray]:
-        """IK solutions of ``T``, one per branch: the one nearest the start first (:meth:`_ik`), then one from
-        each branch seed turned toward the target, distinct in the joints other than the yaw joint."""
+        """IK solutions of ``T``, one per branch: the one nearest the start first (:meth:`_ik`), then one per
+        other branch: derived from it by the branch's kinematic identity where the robot has one
+        (:class:`~wsort.robots.derived.BranchMap`, the yaw joint then set by forward kinematics), else solved
+        from the branch's seed turned toward the target. Distinct in the joints other than the yaw joint."""
+        kin, yj = self.kin, self._yj
         q0 = self._ik(T, q_start, what)
         out = [q0]
         keep = np.ones(len(q0), dtype=bool)
-        keep[self._yj] = False
+        keep[yj] = False
         x, y = float(T[0, 3]), float(T[1, 3])
-        br = self.kin.branches(x, y)
-        for seed, az in zip(br.q, br.azimuths, strict=True):
-            sol = self.kin.solve(T, self.kin.turned_toward(seed, x, y, az))
-            if sol is not None and all(np.max(np.abs((sol.q - q)[keep])) > K.BRANCH_DISTINCT for q in out):
-                out.append(sol.q)
+        br = kin.branches()
+        turned = [kin.turned_toward(seed, x, y, float(az)) for seed, az in zip(br.q, br.azimuths, strict=True)]
+        if not turned:
+            return out
+        k0 = int(np.argmin([np.max(np.abs((q0 - t)[keep])) for t in turned]))  # the branch q0 is on
+        m0 = br.maps[k0] if k0 < len(br.maps) else None
+        base = q0 if k0 == 0 else (m0.invert(q0) if m0 is not None else None)  # its branch-0 twin
+        yaw0 = kin.yaw_of(T)
+        for k, seed in enumerate(turned):
+            if k == k0:
+                continue
+            mk = br.maps[k] if k < len(br.maps) else None
+            if base is not None and (k == 0 or mk is not None):
+                qk = base.copy() if k == 0 else mk.apply(base)  # type: ignore[union-attr]
+                qk[yj] = q0[yj]
+                qk[yj] += self.facts.yaw_sign * _wrap(yaw0 - kin.yaw_of(kin.T_tool_to_base(qk)))
+            else:
+                sol = kin.solve(T, seed, K.IK_BRANCH_ITERATIONS)
+                if sol is None:
+                    continue
+                qk = sol.q
+            if all(np.max(np.abs((qk - q)[keep])) > K.BRANCH_DISTINCT for q in out):
+                out.append(qk)
         return out
 
     def _ik(self, T: np.ndarray, q_near: np.ndarray, what: str) -> np.ndarray:
         """IK from a few good seeds first (the start with its azimuth joint turned to the target, the first
         branch seed), then from the robot's full seed set."""
         x, y = float(T[0, 3]), float(T[1, 3])
-        br = self.kin.branches(x, y)
+        br = self.kin.branches()
         seeds = [self.kin.turned_toward(np.asarray(q_near, dtype=float), x, y)]
         if len(br.q):
             seeds.append(self.kin.turned_toward(br.q[0], x, y, float(br.azimuths[0])))

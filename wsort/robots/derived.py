@@ -31,6 +31,10 @@ BRANCH_RANDOM_SEEDS = 48  # random configurations tried when looking for IK bran
 BRANCH_SEED = 1234  # their RNG seed (the branches are deterministic)
 BRANCH_DISTINCT = 0.05  # [rad] solutions farther apart than this (max-norm, yaw joint left out) are distinct branches
 MAX_BRANCHES = 8  # at most this many branches are kept (the ones nearest home, by max-norm)
+MAP_SAMPLES = ((0.0, 0.0, 0.0), (0.06, 0.05, -0.04), (-0.05, -0.07, 0.05), (0.03, -0.1, 0.0), (-0.04, 0.08, -0.05),
+               (0.07, 0.02, 0.06))  # (dx, dy, dz) [m] around the reference pose, the tool turned with the arm
+MAP_MIN_SAMPLES = 4  # samples where both branches solve, needed to accept a branch map
+MAP_TOL = 1e-6  # [rad] a branch map must hold this exactly at every sample
 
 
 @dataclass(frozen=True)
@@ -55,16 +59,41 @@ class RobotFacts:
 
 
 @dataclass(frozen=True)
+class BranchMap:
+    """A kinematic identity between two IK branches, found numerically: the branch-``k`` solution of any
+    top-down pose is ``sign * q0 + offset`` (per joint) of the branch-0 one, in every joint but the yaw joint
+    (which the planner sets for the tool yaw it wants). E.g. a wrist flip: roll the forearm half a turn and bend
+    the wrist the other way.
+
+    Attributes:
+        sign: Per joint, +1 or -1, shape (n,) (the yaw joint's: +1).
+        offset: Per joint [rad], in (-pi, pi], shape (n,) (the yaw joint's: 0).
+    """
+
+    sign: np.ndarray
+    offset: np.ndarray
+
+    def apply(self, q0: np.ndarray) -> np.ndarray:
+        return self.sign * q0 + self.offset
+
+    def invert(self, qk: np.ndarray) -> np.ndarray:
+        """The branch-0 configuration that this map takes to ``qk``."""
+        return self.sign * (qk - self.offset)
+
+
+@dataclass(frozen=True)
 class BranchSeeds:
     """IK seeds, one per branch found, for top-down poses near where they were found.
 
     Attributes:
         q: The seeds [rad], shape (B, n).
         azimuths: The arm azimuth [rad] of each seed's tool position (see :func:`turn_seed`).
+        maps: Per branch, its :class:`BranchMap` from branch 0 (``None``: no such identity; solve it).
     """
 
     q: np.ndarray
     azimuths: np.ndarray
+    maps: tuple[BranchMap | None, ...] = ()
 
 
 def _joint_axes(model: pin.Model, data: pin.Data, q: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -170,7 +199,67 @@ def find_branches(model: pin.Model, facts: RobotFacts, tool_frame: int, home: np
     for i, q in enumerate(seeds):
         pin.forwardKinematics(model, data, q)
         azimuths[i] = arm_azimuth(pin.updateFramePlacement(model, data, tool_frame).translation, axis_xy)
-    return BranchSeeds(seeds, azimuths)
+    maps = _branch_maps(facts, seeds, azimuths, targets[0], solve)
+    return BranchSeeds(seeds, azimuths, maps)
+
+
+def _branch_maps(facts: RobotFacts, seeds: np.ndarray, azimuths: np.ndarray, T_ref: np.ndarray, solve: object
+                 ) -> tuple[BranchMap | None, ...]:
+    """Per branch, the per-joint ``sign * q0 + offset`` identity from branch 0, when one holds.
+
+    Every branch is solved at :data:`MAP_SAMPLES` top-down poses around ``T_ref`` (moved and raised, the tool
+    turned with the arm's azimuth) from its seed turned toward each; a joint other than the yaw joint fits when
+    ``q_k - s q_0`` (wrapped into (-pi, pi]) is the same at every sample within :data:`MAP_TOL`, for s = +1 or
+    -1. A branch with every joint fitting gets the map; the planner then derives its solutions from branch 0's
+    instead of solving (and still checks each by forward kinematics).
+    """
+    if len(seeds) < 2:
+        return (None,) * len(seeds)
+    c, s = math.cos, math.sin
+    az_ref = arm_azimuth(T_ref[:2, 3], facts.azimuth_axis_xy)
+    samples = []
+    for dx, dy, dz in MAP_SAMPLES:
+        dyaw = arm_azimuth(T_ref[:2, 3] + (dx, dy), facts.azimuth_axis_xy) - az_ref
+        T = T_ref.copy()
+        R = np.array([[c(dyaw), -s(dyaw), 0.0], [s(dyaw), c(dyaw), 0.0], [0.0, 0.0, 1.0]])
+        T[:3, :3] = R @ T[:3, :3]
+        T[:3, 3] += (dx, dy, dz)
+        samples.append(T)
+    sols: list[list[np.ndarray | None]] = []
+    for k in range(len(seeds)):
+        row = []
+        for T in samples:
+            sol = solve(T, turn_seed(facts, seeds[k], float(azimuths[k]), (float(T[0, 3]), float(T[1, 3]))))  # type: ignore[operator]
+            row.append(None if sol is None else sol.q)
+        sols.append(row)
+    maps: list[BranchMap | None] = [None]
+    for k in range(1, len(seeds)):
+        pairs = [(a, b) for a, b in zip(sols[0], sols[k], strict=True) if a is not None and b is not None]
+        if len(pairs) < MAP_MIN_SAMPLES:
+            maps.append(None)
+            continue
+        q0s, qks = np.array([a for a, _ in pairs]), np.array([b for _, b in pairs])
+        sign, offset = np.ones(seeds.shape[1]), np.zeros(seeds.shape[1])
+        ok = True
+        for j in range(seeds.shape[1]):
+            if j == facts.yaw_joint:
+                continue
+            for sg in (1.0, -1.0):
+                d = _wrap_pi(qks[:, j] - sg * q0s[:, j])
+                spread = _wrap_pi(d - d[0])
+                if np.max(np.abs(spread)) <= MAP_TOL:
+                    sign[j], offset[j] = sg, float(_wrap_pi(d[0] + np.mean(spread)))  # (the IK's noise averaged)
+                    break
+            else:
+                ok = False
+                break
+        maps.append(BranchMap(sign, offset) if ok else None)
+    return tuple(maps)
+
+
+def _wrap_pi(a: np.ndarray) -> np.ndarray:
+    """Angles wrapped into (-pi, pi]."""
+    return math.pi - np.mod(math.pi - np.asarray(a, dtype=float), 2 * math.pi)
 
 
 def turn_seed(facts: RobotFacts, seed: np.ndarray, seed_azimuth: float, target_xy: tuple[float, float]) -> np.ndarray:
@@ -181,4 +270,4 @@ def turn_seed(facts: RobotFacts, seed: np.ndarray, seed_azimuth: float, target_x
     return q
 
 
-__all__ = ["BranchSeeds", "RobotFacts", "arm_azimuth", "derive_facts", "find_branches", "turn_seed"]
+__all__ = ["BranchMap", "BranchSeeds", "RobotFacts", "arm_azimuth", "derive_facts", "find_branches", "turn_seed"]
