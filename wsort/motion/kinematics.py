@@ -31,6 +31,9 @@ IK_POSITION_TOL = 1e-7  # [m] convergence threshold on the position error
 IK_ROTATION_TOL = 1e-6  # [rad] convergence threshold on the orientation error
 IK_MAX_ITERATIONS = 60
 IK_DAMPING = 1e-4  # Levenberg-Marquardt damping of the least-squares step
+IK_NULL_GAIN = 0.5  # redundant arms: share of the way back to the seed taken in the null space per step
+IK_MAX_STEP = 0.3  # [rad] redundant arms: largest joint change of one step
+IK_NULL_UNTIL = 1e-3  # [m + rad] redundant arms: below this error the steps are plain least squares (they converge)
 DUPLICATE_TOL = 1e-3  # [rad] two IK solutions closer than this (max-norm) are one branch
 _DAMPING = IK_DAMPING * np.eye(6)
 _X, _Y = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0])
@@ -182,6 +185,12 @@ class ArmKinematics:
               ) -> IKSolution | None:
         """Damped least-squares IK from one seed, clamped to the joint limits, in at most ``max_iterations``.
 
+        A redundant arm (more than 6 joints) uses its null space to stay near the seed: each step adds
+        ``(I - J+ J) g (q_seed - q)`` (``g`` = :data:`IK_NULL_GAIN`), which moves the joints toward the seed
+        without moving the tool, and steps are capped at :data:`IK_MAX_STEP` (a least-squares step of a
+        redundant arm can otherwise jump to a far corner of its self-motion manifold); near the target
+        (:data:`IK_NULL_UNTIL`) plain least-squares steps finish the solve.
+
         Returns:
             The converged solution, or ``None`` when it does not converge inside the limits.
         """
@@ -190,6 +199,8 @@ class ArmKinematics:
         lower, upper = self.lower, self.upper
         q = np.minimum(np.maximum(np.asarray(q_seed, dtype=float), lower), upper)  # np.clip, with less overhead
         target_p = target.translation
+        redundant = self.nq > 6
+        seed = q.copy()
         for it in range(max_iterations):
             pin.forwardKinematics(model, data, q)
             M = pin.updateFramePlacement(model, data, fid)  # (only the tool frame is needed)
@@ -202,7 +213,14 @@ class ArmKinematics:
                 return IKSolution(q, pos_err, rot_err, it)
             J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL)
             Je = pin.Jlog6(err_T) @ J
-            dq = Je.T @ np.linalg.solve(Je @ Je.T + _DAMPING, err)
+            if redundant and pos_err + rot_err > IK_NULL_UNTIL:
+                J_pinv = Je.T @ np.linalg.inv(Je @ Je.T + _DAMPING)
+                dq = J_pinv @ err + (np.eye(self.nq) - J_pinv @ Je) @ (IK_NULL_GAIN * (seed - q))
+                big = float(np.max(np.abs(dq)))
+                if big > IK_MAX_STEP:
+                    dq *= IK_MAX_STEP / big
+            else:
+                dq = Je.T @ np.linalg.solve(Je @ Je.T + _DAMPING, err)
             q = np.minimum(np.maximum(q + dq, lower), upper)
         return None
 
@@ -240,15 +258,30 @@ class ArmKinematics:
         az = self.azimuth_of(q) if azimuth is None else azimuth
         return turn_seed(self.facts, q, az, (x, y))
 
-    def solve_all(self, T_target_to_base: np.ndarray, seeds: list[np.ndarray] | None = None) -> list[IKSolution]:
-        """Every distinct IK branch found from ``seeds`` and the branch seeds, each turned toward the target,
-        within the joint limits."""
+    def seed_for(self, T_target_to_base: np.ndarray, seed: np.ndarray, azimuth: float | None = None) -> np.ndarray:
+        """``seed`` turned toward the target by the azimuth joint, and its yaw joint turned so that the tool's
+        yaw is the target's (when the target points down): the IK then only has to close a small gap."""
         x, y = float(T_target_to_base[0, 3]), float(T_target_to_base[1, 3])
+        q = self.turned_toward(np.asarray(seed, dtype=float), x, y, azimuth)
+        if self.points_down(T_target_to_base):
+            f = self.facts
+            d = _wrap(self.yaw_of(T_target_to_base) - self.yaw_of(self.T_tool_to_base(q)))
+            v = q[f.yaw_joint] + f.yaw_sign * d
+            lo, hi = self.lower[f.yaw_joint], self.upper[f.yaw_joint]
+            for alt in (v, v - 2 * math.pi, v + 2 * math.pi):
+                if lo <= alt <= hi:
+                    q[f.yaw_joint] = alt
+                    break
+        return q
+
+    def solve_all(self, T_target_to_base: np.ndarray, seeds: list[np.ndarray] | None = None) -> list[IKSolution]:
+        """Every distinct IK branch found from ``seeds`` and the branch seeds, each turned toward the target
+        (:meth:`seed_for`), within the joint limits."""
         all_seeds: list[np.ndarray] = []
         for s in seeds or []:
-            all_seeds += [np.asarray(s, dtype=float), self.turned_toward(np.asarray(s, dtype=float), x, y)]
+            all_seeds += [np.asarray(s, dtype=float), self.seed_for(T_target_to_base, s)]
         br = self.branches()
-        all_seeds += [turn_seed(self.facts, q, az, (x, y)) for q, az in zip(br.q, br.azimuths, strict=True)]
+        all_seeds += [self.seed_for(T_target_to_base, q, float(az)) for q, az in zip(br.q, br.azimuths, strict=True)]
         found: list[IKSolution] = []
         for seed in all_seeds:
             sol = self.solve(T_target_to_base, seed)

@@ -322,7 +322,7 @@ class MotionPlanner:
         q_start = np.asarray(q_start, dtype=float)
         name = f"pick ({x:.3f}, {y:.3f}) yaw {math.degrees(yaw):.0f} deg"
         obstacles = self.obstacles() if obstacles is None else list(obstacles)
-        target = cube_obstacle("target cube", x, y, yaw, self.cell.cube.edge, -K.TARGET_SHRINK)
+        target = self._lowered(cube_obstacle("target cube", x, y, yaw, self.cell.cube.edge, -K.TARGET_SHRINK))
         if released is not None:
             obstacles.append(self._released_obstacle(released))
         scene = CollisionScene(self.arm, obstacles, None, target)
@@ -428,8 +428,17 @@ class MotionPlanner:
         shrunk at its top like a pick's target (the palm is a few millimetres above it)."""
         rx, ry, ryaw = released
         e, m, shrink = self.cell.cube.edge, K.RELEASED_MARGIN, K.TARGET_SHRINK
-        return Obstacle("released cube", (rx, ry, self.cell.pad_thickness + e / 2),
-                        (e + 2 * m, e + 2 * m, e - 2 * shrink), ryaw)
+        return self._lowered(Obstacle("released cube", (rx, ry, self.cell.pad_thickness + e / 2),
+                                      (e + 2 * m, e + 2 * m, e - 2 * shrink), ryaw))
+
+    def _lowered(self, box: Obstacle) -> Obstacle:
+        """``box`` (the cube the tool grasps or has just let go) with its top lowered by how far the tool
+        presses into an object's top at a grasp (a suction cup's compression; nothing for fingers)."""
+        d = self.cell.tool.top_contact_depth
+        if d <= 0:
+            return box
+        (cx, cy, cz), (sx, sy, sz) = box.center, box.size
+        return dataclasses.replace(box, center=(cx, cy, cz - d / 2), size=(sx, sy, max(sz - d, 1e-6)))
 
     def _slot_blocked(self, x: float, y: float, obstacles: Sequence[Obstacle]) -> bool:
         """Whether a carried cube released over (x, y) [m] certainly overlaps one of ``obstacles`` (e.g. a
@@ -481,18 +490,30 @@ class MotionPlanner:
         """Goal configurations for a top-down tool at (x, y, z): every IK branch x every yaw in ``yaws``
         (or, with ``yaws=None``, any yaw: the yaw joint set to each of ``wrists``), ranked by lower bound.
 
-        One IK solve per branch (from the start turned toward the target, then from each of the robot's
-        branch seeds, :meth:`ArmKinematics.branches`); the yaw joint then gives every other tool yaw without
-        another solve, in each of its turns that the joint's range allows (one more turn each way for a
-        joint of more than a turn).
+        One IK solution per branch (:meth:`_branch_solutions`); the yaw joint then gives every other tool yaw
+        without another solve, in each of its turns that the joint's range allows (one more turn each way for a
+        joint of more than a turn). A yaw joint of less than a full turn cannot reach every yaw from one
+        solution: each requested yaw is then solved. Every goal is checked by forward kinematics.
         """
         yj, sign = self._yj, self.facts.yaw_sign
-        yaw0 = yaws[0] if yaws is not None else arm_azimuth(np.array([x, y]), self.facts.azimuth_axis_xy)
-        T = self.kin.top_down(x, y, z, yaw0)
-        base = self._branch_solutions(T, q_start, what)
         lo, hi = self.kin.lower - 1e-9, self.kin.upper + 1e-9  # as kin.within_limits
+        # the yaw joint turns one IK solution to every yaw when it spans a full turn; else each yaw is solved
+        full_turn = hi[yj] - lo[yj] >= 2 * math.pi - 1e-6
+        if yaws is None:
+            targets = [arm_azimuth(np.array([x, y]), self.facts.azimuth_axis_xy)]
+        else:
+            targets = [yaws[0]] if full_turn else list(yaws)
+        solved: list[tuple[float, np.ndarray]] = []
+        for yaw0 in targets:
+            try:
+                solved += [(yaw0, q) for q in self._branch_solutions(self.kin.top_down(x, y, z, yaw0), q_start, what)]
+            except UnreachableError:
+                if len(targets) == 1:
+                    raise
+        if not solved:
+            raise UnreachableError(what, "no inverse-kinematics branch inside the joint limits")
         blocks = []
-        for q in base:
+        for yaw0, q in solved:
             if yaws is None:
                 variants = list(wrists) if wrists is not None else [q[yj]]
             else:
@@ -509,6 +530,9 @@ class MotionPlanner:
         Ts = self.kin.tool_poses(qs)
         ok = ((np.linalg.norm(Ts[:, :3, 3] - (x, y, z), axis=1) < K.GOAL_POSITION_TOL)
               & (self.kin.down_components(Ts) < -1 + K.GOAL_DOWN_TOL))
+        if yaws is not None:  # and at one of the yaws asked for (a derived branch's yaw joint is set by FK)
+            got = self.kin.yaws_of(Ts)
+            ok &= np.min(np.abs(np.angle(np.exp(1j * (got[:, None] - np.asarray(yaws)[None, :])))), axis=1) < 1e-4
         good, poses = qs[ok], Ts[ok]
         if not len(good):
             raise UnreachableError(what, "no inverse-kinematics branch inside the joint limits")
@@ -528,7 +552,7 @@ class MotionPlanner:
         keep[yj] = False
         x, y = float(T[0, 3]), float(T[1, 3])
         br = kin.branches()
-        turned = [kin.turned_toward(seed, x, y, float(az)) for seed, az in zip(br.q, br.azimuths, strict=True)]
+        turned = [kin.seed_for(T, seed, float(az)) for seed, az in zip(br.q, br.azimuths, strict=True)]
         if not turned:
             return out
         k0 = int(np.argmin([np.max(np.abs((q0 - t)[keep])) for t in turned]))  # the branch q0 is on

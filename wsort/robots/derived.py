@@ -29,7 +29,8 @@ WRIST_SHARE = 0.25  # a joint whose acceleration responds at least this share of
 WRIST_LEVER = 0.02  # [m] torques at the tool counted as forces at this lever (an object's half size)
 BRANCH_RANDOM_SEEDS = 48  # random configurations tried when looking for IK branches
 BRANCH_SEED = 1234  # their RNG seed (the branches are deterministic)
-BRANCH_DISTINCT = 0.05  # [rad] solutions farther apart than this (max-norm, yaw joint left out) are distinct branches
+BRANCH_DISTINCT = 0.5  # [rad] solutions farther apart than this (max-norm, yaw joint left out) are distinct branches
+# (a redundant arm has a continuum of solutions: its branch seeds are samples of it at least this far apart)
 MAX_BRANCHES = 8  # at most this many branches are kept (the ones nearest home, by max-norm)
 MAP_SAMPLES = ((0.0, 0.0, 0.0), (0.06, 0.05, -0.04), (-0.05, -0.07, 0.05), (0.03, -0.1, 0.0), (-0.04, 0.08, -0.05),
                (0.07, 0.02, 0.06))  # (dx, dy, dz) [m] around the reference pose, the tool turned with the arm

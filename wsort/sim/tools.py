@@ -1,9 +1,8 @@
 """The tools' physics in PyBullet: a geared two-finger gripper, and a suction cup held by a bounded force.
 
 Neither welds an object to the arm. The gripper squeezes it under its force limit and carries it by
-friction; the suction cup pulls a sealed object toward itself with at most ``area * vacuum`` (a force applied
-every step while the cup lies flat on it), so a move whose load exceeds that loses the object, as on a
-real cell. Each tool reads its own sensor the way the real one would: the finger joints' positions, or a
+friction; the suction cup's lip holds a sealed face by forces bounded by ``area * vacuum`` in all, so a move
+whose load exceeds that loses the object, as on a real cell. Each tool reads its own sensor the way the real one would: the finger joints' positions, or a
 vacuum switch that sees the seal.
 """
 
@@ -24,7 +23,8 @@ if TYPE_CHECKING:
 # The real gripper drives both fingers from one servo. Without that coupling two force-limited fingers
 # squeezing a cube float freely along the closing axis and the arm's accelerations shake the cube loose.
 FINGER_COUPLING_FORCE = 100.0  # [N] force limit of the gear constraint that mirrors the fingers
-SEAL_CONTACT_FORCE = 1e-4  # [N] a contact pushing at least this hard counts for the seal
+LIP_POINTS = 3  # points of the cup's lip tied to a sealed face (three hold a face flat)
+LIP_RADIUS_SHARE = 0.8  # their circle's radius, a share of the cup's
 
 
 class SimTwoFinger:
@@ -106,12 +106,20 @@ class SimTwoFinger:
 
 
 class SimSuction:
-    """A suction cup on the world's robot: a bounded pull on a sealed object, a vacuum switch as its sensor.
+    """A suction cup on the world's robot: a lip held by bounded forces, a vacuum switch as its sensor.
 
-    Each step with the vacuum on, the cup seals on the object it touches when the contact normal lies within
-    the tilt tolerance of the cup's axis; the object is then pulled toward the cup with the holding force
-    ``area * vacuum``, applied at the contact. The contact pushes back, so a held object follows the cup as long
-    as its load stays below that force; past it the object separates, the seal is lost and the pull stops.
+    Seal. With the vacuum on, the cup seals on an object it touches (closest points within ``seal_distance``)
+    when the contact normal lies within the tilt tolerance of the cup's axis: the cup is flat on a face.
+
+    Hold. The vacuum presses the cup's lip on the face with at most ``F_max = area * vacuum``. The lip is
+    modelled as :data:`LIP_POINTS` points spread on a circle of :data:`LIP_RADIUS_SHARE` of the cup's radius,
+    each tied to the face by a point-to-point constraint of PyBullet's solver whose force is bounded by
+    ``F_max / LIP_POINTS``: no weld (no point holds more than its share, and the object can turn about each),
+    but, solved implicitly with the contacts, together they hold the face flat on the lip against the load's
+    force and moment, as the vacuum does. A move whose load needs more than the bounded forces can give pulls
+    the face away: when a lip point drifts farther than ``seal_distance`` from its place on the face, or the face
+    tilts past the tolerance, the seal breaks and the constraints go, and the object falls, as on a real cell.
+    The vacuum switch reads whether the seal holds.
     """
 
     kind = "suction"
@@ -124,8 +132,10 @@ class SimSuction:
         self.links = {spec.link}
         self.vacuum = False
         self.sealed_body: int | None = None
+        self._face_in_body = np.zeros(3)  # the sealed face's outward normal in the object's frame
+        self._lip: list[tuple[int, np.ndarray, np.ndarray]] = []  # (constraint, point in cup COM frame, in object)
         self._cos_tol = math.cos(math.radians(spec.tilt_tolerance_deg))
-        self.force_n = spec.holding_force
+        self.force_n = spec.holding_force  # [N]
         p.changeDynamics(world.robot, self.link, lateralFriction=world.cell.cube.lateral_friction,
                          physicsClientId=world.client)
 
@@ -139,7 +149,7 @@ class SimSuction:
 
     def release(self) -> None:
         self.vacuum = False
-        self.sealed_body = None
+        self._unseal()
         self.world.set_solver_iterations(self.world.cell.solver_iterations)
 
     def reset(self) -> None:
@@ -156,29 +166,81 @@ class SimSuction:
         T = w.link_pose(w.cell.robot.tool_frame)
         return T[:3, :3] @ w.cell.robot.approach
 
+    def _closest(self, body: int) -> tuple[float, np.ndarray, np.ndarray] | None:
+        """The closest point pair of the cup and ``body`` within the seal distance: (distance [m], the object's
+        outward normal there, the point on the object), or ``None``."""
+        w = self.world
+        pts = p.getClosestPoints(w.robot, body, self.spec.seal_distance, linkIndexA=self.link,
+                                 physicsClientId=w.client)
+        if not pts:
+            return None
+        cp = min(pts, key=lambda c: c[8])
+        return float(cp[8]), np.asarray(cp[7]), np.asarray(cp[6])  # contactNormalOnB points from B to A
+
+    def _com_frames(self, body: int) -> tuple[np.ndarray, np.ndarray]:
+        """T_cupCOM_to_world and T_objectCOM_to_world (PyBullet's constraint frames), shape (4, 4) each."""
+        w = self.world
+        pos, orn = p.getLinkState(w.robot, self.link, computeForwardKinematics=True, physicsClientId=w.client)[0:2]
+        bpos, born = p.getBasePositionAndOrientation(body, physicsClientId=w.client)
+        out = []
+        for t, q in ((pos, orn), (bpos, born)):
+            T = np.eye(4)
+            T[:3, :3] = np.array(p.getMatrixFromQuaternion(q)).reshape(3, 3)
+            T[:3, 3] = t
+            out.append(T)
+        return out[0], out[1]
+
+    def _seal(self, body: int, up: np.ndarray) -> None:
+        """Tie the lip to the face of ``body`` under it."""
+        w = self.world
+        self.sealed_body = body
+        self._face_in_body = w.body_pose(body)[:3, :3].T @ up
+        T_tool = w.link_pose(w.cell.robot.tool_frame)
+        T_cup, T_obj = self._com_frames(body)
+        ref = T_tool[:3, :3] @ w.cell.robot.reference
+        side = np.cross(-up, ref)
+        r = LIP_RADIUS_SHARE * self.spec.diameter / 2
+        for k in range(LIP_POINTS):
+            a = 2 * math.pi * k / LIP_POINTS
+            pw = T_tool[:3, 3] + r * (math.cos(a) * ref + math.sin(a) * side)  # on the lip, in the world
+            in_cup = np.linalg.solve(T_cup, np.append(pw, 1.0))[:3]
+            in_obj = np.linalg.solve(T_obj, np.append(pw, 1.0))[:3]
+            cid = p.createConstraint(w.robot, self.link, body, -1, p.JOINT_POINT2POINT, [0, 0, 0], in_cup.tolist(),
+                                     in_obj.tolist(), physicsClientId=w.client)
+            p.changeConstraint(cid, maxForce=self.force_n / LIP_POINTS, physicsClientId=w.client)
+            self._lip.append((cid, in_cup, in_obj))
+
+    def _unseal(self) -> None:
+        for cid, _a, _b in self._lip:
+            p.removeConstraint(cid, physicsClientId=self.world.client)
+        self._lip = []
+        self.sealed_body = None
+
+    def _drift(self) -> float:
+        """The largest distance [m] between a lip point and its place on the sealed face."""
+        assert self.sealed_body is not None
+        T_cup, T_obj = self._com_frames(self.sealed_body)
+        return max(float(np.linalg.norm((T_cup[:3, :3] @ a + T_cup[:3, 3]) - (T_obj[:3, :3] @ b + T_obj[:3, 3])))
+                   for _c, a, b in self._lip)
+
     def before_step(self) -> None:
-        """Update the seal from the contacts, and pull a sealed object toward the cup."""
+        """Keep or break the seal (drift, tilt), or make one where the cup lies flat on a face."""
         if not self.vacuum:
-            self.sealed_body = None
+            if self.sealed_body is not None:
+                self._unseal()
             return
         w = self.world
-        axis = self._cup_axis()  # pointing from the cup to the object
-        best = None
-        for body in w.object_bodies():
-            for cp in p.getClosestPoints(w.robot, body, self.spec.seal_distance, linkIndexA=self.link,
-                                         physicsClientId=w.client):
-                # contactNormalOnB is the object's outward normal, pointing toward the cup: the seal needs it
-                # along -axis (back at the cup) within the tilt tolerance
-                facing = float(np.dot(np.asarray(cp[7]), -axis))
-                if facing >= self._cos_tol and (best is None or cp[8] < best[1]):
-                    best = (body, cp[8], np.asarray(cp[6]))
-        if best is None:
-            self.sealed_body = None
+        up = -self._cup_axis()  # from the object back toward the cup
+        if self.sealed_body is not None:
+            R = w.body_pose(self.sealed_body)[:3, :3]
+            if self._drift() > self.spec.seal_distance or float(np.dot(R @ self._face_in_body, up)) < self._cos_tol:
+                self._unseal()  # pulled off, or tilted off the lip: the seal breaks
             return
-        body, _dist, at = best
-        self.sealed_body = body
-        pull = -axis * self.force_n  # toward the cup
-        p.applyExternalForce(body, -1, pull.tolist(), at.tolist(), p.WORLD_FRAME, physicsClientId=w.client)
+        for body in w.object_bodies():
+            near = self._closest(body)
+            if near is not None and float(np.dot(near[1], up)) >= self._cos_tol:  # flat on a face
+                self._seal(body, up)
+                return
 
     def reading(self, object_width: float) -> ToolReading:
         sealed = self.vacuum and self.sealed_body is not None

@@ -10,6 +10,7 @@ and from the arm's and gripper's own readings. It never reads the simulator's gr
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import enum
 import functools
 import itertools
@@ -34,6 +35,7 @@ log = logging.getLogger(__name__)
 
 SAME_CUBE_TOL = 0.015  # [m] two detections of one colour closer than this are the same cube
 MAX_ORDER_SEARCH = 6  # cubes up to which every pick order is evaluated (beyond: greedy)
+CAREFUL_ACCEL_SCALE = 0.5  # share of the acceleration limits planned after a held object was lost on the way
 REPLAN_MARGINS = (0.005, 0.003)  # [m] smaller inflations of neighbour cubes tried when no pick path is found
 
 
@@ -135,6 +137,10 @@ class SortController:
         self.outcome = SortOutcome()
         self._attempts: dict[tuple[str, int, int], int] = {}
         self._skip: list[tuple[str, np.ndarray]] = []
+        # a cube lost on the way lands elsewhere: its attempts go with its colour to the next pick of that colour,
+        # and one lost max_attempts times is given up at its next sighting
+        self._lost_attempts: dict[str, int] = {}
+        self._give_up: set[str] = set()
         self._picked: list[Detection] = []  # cubes taken off the table (they leave the view, as expected)
         self._released: list[tuple[str, float, float, float]] = []  # cubes put on pads: (name, x, y, yaw)
         self._last_release: tuple[float, float, float] | None = None
@@ -155,16 +161,18 @@ class SortController:
         assert d.table_xy is not None
         return any(c == d.color and np.linalg.norm(xy - d.table_xy) < 2 * SAME_CUBE_TOL for c, xy in self._skip)
 
-    def _obstacles(self, others: Sequence[Detection], margin: float | None = None) -> list[Obstacle]:
+    def _obstacles(self, others: Sequence[Detection], margin: float | None = None,
+                   released: tuple[float, float, float] | None = None) -> list[Obstacle]:
         """Table, pads, the other cubes seen (inflated by ``margin`` [m], default the planner's) and the cubes
-        this run already released on pads."""
+        this run already released on pads, but for ``released``, the one still at the tool (the planner models
+        it as the move's released cube)."""
         edge = self.cell.cube.edge
         m = self.planner.options.inflation if margin is None else margin
         cubes = [cube_obstacle(f"{d.color} cube at {_fmt(d.table_xy)}", d.table_xy[0], d.table_xy[1],
                                math.radians(d.yaw_deg), edge, m) for d in others if d.table_xy is not None]
-        last = self._last_release
+        last = released if released is not None else self._last_release
         placed = [cube_obstacle(n, x, y, yaw, edge, K.PLACED_CUBE_MARGIN, z_bottom=self.cell.pad_thickness)
-                  for n, x, y, yaw in self._released if last is None or (x, y, yaw) != last]  # not the one in the fingers
+                  for n, x, y, yaw in self._released if last is None or (x, y, yaw) != last]  # not the one at the tool
         return self.planner.obstacles((), extra=cubes + placed)
 
     def _run_move(self, move: Move) -> None:
@@ -231,23 +239,36 @@ class SortController:
         x, y = _xy(target)
         released = self._take_release()
         return self._with_margins(State.PICK, others, lambda obs: self.planner.plan_pick(
-            q, x, y, math.radians(target.yaw_deg), obs, released=released))
+            q, x, y, math.radians(target.yaw_deg), obs, released=released), released)
 
     def _with_margins(self, state: State, others: Sequence[Detection],
-                      plan: Callable[[list[Obstacle]], Move]) -> Move:
+                      plan: Callable[[list[Obstacle]], Move], released: tuple[float, float, float] | None = None
+                      ) -> Move:
         """``plan(obstacles)`` with the neighbours inflated by the planner's margin, then by the smaller
         :data:`REPLAN_MARGINS` when no path clears them (two cubes close together leave the open fingers
         less room than 1 cm on every side)."""
         margins = [None, *REPLAN_MARGINS]
         for i, m in enumerate(margins):
             try:
-                return plan(self._obstacles(others, m))
+                return plan(self._obstacles(others, m, released))
             except PlanningError as exc:
                 if i == len(margins) - 1:
                     raise
                 self._event(state, f"no path with neighbours inflated by {self._margin_mm(m)} mm; re-planning "
                             f"with {self._margin_mm(margins[i + 1])} mm ({str(exc)[:80]}...)")
         raise AssertionError("unreachable")
+
+    def _carry_carefully(self) -> None:
+        """After a held object was lost on the way (the tool's own sensor says so), plan the rest of the run at
+        :data:`CAREFUL_ACCEL_SCALE` of the acceleration limits: a grip that a move's load defeated once (a
+        suction seal, a slippery cube) is not asked as much again. The bounds keep the full limits."""
+        o = self.planner.options
+        if o.acceleration_scale <= CAREFUL_ACCEL_SCALE + 1e-12:
+            return
+        self.planner = MotionPlanner(self.cell, dataclasses.replace(o, acceleration_scale=o.acceleration_scale
+                                                                    * CAREFUL_ACCEL_SCALE))
+        self._event(State.VERIFY_PLACE, f"planning at {CAREFUL_ACCEL_SCALE:.0%} of the acceleration limits from now "
+                    "on (a held object was lost)")
 
     def _margin_mm(self, m: float | None) -> str:
         return f"{1000 * (self.planner.options.inflation if m is None else m):.0f}"
@@ -269,7 +290,7 @@ class SortController:
                 if np.max(np.abs(q - self.q_capture)) > 1e-3:
                     released = self._take_release()
                     move = self._with_margins(state, seen_last, functools.partial(
-                        self.planner.plan_to, q, self.q_capture, name="to capture", released=released))
+                        self.planner.plan_to, q, self.q_capture, name="to capture", released=released), released)
                     self._event(state, f"to the capture pose ({move.duration_s:.2f} s)")
                     self._run_move(move)
                 frame = iface.capture()
@@ -286,6 +307,14 @@ class SortController:
                 for d in seen_last:
                     if not any(_same(e, d) for e in dets) and not any(_same(p, d) for p in self._picked):
                         self._event(state, f"{d.color} cube last seen at {_fmt(d.table_xy)} has disappeared")
+                for color in sorted(self._give_up):
+                    seen = [d for d in inside if d.color == color and not self._skipped(d)]
+                    if seen:
+                        self._skip.append((color, np.asarray(seen[0].table_xy)))
+                        self._event(state, f"{color} cube at {_fmt(seen[0].table_xy)}: lost on the way "
+                                    f"{opts.max_attempts} times; skipped")
+                        o.skipped.append(f"{color} at {_fmt(seen[0].table_xy)}: lost on the way {opts.max_attempts} times")
+                    self._give_up.discard(color)
                 todo = [d for d in inside if not self._skipped(d)]
                 seen_last = inside
                 self._event(state, f"{len(dets)} cubes seen, {len(todo)} to sort: " +
@@ -311,7 +340,7 @@ class SortController:
                     continue
                 target = queue.pop(0)
                 key = self._key(target)
-                self._attempts[key] = self._attempts.get(key, 0) + 1
+                self._attempts[key] = max(self._attempts.get(key, 0), self._lost_attempts.pop(target.color, 0)) + 1
                 x, y = _xy(target)
                 try:
                     move = self._plan_pick(iface.arm_q(), target, queue)
@@ -372,6 +401,13 @@ class SortController:
                     self._released.append(self._pending_release)
                     self._last_release = (tx, ty, tyaw)
                 self._event(state, "released over the pad" if still else "the cube was lost on the way")
+                if not still:
+                    self._carry_carefully()
+                    tries = self._attempts.get(self._key(target), 1) if target is not None else 1
+                    if tries >= opts.max_attempts:
+                        self._give_up.add(rec.color)
+                    else:
+                        self._lost_attempts[rec.color] = tries
                 state = State.PICK if queue and still else State.CAPTURE
                 if not still:
                     queue = []

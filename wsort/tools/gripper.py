@@ -56,6 +56,11 @@ class TwoFingerGripper(FileModel):
         """Joints locked out of the arm's kinematic model (they do not move the tool frame)."""
         return self.joints
 
+    @property
+    def top_contact_depth(self) -> float:
+        """How far into an object's top the tool presses at a grasp [m]: none, the fingers straddle it."""
+        return 0.0
+
     def finger_positions(self, gap: float) -> list[float]:
         """Finger joint positions [m] for a pad-to-pad opening ``gap`` [m]."""
         return [s * (gap / 2 + self.pad_offset) for s in self.sign]

@@ -46,6 +46,11 @@ class SuctionCup(FileModel):
     def locked_joints(self) -> tuple[str, ...]:
         return ()
 
+    @property
+    def top_contact_depth(self) -> float:
+        """How far into an object's top the cup presses at a grasp [m]: its compression, ``grasp_depth``."""
+        return self.grasp_depth
+
     def lock_positions(self) -> dict[str, float]:
         return {}
 
