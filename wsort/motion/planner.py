@@ -550,7 +550,6 @@ class MotionPlanner:
         out = [q0]
         keep = np.ones(len(q0), dtype=bool)
         keep[yj] = False
-        x, y = float(T[0, 3]), float(T[1, 3])
         br = kin.branches()
         turned = [kin.seed_for(T, seed, float(az)) for seed, az in zip(br.q, br.azimuths, strict=True)]
         if not turned:

@@ -7,7 +7,8 @@ Every model of wsort comes from here, so kinematics and collision checking agree
 * the base is placed where robot.yaml's ``base`` says, so the model's world frame is the cell frame;
 * a camera mounted on a link (robot.yaml ``cameras: {wrist: {parent, xyz, rpy}}``) becomes a frame;
 * every movable joint that is not an arm joint (the fingers) is locked at the position given, so the
-  configuration ``q`` holds the arm joints only, in robot.yaml's order.
+  configuration ``q`` holds the arm joints only, in robot.yaml's order;
+* robot.yaml's ``limits.position`` narrows the URDF's position limits (a maker's published range).
 """
 
 from __future__ import annotations
@@ -100,6 +101,11 @@ def build_models(robot: RobotSpec, lock: Mapping[str, float] | None = None, geom
     order = [model.names[j] for j in range(1, model.njoints)]
     if order != list(robot.arm_joints):
         raise ConfigError(yaml_path, "arm_joints", f"expected the URDF's order {order}, got {list(robot.arm_joints)}")
+    pos = robot.file.limits.position
+    if pos is not None:  # robot.yaml's position limits, within the URDF's
+        lo, hi = np.array([p[0] for p in pos]), np.array([p[1] for p in pos])
+        model.lowerPositionLimit = np.maximum(model.lowerPositionLimit, lo)
+        model.upperPositionLimit = np.minimum(model.upperPositionLimit, hi)
     for key, frame in (("tool_frame", robot.tool_frame), ("cameras.wrist.frame", camera_frame_name(robot))):
         if not model.existFrame(frame):
             raise ConfigError(yaml_path, key, f"no frame {frame!r} in {robot.urdf.name}")

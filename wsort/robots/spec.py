@@ -91,10 +91,12 @@ class Cameras(FileModel):
 
 
 class LimitsSpec(FileModel):
-    """The competition's joint limits: one value for every arm joint, or one per joint."""
+    """The competition's joint limits: one value for every arm joint, or one per joint; optionally position
+    limits [rad] per joint, ``[low, high]``, narrower than the URDF's (a maker's published range)."""
 
     velocity: float | tuple[float, ...]  # [rad/s]
     acceleration: float | tuple[float, ...]  # [rad/s^2]
+    position: tuple[tuple[float, float], ...] | None = None  # [rad]
 
 
 class CapturePose(FileModel):
@@ -141,6 +143,9 @@ class RobotFile(FileModel):
             vals = (v,) * n if isinstance(v, (int, float)) else v
             if len(vals) != n or not all(x > 0 and math.isfinite(x) for x in vals):
                 raise ValueError(f"limits.{key}: expected one positive number or {n} of them")
+        pos = self.limits.position
+        if pos is not None and (len(pos) != n or any(not lo < hi for lo, hi in pos)):
+            raise ValueError(f"limits.position: expected {n} pairs [low, high] with low < high")
         if self.ros_joint_names is not None and len(self.ros_joint_names) != n:
             raise ValueError(f"ros_joint_names: expected {n} names, got {len(self.ros_joint_names)}")
         if self.approach_axis[1] == self.reference_axis[1]:

@@ -46,6 +46,8 @@ cameras:
 limits:                            # competition limits per arm joint: Franka's published Panda limits
   velocity: [2.1750, 2.1750, 2.1750, 2.1750, 2.6100, 2.6100, 2.6100]   # rad/s
   acceleration: [15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0]             # rad/s^2
+  # rad: Franka's published position limits (the URDF's safety_controller soft limits; its <limit> tags are ~4 deg wider)
+  position: [[-2.8973, 2.8973], [-1.7628, 1.7628], [-2.8973, 2.8973], [-3.0718, -0.0698], [-2.8973, 2.8973], [-0.0175, 3.7525], [-2.8973, 2.8973]]
 home: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]   # rad; Franka's "ready" pose, hand down 0.49 m up
 capture:                           # tool pose from which the wrist camera sees the recognition area
   position: [0.27, 0.0, 0.3042]    # m; the camera is then at (0.22, 0, 0.3676) looking straight down
