@@ -116,7 +116,8 @@ def _summary(res: Any, planner: str) -> None:
         t.add_row(c.color, f"({c.start[0]:.3f}, {c.start[1]:.3f})", f"({c.final[0]:.3f}, {c.final[1]:.3f})",
                   c.pad or "-", "yes" if c.sorted else "[red]no[/]")
     console.print(t)
-    console.print(f"task time [bold]{res.task_time_s:.2f} s[/] (lower bound {res.lower_bound_s:.2f} s, "
-                  f"ratio {res.ratio:.3f}), {res.picks} picks, {res.retries} retries, wall time {res.wall_time_s:.2f} s")
+    console.print(f"task time [bold]{res.task_time_s:.2f} s[/], [bold]{res.ratio_best:.3f}[/] x the best bound "
+                  f"{res.lower_bound_best_s:.2f} s ({res.ratio:.3f} x {res.lower_bound_s:.2f} s, the bound of its own "
+                  f"stops), {res.picks} picks, {res.retries} retries, wall time {res.wall_time_s:.2f} s")
     for s in res.skipped:
         console.print(f"[yellow]skipped:[/] {s}")

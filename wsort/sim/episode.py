@@ -50,6 +50,7 @@ class SortResult:
     max_velocity_ratio: float = 0.0
     max_acceleration_ratio: float = 0.0
     events: tuple[Any, ...] = field(default_factory=tuple, repr=False)
+    lower_bound_best_s: float = math.nan
 
     @property
     def sorted_count(self) -> int:
@@ -58,6 +59,12 @@ class SortResult:
     @property
     def ratio(self) -> float:
         return self.task_time_s / self.lower_bound_s if self.lower_bound_s > 0 else math.nan
+
+    @property
+    def ratio_best(self) -> float:
+        """Task time over the best lower bound of the task (the headline figure)."""
+        ok = math.isfinite(self.lower_bound_best_s) and self.lower_bound_best_s > 0
+        return self.task_time_s / self.lower_bound_best_s if ok else math.nan
 
     @property
     def real_time_factor(self) -> float:
@@ -71,6 +78,8 @@ class SortResult:
             "lighting": self.lighting,
             "success": self.success,
             "task_time_s": round(self.task_time_s, 4),
+            "lower_bound_best_s": round(self.lower_bound_best_s, 4) if math.isfinite(self.lower_bound_best_s) else None,
+            "ratio_best": round(self.ratio_best, 4) if math.isfinite(self.ratio_best) else None,
             "lower_bound_s": round(self.lower_bound_s, 4),
             "ratio": round(self.ratio, 4) if math.isfinite(self.ratio) else None,
             "wall_time_s": round(self.wall_time_s, 3),
@@ -169,6 +178,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             sim.robot.log.write_csv(log_path)
         v_ratio, a_ratio = _limit_ratios(sim.robot.log, cell)
     lb = ctl.lower_bound_s()
+    best = task_best_bound(cell, scn, seed, cubes, q_capture)
     picks = len(outcome.picks)
     return SortResult(
         scenario=scenario, seed=seed, lighting=lighting, success=bool(scores) and all(c.sorted for c in scores),
@@ -177,7 +187,24 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         retries=sum(1 for r in outcome.picks if r.attempt > 1),
         cubes=tuple(scores), detection_error_mm=tuple(det_err), planning_ms=tuple(1000 * t for t in outcome.planning_s),
         skipped=tuple(outcome.skipped), collisions=tuple(audit.summary), max_velocity_ratio=v_ratio,
-        max_acceleration_ratio=a_ratio, events=tuple(outcome.events))
+        max_acceleration_ratio=a_ratio, events=tuple(outcome.events), lower_bound_best_s=best)
+
+
+def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_capture: np.ndarray) -> float:
+    """The best lower bound [s] of a scenario's task (:mod:`wsort.motion.best_bound`) at the cell's competition
+    limits, from the cubes where the scenario puts them (ground truth: scoring only); ``nan`` when some cube
+    or pad cannot be reached at all."""
+    from wsort.errors import UnreachableError
+    from wsort.motion.best_bound import Target, best_bound
+    from wsort.motion.planner import MotionPlanner
+    from wsort.sim.scenarios import placements
+
+    targets = [Target(pl.x, pl.y, pl.yaw, pl.color) for pl in placements(cell, scenario, seed, cubes)
+               if pl.color in cell.pads]
+    try:
+        return best_bound(MotionPlanner(cell), q_capture, targets, sequential=scenario.mode == "sequential").seconds
+    except UnreachableError:
+        return math.nan
 
 
 def _limit_ratios(log: Any, cell: Cell) -> tuple[float, float]:
