@@ -31,7 +31,6 @@ How it is minimised:
 from __future__ import annotations
 
 import itertools
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -77,7 +76,7 @@ class BestBound:
     exact: bool
 
 
-def _bb(d: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+def _bb(d: np.ndarray, v: np.ndarray | float, a: np.ndarray | float) -> np.ndarray:
     """Bang-bang time [s] per joint of distances ``d`` [rad] (any shape, joints last)."""
     d = np.abs(d)
     return np.where(d <= v * v / a, 2.0 * np.sqrt(d / a), d / v + v / a)
@@ -115,7 +114,7 @@ class _Stops:
         dA3, dB3, D3 = dA[:, :, None], dB[None, :, :], D[:, None, :]
         vy, ay = float(v[yj]), float(a[yj])
         over = np.minimum(A3 + _bb(np.maximum(D3 - dA3, 0.0), vy, ay), _bb(np.maximum(D3 - dB3, 0.0), vy, ay) + B3)
-        cost = np.where(D3 <= dA3 + dB3, A3 + B3, over)  # (M, K, L)
+        cost = np.where(dA3 + dB3 >= D3, A3 + B3, over)  # (M, K, L)
         return cost.min(axis=1)
 
     def last_release(self, G: np.ndarray, R: np.ndarray) -> np.ndarray:
@@ -147,8 +146,27 @@ def release_candidates(planner: MotionPlanner, pad: str, q_ref: np.ndarray) -> n
     return R[np.sort(idx)]
 
 
+class BoundSolver:
+    """:func:`best_bound` for one planner, remembering each pad's release candidates (they do not depend on
+    where the arm is): the sorting loop asks it for the best order after every capture."""
+
+    def __init__(self, planner: MotionPlanner) -> None:
+        self.planner = planner
+        self._releases: dict[str, np.ndarray] = {}
+
+    def releases(self, pad: str, q_ref: np.ndarray) -> np.ndarray:
+        if pad not in self._releases:
+            self._releases[pad] = release_candidates(self.planner, pad, q_ref)
+        return self._releases[pad]
+
+    def best(self, q_start: np.ndarray, targets: Sequence[Target], sequential: bool = False,
+             q_view: np.ndarray | None = None) -> BestBound:
+        """See :func:`best_bound`."""
+        return best_bound(self.planner, q_start, targets, sequential, q_view, self)
+
+
 def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Target], sequential: bool = False,
-               q_view: np.ndarray | None = None) -> BestBound:
+               q_view: np.ndarray | None = None, solver: BoundSolver | None = None) -> BestBound:
     """The best lower bound of picking every target and releasing it on its pad (see the module docstring).
 
     Args:
@@ -158,6 +176,7 @@ def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Ta
         sequential: The targets appear one at a time, in their order, seen from ``q_view``: a viewing stop
             there between each release and the next grasp.
         q_view: The viewing configuration (default ``q_start``).
+        solver: Remembers the pads' release candidates between calls (default: none).
 
     Raises:
         UnreachableError: A target or a pad cannot be reached at all.
@@ -170,7 +189,8 @@ def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Ta
         return BestBound(0.0, 0.0, (), True)
     stops = _Stops(planner)
     G = [planner.grasp_goals(q_start, t.x, t.y, None, t.yaw) for t in targets]
-    R = {pad: release_candidates(planner, pad, q_start) for pad in {t.pad for t in targets}}
+    R = {pad: (solver.releases(pad, q_start) if solver is not None else release_candidates(planner, pad, q_start))
+         for pad in {t.pad for t in targets}}
     start = [stops.move(q_start[None, :], g)[0] for g in G]  # (|G_i|,)
     last = [stops.last_release(g, R[t.pad]) for g, t in zip(G, targets, strict=True)]
     if sequential:
@@ -206,4 +226,4 @@ def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Ta
     return BestBound(motion + 2 * n * act, motion, tuple(order), exact)
 
 
-__all__ = ["MAX_EXACT", "RELEASE_GRID", "BestBound", "Target", "best_bound", "release_candidates"]
+__all__ = ["MAX_EXACT", "RELEASE_GRID", "BestBound", "BoundSolver", "Target", "best_bound", "release_candidates"]

@@ -9,14 +9,13 @@ and from the arm's and gripper's own readings. It never reads the simulator's gr
 
 from __future__ import annotations
 
-import contextlib
 import dataclasses
 import enum
 import functools
 import itertools
 import logging
 import math
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -26,6 +25,7 @@ from wsort.cell.interface import CellInterface
 from wsort.config import Cell
 from wsort.errors import PlanningError, UnreachableError
 from wsort.motion import constants as K
+from wsort.motion.best_bound import BoundSolver
 from wsort.motion.collision import Obstacle, cube_obstacle
 from wsort.motion.limits import lower_bound
 from wsort.motion.planner import MotionPlanner, Move, PlannerOptions
@@ -34,7 +34,6 @@ from wsort.vision import Detection, VisionConfig, detect
 log = logging.getLogger(__name__)
 
 SAME_CUBE_TOL = 0.015  # [m] two detections of one colour closer than this are the same cube
-MAX_ORDER_SEARCH = 6  # cubes up to which every pick order is evaluated (beyond: greedy)
 CAREFUL_ACCEL_SCALE = 0.5  # share of the acceleration limits planned after a held object was lost on the way
 REPLAN_MARGINS = (0.005, 0.003)  # [m] smaller inflations of neighbour cubes tried when no pick path is found
 
@@ -132,6 +131,7 @@ class SortController:
         self.calibration = calibration
         self.options = options or SortOptions()
         self.planner = MotionPlanner(cell, self.options.planner)
+        self._bounds = BoundSolver(self.planner)
         self.on_state = on_state
         self.q_capture = np.array(calibration.capture_q) if calibration.capture_q else None
         self.outcome = SortOutcome()
@@ -192,42 +192,31 @@ class SortController:
             self.iface.release()
 
     def _order(self, q: np.ndarray, dets: list[Detection]) -> list[Detection]:
-        """The pick order with the least total lower-bound time (every order up to MAX_ORDER_SEARCH cubes).
+        """The pick order of the task's best lower bound from here (:mod:`wsort.motion.best_bound`, every order up
+        to its ``MAX_EXACT`` cubes): the order the bound the run is scored against would take, over the grasps,
+        places and release yaws the planner can use. Cubes no grasp reaches, or without a pad, go last (their
+        pick reports why)."""
+        from wsort.motion.best_bound import Target
 
-        The cost of an order is the sum of the bang-bang bounds start -> grasp -> pad centre -> next grasp ...,
-        with one IK solution per grasp and pad (cheap, and what the real moves are close to).
-        """
-        vmax, amax = np.asarray(self.cell.limits.velocity), np.asarray(self.cell.limits.acceleration)
-        kin, z = self.planner.kin, self.planner.z_grasp
-        grasp: dict[int, np.ndarray] = {}
+        idx, targets = [], []
         for i, d in enumerate(dets):
+            if d.color not in self.cell.pads:
+                continue
             x, y = _xy(d)
-            with contextlib.suppress(UnreachableError):  # unreachable: tried last, its pick plan reports it
-                grasp[i] = kin.ik(kin.top_down(x, y, z, math.radians(d.yaw_deg)), q)
-        place = {}
-        for c in {d.color for d in dets}:
-            px, py = self.cell.pads[c].area.center
-            place[c] = kin.ik(kin.top_down(px, py, z, math.atan2(py, px)), q, target=f"{c} pad")
-        idx = sorted(grasp)
-
-        def cost(order: Iterable[int]) -> float:
-            t, cur = 0.0, q
-            for i in order:
-                t += lower_bound(cur, grasp[i], vmax, amax) + lower_bound(grasp[i], place[dets[i].color], vmax, amax)
-                cur = place[dets[i].color]
-            return t
-
-        best: list[int]
-        if len(idx) <= MAX_ORDER_SEARCH:
-            best = list(min(itertools.permutations(idx), key=cost, default=()))
-        else:  # greedy
-            best, cur_q, left = [], q, list(idx)
-            while left:
-                i = min(left, key=lambda j: lower_bound(cur_q, grasp[j], vmax, amax))
-                best.append(i)
-                left.remove(i)
-                cur_q = place[dets[i].color]
-        return [dets[i] for i in best] + [d for i, d in enumerate(dets) if i not in grasp]
+            try:
+                self.planner.grasp_goals(q, x, y, None, math.radians(d.yaw_deg))
+            except UnreachableError:
+                continue
+            idx.append(i)
+            targets.append(Target(x, y, math.radians(d.yaw_deg), d.color))
+        order: tuple[int, ...] = ()
+        if targets:
+            try:
+                order = self._bounds.best(q, targets).order
+            except UnreachableError:  # a pad out of reach: keep the detection order, the place reports it
+                order = tuple(range(len(targets)))
+        first = [dets[idx[k]] for k in order]
+        return first + [d for d in dets if not any(d is f for f in first)]
 
     def _take_release(self) -> tuple[float, float, float] | None:
         """The cube just released between the open fingers (if the arm is still there), once."""
