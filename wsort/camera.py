@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from wsort.config import CameraSpec, Node, atomic_write_bytes, write_yaml
+from wsort.config import CameraSpec, atomic_write_bytes, write_yaml
 from wsort.errors import ConfigError, InputError
 
 
@@ -174,7 +174,15 @@ def read_image(path: str | Path) -> np.ndarray:
 
 
 def load_frame(path: str | Path) -> Frame:
-    """Read an image and, when present, its sidecar YAML (same stem)."""
+    """Read an image and, when present, its sidecar YAML (same stem).
+
+    Raises:
+        InputError: The image is missing or unreadable.
+        ConfigError: The sidecar is invalid (file and key named), or its ``size`` is not the image's.
+    """
+    from wsort.config.capture import CaptureSidecar
+    from wsort.config.validate import load_model
+
     p = Path(path)
     image = read_image(p)
     side = p.with_suffix(".yaml")
@@ -183,25 +191,13 @@ def load_frame(path: str | Path) -> Frame:
         f = (w / 2) / math.tan(math.radians(30.0))
         K = np.array([[f, 0, w / 2 - 0.5], [0, f, h / 2 - 0.5], [0, 0, 1.0]])
         return Frame(image, PinholeCamera(w, h, K), source="file")
-    n = Node.load(side)
-    n.version()
-    if not _is_matrix(n.raw("K"), 3, 3):
-        raise ConfigError(side, "K", "expected a 3x3 matrix")
-    K = np.array(n.raw("K"), dtype=float)
-    dist = n.vec("distortion", 2, (0.0, 0.0))
-    T = None
-    if n.has("T_camera_to_base"):
-        if not _is_matrix(n.raw("T_camera_to_base"), 4, 4):
-            raise ConfigError(side, "T_camera_to_base", "expected a 4x4 matrix")
-        T = np.array(n.raw("T_camera_to_base"), dtype=float)
-    Tt = np.array(n.raw("T_tool_to_base"), dtype=float) if n.has("T_tool_to_base") else None
-    q = np.array(n.vec("q"), dtype=float) if n.has("q") else None
-    truth = tuple(CubeTruth(c.str("color"), tuple(c.vec("position", 3)), math.radians(c.float("yaw_deg", 0.0)))  # type: ignore[arg-type]
-                  for c in n.nodes("ground_truth")) if n.has("ground_truth") else ()
-    return Frame(image, PinholeCamera(w, h, K, (dist[0], dist[1])), T, Tt, q, n.str("lighting", "real"),
-                 n.raw("scenario", None), n.raw("seed", None), truth, n.str("source", "file"))
-
-
-def _is_matrix(value: Any, rows: int, cols: int) -> bool:
-    return (isinstance(value, list) and len(value) == rows and all(
-        isinstance(r, list) and len(r) == cols and all(isinstance(v, (int, float)) for v in r) for r in value))
+    s = load_model(side, CaptureSidecar)
+    if s.size is not None and tuple(s.size) != (w, h):
+        raise ConfigError(side, "size", f"{list(s.size)} is not the size of {p.name} ({w} x {h} px)")
+    T = np.array(s.T_camera_to_base) if s.T_camera_to_base is not None else None
+    Tt = np.array(s.T_tool_to_base) if s.T_tool_to_base is not None else None
+    q = np.array(s.q, dtype=float) if s.q is not None else None
+    truth = tuple(CubeTruth(c.color, (c.position[0], c.position[1], c.position[2]), math.radians(c.yaw_deg))
+                  for c in s.ground_truth)
+    return Frame(image, PinholeCamera(w, h, np.array(s.K), (s.distortion[0], s.distortion[1])), T, Tt, q, s.lighting,
+                 s.scenario, s.seed, truth, s.source)

@@ -7,6 +7,11 @@ with code 2. Messages name the file, key or option at fault and what was expecte
 from __future__ import annotations
 
 
+def one_line(text: str) -> str:
+    """``text`` with every unprintable character (a newline in a key read from a file, ...) escaped."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 class WsortError(Exception):
     """Base class of every expected wsort failure (bad input, unreachable target, ...)."""
 
@@ -23,11 +28,45 @@ class ConfigError(WsortError):
         self.path = str(path)
         self.key = key
         where = f"{self.path}: {key}" if key else self.path
-        super().__init__(f"{where}: {problem}")
+        super().__init__(one_line(f"{where}: {problem}"))
 
 
 class InputError(WsortError):
     """A command-line value or input file (image, video, camera) is invalid."""
+
+
+class ArgumentError(InputError):
+    """A value handed to the library (a scenario or preset name, joint limits) is not acceptable.
+
+    The library never names a command-line option: the message says what was wrong with the value (and, for
+    a name, which file lists the valid ones); the CLI prefixes the option that gave it.
+
+    Attributes:
+        argument: What the value is: ``"scenario"``, ``"lighting"``, ``"robot"``, ``"velocity"``,
+            ``"acceleration"``.
+    """
+
+    def __init__(self, argument: str, message: str) -> None:
+        self.argument = argument
+        super().__init__(message)
+
+
+class UnknownNameError(ArgumentError):
+    """A name that is not among the known ones (a scenario, a lighting preset, a robot).
+
+    Attributes:
+        name: The unknown name.
+        known: The valid names.
+        source: The file or folder that lists them.
+    """
+
+    def __init__(self, argument: str, name: str, known: list[str], source: object, what: str = "",
+                 hint: str = "") -> None:
+        self.name = name
+        self.known = list(known)
+        self.source = str(source)
+        super().__init__(argument, f"{self.source}: unknown {what or argument} {name!r}{hint}; "
+                                   f"known: {', '.join(known) or 'none'}")
 
 
 class UnreachableError(WsortError):

@@ -9,7 +9,7 @@ from typing import Annotated
 import typer
 from rich.console import Console
 
-from wsort.errors import WsortError
+from wsort.errors import ArgumentError, WsortError, one_line
 
 try:  # typer >= 0.20 vendors click
     from typer._click import exceptions as click_exceptions
@@ -28,6 +28,9 @@ console = Console()
 err_console = Console(stderr=True)
 
 EXIT_BAD_INPUT = 2
+# the option that hands each library argument over (ArgumentError.argument -> option)
+ARGUMENT_OPTIONS = {"acceleration": "--amax", "lighting": "--lighting", "robot": "--robot", "scenario": "--scenario",
+                    "velocity": "--vmax"}
 
 
 @app.callback()
@@ -52,7 +55,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         result = command.main(args=argv if argv is not None else sys.argv[1:], prog_name="wsort", standalone_mode=False)
     except WsortError as exc:
-        err_console.print(f"[bold red]error:[/] {_escape(str(exc))}", highlight=False, soft_wrap=True)
+        err_console.print(f"[bold red]error:[/] {_escape(_error_message(exc))}", highlight=False, soft_wrap=True)
         return EXIT_BAD_INPUT
     except typer.Abort:
         err_console.print("[bold red]aborted[/]")
@@ -65,6 +68,12 @@ def main(argv: list[str] | None = None) -> int:
         err_console.print(f"[bold red]error:[/] {_escape(_usage_message(exc))}", highlight=False, soft_wrap=True)
         return EXIT_BAD_INPUT
     return result if isinstance(result, int) else 0
+
+
+def _error_message(exc: WsortError) -> str:
+    """The error's message, prefixed with the option that gave a rejected argument (``--scenario: ...``)."""
+    option = ARGUMENT_OPTIONS.get(exc.argument) if isinstance(exc, ArgumentError) else None
+    return one_line(f"{option}: {exc}" if option else str(exc))
 
 
 def _usage_message(exc: Exception) -> str:

@@ -8,9 +8,31 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from wsort.config.node import Node
+from pydantic import Field, model_validator
+
+from wsort.config.fields import (
+    Fraction,
+    Interval,
+    Name,
+    NonNegative,
+    PositiveInteger,
+    Rgba,
+    Size2,
+    Vector2,
+    Version1,
+)
+from wsort.config.validate import FileModel, KeyProblem, load_model
+from wsort.errors import ArgumentError, ConfigError, UnknownNameError
 from wsort.resources import data_path
 from wsort.robots.spec import RobotSpec
+
+CELL_FILE_VERSION = 1
+MIN_CUBE_EDGE = 0.001  # [m]: below a millimetre PyBullet's contacts are meaningless
+MIN_CUBE_MASS = 1e-5  # [kg]: lighter bodies make the solver unstable
+MIN_SIM_RATE_HZ = 60.0  # [Hz]: slower steps let the fingers tunnel through a cube
+DEFAULT_PAD_COLOR_SCALE = 1.0
+DEFAULT_SOLVER_ITERATIONS = 50
+DEFAULT_SOLVER_ITERATIONS_GRIPPING = 500
 
 
 @dataclass(frozen=True)
@@ -139,55 +161,116 @@ class Cell:
                 return old
             vals = (float(v),) * n if isinstance(v, (int, float)) else tuple(float(x) for x in v)
             if len(vals) != n or not all(x > 0 and math.isfinite(x) for x in vals):
-                from wsort.errors import InputError
-                raise InputError(f"--{name}: expected one positive number or {n} comma-separated ones")
+                raise ArgumentError(name, f"{name} limits: expected one positive number or {n} comma-separated "
+                                          f"ones (one per joint of {self.robot.name})")
             return vals
 
-        limits = Limits(expand(velocity, self.limits.velocity, "vmax"),
-                        expand(acceleration, self.limits.acceleration, "amax"))
+        limits = Limits(expand(velocity, self.limits.velocity, "velocity"),
+                        expand(acceleration, self.limits.acceleration, "acceleration"))
         return dataclasses.replace(self, limits=limits)
 
 
-def _box(n: Node, key: str) -> Box2D:
-    b = n.node(key)
-    return Box2D(b.interval("x"), b.interval("y"))
+class _Area(FileModel):
+    """An axis-aligned rectangle: ``x`` and ``y`` extents [m], each ``[low, high]``."""
+
+    x: Interval
+    y: Interval
+
+    def box(self) -> Box2D:
+        return Box2D(self.x, self.y)
+
+
+class _Table(_Area):
+    """The table top: its extents [m], ``thickness`` [m] and colour (RGBA in [0, 1])."""
+
+    thickness: NonNegative
+    rgba: Rgba
+
+
+class _Color(FileModel):
+    """A cube and pad colour: linear RGBA in [0, 1] as rendered."""
+
+    rgba: Rgba
+
+
+class _Pad(FileModel):
+    """A placement pad: ``center`` (x, y) [m] and ``size`` (along x, along y) [m]."""
+
+    center: Vector2
+    size: Size2
+
+
+class _Cube(FileModel):
+    """The cubes: ``edge`` [m], ``mass`` [kg] and PyBullet's friction coefficients."""
+
+    edge: float = Field(ge=MIN_CUBE_EDGE, allow_inf_nan=False, strict=True)
+    mass: float = Field(ge=MIN_CUBE_MASS, allow_inf_nan=False, strict=True)
+    lateral_friction: NonNegative
+    rolling_friction: NonNegative
+    spinning_friction: NonNegative
+
+
+class _Simulation(FileModel):
+    """Physics: the step rate [Hz] and the constraint-solver iterations per step (free, and gripping)."""
+
+    rate_hz: float = Field(ge=MIN_SIM_RATE_HZ, allow_inf_nan=False, strict=True)
+    solver_iterations: PositiveInteger = DEFAULT_SOLVER_ITERATIONS
+    solver_iterations_gripping: PositiveInteger = DEFAULT_SOLVER_ITERATIONS_GRIPPING
+
+
+class CellFile(FileModel):
+    """The contents of a cell.yaml (version 1); lengths in metres in the cell frame."""
+
+    version: Version1 = CELL_FILE_VERSION
+    robot: Name
+    table: _Table
+    recognition_area: _Area
+    colors: dict[Name, _Color] = Field(min_length=1)
+    pads: dict[Name, _Pad]
+    pad_thickness: NonNegative
+    pad_color_scale: Fraction = DEFAULT_PAD_COLOR_SCALE
+    cube: _Cube
+    points: dict[Name, Vector2]
+    simulation: _Simulation
+
+    @model_validator(mode="after")
+    def _pads_have_colors(self) -> CellFile:
+        for name in self.pads:
+            if name not in self.colors:
+                raise KeyProblem(f"pads.{name}", f"pad colour {name!r} is not in colors ({', '.join(self.colors)})")
+        return self
 
 
 def load_cell(path: str | Path | None = None, robot: str | Path | None = None) -> Cell:
-    """Load the cell description (default: data/cell.yaml) with its robot (default: the cell's ``robot``)."""
+    """Load the cell description (default: data/cell.yaml) with its robot (default: the cell's ``robot``).
+
+    Raises:
+        ConfigError: The cell file is missing or invalid, or names a robot that is not installed (file and key
+            named); the robot's robot.yaml is invalid.
+        UnknownNameError: ``robot`` (given here, not by the file) is not an installed robot or a robot folder.
+    """
     from wsort.robots import load_robot
 
     path = Path(path) if path is not None else data_path("cell.yaml")
-    n = Node.load(path)
-    n.version()
-    spec = load_robot(robot if robot is not None else n.str("robot"))
-    colors: dict[str, tuple[float, ...]] = {}
-    cn = n.node("colors")
-    for name in cn.keys():
-        colors[name] = cn.node(name).vec("rgba", 4)
-    pads: dict[str, Pad] = {}
-    pn = n.node("pads")
-    for name in pn.keys():
-        if name not in colors:
-            raise pn.error(name, f"pad colour {name!r} is not in colors ({', '.join(colors)})")
-        p = pn.node(name)
-        (cx, cy), (sx, sy) = p.vec("center", 2), p.vec("size", 2)
-        pads[name] = Pad(name, Box2D((cx - sx / 2, cx + sx / 2), (cy - sy / 2, cy + sy / 2)))
-    points = {}
-    ptn = n.node("points")
-    for name in ptn.keys():
-        x, y = ptn.vec(name, 2)
-        points[name] = (x, y)
-    cube = n.node("cube")
-    sim = n.node("simulation")
+    f = load_model(path, CellFile)
+    if robot is None:
+        try:
+            spec = load_robot(f.robot)
+        except UnknownNameError as exc:
+            raise ConfigError(path, "robot", str(exc)) from None
+    else:
+        spec = load_robot(robot)
+    pads = {name: Pad(name, Box2D((p.center[0] - p.size[0] / 2, p.center[0] + p.size[0] / 2),
+                                  (p.center[1] - p.size[1] / 2, p.center[1] + p.size[1] / 2)))
+            for name, p in f.pads.items()}
+    c, sim = f.cube, f.simulation
     return Cell(
-        source=path, robot=spec, table=_box(n, "table"), table_thickness=n.node("table").float("thickness", lo=0),
-        table_rgba=n.node("table").vec("rgba", 4),
-        recognition_area=_box(n, "recognition_area"), colors=colors, pads=pads,
-        pad_thickness=n.float("pad_thickness", lo=0), pad_color_scale=n.float("pad_color_scale", 1.0, lo=0, hi=1),
-        cube=CubeSpec(cube.float("edge", lo=0.001), cube.float("mass", lo=1e-5), cube.float("lateral_friction", lo=0),
-                      cube.float("rolling_friction", lo=0), cube.float("spinning_friction", lo=0)),
-        points=points, limits=Limits(spec.velocity_limits(), spec.acceleration_limits()),
-        sim_rate_hz=sim.float("rate_hz", lo=60), solver_iterations=sim.int("solver_iterations", 50, lo=1),
-        solver_iterations_gripping=sim.int("solver_iterations_gripping", 500, lo=1), default_robot=n.str("robot"),
+        source=path, robot=spec, table=f.table.box(), table_thickness=f.table.thickness, table_rgba=f.table.rgba,
+        recognition_area=f.recognition_area.box(), colors={name: col.rgba for name, col in f.colors.items()},
+        pads=pads, pad_thickness=f.pad_thickness, pad_color_scale=f.pad_color_scale,
+        cube=CubeSpec(c.edge, c.mass, c.lateral_friction, c.rolling_friction, c.spinning_friction),
+        points={name: (xy[0], xy[1]) for name, xy in f.points.items()},
+        limits=Limits(spec.velocity_limits(), spec.acceleration_limits()),
+        sim_rate_hz=sim.rate_hz, solver_iterations=sim.solver_iterations,
+        solver_iterations_gripping=sim.solver_iterations_gripping, default_robot=f.robot,
     )

@@ -5,9 +5,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
-from wsort.config.node import Node
+from pydantic import ValidationInfo, field_validator, model_validator
+
+from wsort.config.fields import Name, NonNegative, Number, PositiveInteger, Text, Vector2, Version1
+from wsort.config.validate import FileModel, KeyProblem, load_model
+from wsort.errors import UnknownNameError
 from wsort.resources import data_path
 
 if TYPE_CHECKING:
@@ -24,6 +28,13 @@ class CubePlacement:
     yaw: float = 0.0
 
 
+SCENARIO_MODES = ("all", "sequential", "random")
+SCENARIOS_FILE_VERSION = 1
+DEFAULT_COUNT = 3  # cubes of a random scenario
+DEFAULT_MIN_GAP = 0.015  # [m] between the bounding circles of random cubes
+DEFAULT_BORDER = 0.02  # [m] kept clear inside the recognition area's edge
+
+
 @dataclass(frozen=True)
 class Scenario:
     """A cube placement scenario (data/scenarios.yaml)."""
@@ -32,50 +43,127 @@ class Scenario:
     description: str
     mode: str  # "all" | "sequential" | "random"
     cubes: tuple[CubePlacement, ...] = ()
-    count: int = 3
+    count: int = DEFAULT_COUNT
     colors: tuple[str, ...] = ()
-    min_gap: float = 0.015  # [m]
-    border: float = 0.02  # [m]
+    min_gap: float = DEFAULT_MIN_GAP  # [m]
+    border: float = DEFAULT_BORDER  # [m]
 
 
-SCENARIO_MODES = ("all", "sequential", "random")
+def _known(info: ValidationInfo, what: str) -> tuple[str, ...] | None:
+    """The cell's colours or points from the validation context (``None``: validated without a cell)."""
+    ctx = info.context or {}
+    return tuple(ctx[what]) if what in ctx else None
+
+
+class _Cube(FileModel):
+    """One cube of a fixed scenario: its colour, and a named point of the cell (``at``) or a position
+    (``xy`` [m]); ``yaw_deg`` [deg]."""
+
+    color: Name
+    at: Name | None = None
+    xy: Vector2 | None = None
+    yaw_deg: Number = 0.0
+
+    @field_validator("color")
+    @classmethod
+    def _color_known(cls, v: str, info: ValidationInfo) -> str:
+        colors = _known(info, "colors")
+        if colors is not None and v not in colors:
+            raise ValueError(f"{v!r} is not one of the cell's colours: {', '.join(colors)}")
+        return v
+
+    @field_validator("at")
+    @classmethod
+    def _point_known(cls, v: str | None, info: ValidationInfo) -> str | None:
+        points = _known(info, "points")
+        if v is not None and points is not None and v not in points:
+            raise ValueError(f"{v!r} is not one of the cell's points: {', '.join(points)}")
+        return v
+
+    @model_validator(mode="after")
+    def _one_place(self) -> _Cube:
+        if self.at is not None and self.xy is not None:
+            raise KeyProblem("xy", "give either at (a named point of the cell) or xy (x, y [m]), not both")
+        if self.at is None and self.xy is None:
+            raise KeyProblem("at", "missing: give at (a named point of the cell) or xy (x, y [m])")
+        return self
+
+
+class _Scenario(FileModel):
+    """One scenario: ``mode`` all or sequential with ``cubes``; random with ``count``, ``colors``, ``min_gap``
+    [m] and ``border`` [m]."""
+
+    description: Text = ""
+    mode: Literal["all", "sequential", "random"]
+    cubes: tuple[_Cube, ...] | None = None
+    count: PositiveInteger = DEFAULT_COUNT
+    colors: tuple[Name, ...] | None = None
+    min_gap: NonNegative = DEFAULT_MIN_GAP
+    border: NonNegative = DEFAULT_BORDER
+
+    @field_validator("colors")
+    @classmethod
+    def _colors_known(cls, v: tuple[str, ...] | None, info: ValidationInfo) -> tuple[str, ...] | None:
+        colors = _known(info, "colors")
+        for col in v or ():
+            if colors is not None and col not in colors:
+                raise ValueError(f"{col!r} is not one of the cell's colours: {', '.join(colors)}")
+        return v
+
+    @model_validator(mode="after")
+    def _keys_of_mode(self) -> _Scenario:
+        random_only = ("count", "colors", "min_gap", "border")
+        if self.mode == "random":
+            if "cubes" in self.model_fields_set:
+                raise KeyProblem("cubes", "only for mode all or sequential (a random scenario has count and colors)")
+        else:
+            if self.cubes is None:
+                raise KeyProblem("cubes", f"missing (mode {self.mode} places a list of cubes)")
+            for key in random_only:
+                if key in self.model_fields_set:
+                    raise KeyProblem(key, f"only for mode random (mode {self.mode} places its list of cubes)")
+        return self
+
+
+class ScenariosFile(FileModel):
+    """The contents of a scenarios.yaml (version 1): the scenarios by name."""
+
+    version: Version1 = SCENARIOS_FILE_VERSION
+    scenarios: dict[Name, _Scenario]
 
 
 def load_scenarios(cell: Cell, path: str | Path | None = None) -> dict[str, Scenario]:
+    """The scenarios of a file (default: data/scenarios.yaml), their colours and points checked against ``cell``.
+
+    Raises:
+        ConfigError: The file is missing or invalid, or names a colour or point the cell does not have.
+    """
     path = Path(path) if path is not None else data_path("scenarios.yaml")
-    n = Node.load(path)
-    n.version()
+    f = load_model(path, ScenariosFile, context={"colors": tuple(cell.colors), "points": tuple(cell.points)})
     out: dict[str, Scenario] = {}
-    sn = n.node("scenarios")
-    for name in sn.keys():
-        s = sn.node(name)
-        mode = s.str("mode", choices=SCENARIO_MODES)
+    for name, s in f.scenarios.items():
         cubes = []
-        if mode != "random":
-            for c in s.nodes("cubes"):
-                color = c.str("color", choices=tuple(cell.colors))
-                if c.has("at"):
-                    at = c.str("at", choices=tuple(cell.points))
-                    x, y = cell.points[at]
-                else:
-                    x, y = c.vec("xy", 2)
-                cubes.append(CubePlacement(color, x, y, math.radians(c.float("yaw_deg", 0.0))))
-        colors = s.strs("colors", tuple(cell.colors)) if mode == "random" else ()
-        for i, col in enumerate(colors):
-            if col not in cell.colors:
-                raise s.error(f"colors[{i}]", f"{col!r} is not one of: {', '.join(cell.colors)}")
-        out[name] = Scenario(name=name, description=s.str("description", ""), mode=mode, cubes=tuple(cubes),
-                             count=s.int("count", 3, lo=1), colors=colors,
-                             min_gap=s.float("min_gap", 0.015, lo=0), border=s.float("border", 0.02, lo=0))
+        for c in s.cubes or ():
+            x, y = cell.points[c.at] if c.at is not None else (c.xy or (0.0, 0.0))[:2]
+            cubes.append(CubePlacement(c.color, x, y, math.radians(c.yaw_deg)))
+        colors = (s.colors if s.colors is not None else tuple(cell.colors)) if s.mode == "random" else ()
+        out[name] = Scenario(name=name, description=s.description, mode=s.mode, cubes=tuple(cubes), count=s.count,
+                             colors=colors, min_gap=s.min_gap, border=s.border)
     return out
 
 
-def get_scenario(cell: Cell, name: str) -> Scenario:
-    from wsort.errors import InputError
+def get_scenario(cell: Cell, name: str, path: str | Path | None = None) -> Scenario:
+    """The scenario ``name`` of a file (default: data/scenarios.yaml).
 
-    scenarios = load_scenarios(cell)
+    Raises:
+        ConfigError: The file is invalid.
+        UnknownNameError: The file has no scenario ``name`` (the message lists the file's scenarios).
+    """
+    path = Path(path) if path is not None else data_path("scenarios.yaml")
+    scenarios = load_scenarios(cell, path)
     if name not in scenarios:
-        raise InputError(f"--scenario: unknown scenario {name!r}; known: {', '.join(scenarios)}")
+        raise UnknownNameError("scenario", name, list(scenarios), path)
     return scenarios[name]
 
 
+__all__ = ["SCENARIO_MODES", "CubePlacement", "Scenario", "ScenariosFile", "get_scenario", "load_scenarios"]

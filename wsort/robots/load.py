@@ -6,7 +6,7 @@ from functools import cache
 from pathlib import Path
 
 from wsort.config.validate import load_model
-from wsort.errors import ConfigError, InputError
+from wsort.errors import ConfigError, UnknownNameError
 from wsort.resources import data_path
 from wsort.robots.spec import PYBULLET_DATA, RobotFile, RobotSpec
 
@@ -23,7 +23,7 @@ def robot_folder(name_or_path: str | Path) -> Path:
     """The folder of a robot given by name (``data/robots/<name>``) or by a path to its folder or robot.yaml.
 
     Raises:
-        InputError: No such robot; the message lists the installed ones.
+        UnknownNameError: No such robot; the message lists the installed ones.
     """
     p = Path(name_or_path)
     if p.name == ROBOT_FILE:
@@ -33,8 +33,8 @@ def robot_folder(name_or_path: str | Path) -> Path:
     folder = data_path("robots", str(name_or_path))
     if (folder / ROBOT_FILE).is_file():
         return folder
-    raise InputError(f"--robot: unknown robot {str(name_or_path)!r}; installed: {', '.join(robot_names()) or 'none'}"
-                     f" (or give a folder holding a {ROBOT_FILE})")
+    raise UnknownNameError("robot", str(name_or_path), robot_names(), data_path("robots"),
+                           hint=f" (and not a folder holding a {ROBOT_FILE})")
 
 
 @cache
@@ -42,7 +42,7 @@ def load_robot(name_or_path: str | Path) -> RobotSpec:
     """Load a robot folder (by name or path).
 
     Raises:
-        InputError: No such robot.
+        UnknownNameError: No such robot.
         ConfigError: Its robot.yaml is invalid or names a URDF that does not exist (file and key named).
     """
     folder = robot_folder(name_or_path)
