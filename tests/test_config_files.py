@@ -50,14 +50,17 @@ def _sidecar_doc() -> dict[str, Any]:
 
 @pytest.fixture
 def project(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Path]:
-    """A copy of the project's data/ under $WSORT_ROOT, so a command reads its scenarios and lighting files."""
+    """A copy of the project's data/ under $WSORT_ROOT, so a command reads its scenarios and lighting files
+    (the caches of the project root and of robots by name are cleared on the way in and out)."""
     root = tmp_path / "root"
     shutil.copytree(data_path(), root / "data")
     monkeypatch.setenv("WSORT_ROOT", str(root))
     project_root.cache_clear()
+    load_robot.cache_clear()
     yield root / "data"
     monkeypatch.delenv("WSORT_ROOT")
     project_root.cache_clear()
+    load_robot.cache_clear()
 
 
 # one case per file kind and mistake: the file (relative to tmp_path), the dotted key, its new value

@@ -274,3 +274,6 @@ def load_cell(path: str | Path | None = None, robot: str | Path | None = None) -
         sim_rate_hz=sim.rate_hz, solver_iterations=sim.solver_iterations,
         solver_iterations_gripping=sim.solver_iterations_gripping, default_robot=f.robot,
     )
+
+
+__all__ = ["CELL_FILE_VERSION", "Box2D", "CameraSpec", "Cell", "CellFile", "CubeSpec", "Limits", "Pad", "load_cell"]

@@ -116,7 +116,7 @@ def config_error(path: str | Path, model: type[BaseModel], exc: ValidationError)
         problem = f"expected a value {bound}{limit}, got {_short(value)}"
     elif kind in ("too_short", "too_long"):
         problem = f"{_short(value)} has {ctx.get('actual_length', '?')} entries; " + (
-            f"expected at least {ctx.get('min_length')}" if kind == "too_short" else f"at most {ctx.get('max_length')}")
+            f"expected at least {ctx.get('min_length')}" if kind == "too_short" else f"expected at most {ctx.get('max_length')}")
     elif kind in ("value_error", "assertion_error"):
         problem = str(err.get("msg", "invalid")).removeprefix("Value error, ").removeprefix("Assertion failed, ")
     else:
