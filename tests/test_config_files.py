@@ -218,10 +218,12 @@ def test_library_errors_name_the_file_never_an_option(cell: Cell) -> None:
     (["capture", "--lighting", "neon"], "--lighting: ", ("lighting.yaml", "'neon'", "neutral, warm, cold, dim")),
     (["capture", "--robot", "nobody"], "--robot: ", ("robots", "'nobody'", "wx250s")),
     (["sort", "--vmax", "1,2"], "--vmax: ", ("velocity limits", "6")),
+    (["capture", "--out", "x.jpg"], "--out: ", ("expected a .png path", "x.jpg")),
 ])
 def test_the_cli_names_the_option_of_an_unknown_name(run_cli: Callable[..., Any], tmp_path: Path, args: list[str],
                                                      start: str, needles: tuple[str, ...]) -> None:
-    r = run_cli(*args, "--out", tmp_path / ("x.png" if args[0] == "capture" else "r.yaml"))
+    default_out = ["--out", tmp_path / ("x.png" if args[0] == "capture" else "r.yaml")]
+    r = run_cli(*args, *([] if "--out" in args else default_out))
     assert r.exit_code == 2 and r.err.strip().count("\n") == 0, r.output
     assert r.err.startswith(f"error: {start}") and all(n in r.err for n in needles), r.err
 

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from wsort.config import CameraSpec, atomic_write_bytes, write_yaml
-from wsort.errors import ConfigError, InputError
+from wsort.errors import ArgumentError, ConfigError, InputError
 
 
 @dataclass(frozen=True)
@@ -145,12 +145,17 @@ class Frame:
         return d
 
     def save(self, png_path: str | Path) -> tuple[Path, Path]:
-        """Write the PNG and its sidecar ``<stem>.yaml`` atomically."""
+        """Write the PNG and its sidecar ``<stem>.yaml`` atomically.
+
+        Raises:
+            ArgumentError: ``png_path`` does not end in .png (argument ``"image"``).
+            InputError: The PNG cannot be encoded or written.
+        """
         import cv2
 
         png_path = Path(png_path)
         if png_path.suffix.lower() != ".png":
-            raise InputError(f"--out: expected a .png path, got {png_path}")
+            raise ArgumentError("image", f"expected a .png path, got {png_path}")
         ok, buf = cv2.imencode(".png", cv2.cvtColor(self.image, cv2.COLOR_RGB2BGR))
         if not ok:
             raise InputError(f"{png_path}: PNG encoding failed")

@@ -43,7 +43,7 @@ class ArgumentError(InputError):
 
     Attributes:
         argument: What the value is: ``"scenario"``, ``"lighting"``, ``"robot"``, ``"velocity"``,
-            ``"acceleration"``.
+            ``"acceleration"``, ``"image"`` (the path a capture is written to).
     """
 
     def __init__(self, argument: str, message: str) -> None:

@@ -29,8 +29,8 @@ err_console = Console(stderr=True)
 
 EXIT_BAD_INPUT = 2
 # the option that hands each library argument over (ArgumentError.argument -> option)
-ARGUMENT_OPTIONS = {"acceleration": "--amax", "lighting": "--lighting", "robot": "--robot", "scenario": "--scenario",
-                    "velocity": "--vmax"}
+ARGUMENT_OPTIONS = {"acceleration": "--amax", "image": "--out", "lighting": "--lighting", "robot": "--robot",
+                    "scenario": "--scenario", "velocity": "--vmax"}
 
 
 @app.callback()
