@@ -64,10 +64,40 @@ def tune_hsv(
     hue_scale: Annotated[int, typer.Option("--hue-scale", help="Hue scale of --import-ros: 180, 255 or 360.")] = 180,
     out: Annotated[Path, typer.Option("--out", "-o", help="Vision file to write (others' colours are kept).")] = DEFAULT_VISION,
     cell_file: CellFile = None,
+    serve: Annotated[bool, typer.Option("--serve", help="Tune in the browser: a local page with live sliders, masks and detections (needs wsort[tuner]).")] = False,
+    port: Annotated[int, typer.Option("--port", min=0, max=65535, help="--serve: port to listen on (0: any free one).")] = 8765,
+    host: Annotated[str, typer.Option("--host", help="--serve: interface to listen on; anything but loopback prints a warning.")] = "127.0.0.1",
+    camera: Annotated[str | None, typer.Option("--camera", help="--serve: live from camera index N, or a video/image file played in a loop.")] = None,
+    capture: Annotated[bool, typer.Option("--capture", help="--serve: a fresh capture from the simulated cell (--scenario --seed --lighting ...).")] = False,
+    scenario: Scenario = "ABC",
+    seed: Seed = 0,
+    lighting: Lighting = "neutral",
+    cubes: Cubes = None,
+    distortion: Distortion = "0,0",
+    noise: Noise = 0.0,
 ) -> None:
-    """Set the HSV thresholds by hand (--color), from the image (--auto) or from a ROS file (--import-ros)."""
+    """Set the HSV thresholds by hand (--color), from the image (--auto), from a ROS file (--import-ros) or in the browser (--serve)."""
     from wsort.vision import default_vision, load_vision, save_vision
     from wsort.vision.thresholds import ColorRange
+
+    if serve or camera is not None or capture:
+        from wsort.config import parse_float_list
+        from wsort.tuner import CaptureSpec, serve_tuner
+
+        other = [n for n, on in (("--auto", auto), ("--color", color is not None), ("--preview", preview is not None),
+                                 ("--import-ros", import_ros_file is not None)) if on]
+        if not serve or other:
+            raise InputError("--camera and --capture need --serve" if not serve else
+                             f"--serve cannot be combined with {', '.join(other)} (the page does all of them)")
+        k = parse_float_list(distortion, "--distortion", 2)
+        spec = CaptureSpec(scenario, seed, lighting, cubes, (k[0], k[1]), noise) if capture else None
+        serve_tuner(lambda m: console.print(m, markup=False, highlight=False, soft_wrap=True),
+                    lambda m: err_console.print(f"warning: {m}", style="yellow", markup=False, highlight=False,
+                                                soft_wrap=True),
+                    out=out, image=image, camera=camera, capture=spec, host=host, port=port,
+                    roi=_parse_roi(roi) if roi is not None else None, margin_deg=margin, cell_file=cell_file,
+                    command="wsort tune-hsv --serve")
+        return
 
     modes = [name for name, on in (("--auto", auto), ("--import-ros", import_ros_file is not None),
                                    ("--color", color is not None)) if on]

@@ -2,6 +2,7 @@
 
 from wsort.vision.annotate import annotate_image, write_annotated
 from wsort.vision.autotune import AutoTuneReport, ColorReport, auto_tune, canonical_hues
+from wsort.vision.consistency import vision_problem
 from wsort.vision.detect import Detection, detect
 from wsort.vision.detections_io import load_detections, save_detections
 from wsort.vision.preview import preview_image, write_preview
@@ -29,6 +30,7 @@ __all__ = [
     "roi_from_frame",
     "save_detections",
     "save_vision",
+    "vision_problem",
     "write_annotated",
     "write_preview",
 ]

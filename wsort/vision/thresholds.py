@@ -209,12 +209,14 @@ def save_vision(cfg: VisionConfig, path: str | Path, header: str = "") -> Path:
     """Write a configuration atomically (an existing file is never left half-written).
 
     Raises:
-        ConfigError: A colour range is invalid (nothing is written).
+        ConfigError: A colour range is invalid or empty, or two colours overlap (nothing is written; see
+            :mod:`wsort.vision.consistency`).
         InputError: The folder does not exist or cannot be written.
     """
-    for name, rng in cfg.colors.items():
-        problem = check_color_range(rng)
-        if problem is not None:
-            raise ConfigError(path, f"colors.{name}", problem)
+    from wsort.vision.consistency import vision_problem
+
+    found = vision_problem(cfg)
+    if found is not None:
+        raise ConfigError(path, *found)
     head = header or "wsort vision configuration: HSV thresholds per colour (hue deg 0-360, S/V 0-255), ROI px"
     return write_yaml(path, vision_to_dict(cfg), header=head)
