@@ -24,7 +24,8 @@ from wsort.vision.thresholds import ColorRange, CubeShape
 
 __all__ = ["Analysis", "Blob", "ColorCount", "analyze", "display_rgb", "overlay_rgba"]
 
-OVERLAY_ALPHA = 150  # opacity of a mask pixel in the overlay, 0-255
+OVERLAY_ALPHA = 170  # opacity of a mask pixel in the overlay, 0-255
+SHADE_ALPHA = 130  # opacity of the black over the ROI's pixels that no shown mask holds, 0-255
 MAX_BLOBS = 60  # blobs reported per colour (a wide range over a textured table makes thousands of specks)
 POLYGON_EPSILON_PX = 1.0  # tolerance of the outline sent to the page [px]
 
@@ -195,17 +196,20 @@ def analyze(image: np.ndarray, cfg: VisionConfig) -> Analysis:
     return Analysis((x0, y0, w, h), tuple(counts), detections, tuple(blobs), vision_problem(cfg), masks)
 
 
-def overlay_rgba(shape: tuple[int, ...], cfg: VisionConfig, masks: dict[str, np.ndarray],
-                 shown: set[str] | None = None) -> np.ndarray:
-    """The masks painted in their colours over transparency, RGBA uint8 of shape (H, W, 4).
+def overlay_rgba(shape: tuple[int, ...], roi: tuple[int, int, int, int], cfg: VisionConfig,
+                 masks: dict[str, np.ndarray], shown: set[str] | None = None) -> np.ndarray:
+    """The masks painted in their colours, the rest of the ROI shaded: RGBA uint8 of shape (H, W, 4).
 
     Args:
         shape: Image shape (H, W, ...).
+        roi: The ROI used (x, y, w, h) [px], clipped to the image.
         cfg: The configuration (colour order: a later colour paints over an earlier one).
         masks: Colour name -> full-image bool mask, from :func:`analyze`.
         shown: Colours to paint (default all).
     """
     out = np.zeros((int(shape[0]), int(shape[1]), 4), np.uint8)
+    x, y, w, h = roi
+    out[y:y + h, x:x + w] = (0, 0, 0, SHADE_ALPHA)  # what no shown mask holds is shaded, so the masks stand out
     for name, rng in cfg.colors.items():
         if (shown is not None and name not in shown) or name not in masks:
             continue

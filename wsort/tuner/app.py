@@ -244,7 +244,7 @@ def create_app(ctx: TunerContext, loopback_only: bool = True) -> ASGIApp:
         body: dict[str, Any] = {
             "seq": snap.seq,
             "roi": list(res.roi),
-            "overlay": _png_data_url(overlay_rgba(snap.image.shape, cfg, res.masks, shown)),
+            "overlay": _png_data_url(overlay_rgba(snap.image.shape, res.roi, cfg, res.masks, shown)),
             "counts": [{"name": c.name, "pixels": c.pixels, "cubes": c.cubes, "specks": c.specks} for c in res.counts],
             "detections": [{"color": d.color, "u": round(d.u, 2), "v": round(d.v, 2), "area_px": d.area_px,
                             "yaw_deg": round(d.yaw_deg, 2)} for d in res.detections],

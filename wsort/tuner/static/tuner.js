@@ -116,7 +116,7 @@ function draw() {
   ctx.drawImage(state.frame, 0, 0);
   if (state.overlay) ctx.drawImage(state.overlay, 0, 0);
   const [x, y, w, h] = state.config.roi;
-  ctx.fillStyle = "rgba(0, 0, 0, 0.45)";  // dim what the detector does not look at
+  ctx.fillStyle = "rgba(0, 0, 0, 0.6)";  // dim what the detector does not look at
   ctx.fillRect(0, 0, canvas.width, y); ctx.fillRect(0, y + h, canvas.width, canvas.height - y - h);
   ctx.fillRect(0, y, x, h); ctx.fillRect(x + w, y, canvas.width - x - w, h);
   ctx.strokeStyle = "#39c5d6"; ctx.lineWidth = 1.5; ctx.strokeRect(x + 0.5, y + 0.5, w - 1, h - 1);
@@ -149,6 +149,7 @@ function draw() {
 
 function label(text, x, y, color) {
   const w = ctx.measureText(text).width;
+  x = clamp(x, 2, canvas.width - w - 2); y = clamp(y, 14, canvas.height - 1);
   ctx.fillStyle = "rgba(20, 20, 20, 0.8)"; ctx.fillRect(x - 2, y - 13, w + 4, 14);
   ctx.fillStyle = color; ctx.fillText(text, x, y);
 }
@@ -171,7 +172,7 @@ async function analyze() {
     if (a.frame) { state.frame = await loadImage(a.frame); state.seq = a.seq; }
     state.overlay = await loadImage(a.overlay);
     state.analysis = a;
-    showCounts(); draw();
+    showCounts(); showPixel(); draw();
     state.analyses += 1; document.body.dataset.analyses = String(state.analyses);
   } catch (e) {
     status(e.message, "error");
@@ -239,14 +240,17 @@ async function readPixel(x, y) {
   try {
     const p = await api("GET", `/api/pixel?x=${x}&y=${y}`);
     state.pixel = p;
-    const holders = state.config.colors.filter((c) => inRange(c, p)).map((c) => c.name);
-    const out = $("#pixel-readout"); const chip = el("span", "chip");
-    chip.style.background = `rgb(${p.rgb.join(",")})`;
-    out.replaceChildren(chip, `(${p.x}, ${p.y})  RGB ${p.rgb.join(", ")}  ·  H ${p.hue_deg.toFixed(1)}°  S ${p.s}  V ${p.v}  ·  ` +
-                              (holders.length ? `in ${holders.join(", ")}` : "in no colour"));
+    showPixel();
     $("#sample").disabled = false;
     draw();
   } catch (e) { status(e.message, "error"); }
+}
+function showPixel() {  // the chosen pixel, and which colours' boxes hold it now
+  const p = state.pixel; if (!p) return;
+  const holders = state.config.colors.filter((c) => inRange(c, p)).map((c) => c.name);
+  const chip = el("span", "chip"); chip.style.background = `rgb(${p.rgb.join(",")})`;
+  $("#pixel-readout").replaceChildren(chip, `(${p.x}, ${p.y})  RGB ${p.rgb.join(", ")}  ·  H ${p.hue_deg.toFixed(1)}°  ` +
+                                      `S ${p.s}  V ${p.v}  ·  ` + (holders.length ? `in ${holders.join(", ")}` : "in no colour"));
 }
 function inRange(c, p) {
   const h = p.hue_deg, hueIn = wraps(c) ? (h >= c.hmin_deg || h <= c.hmax_deg) : (h >= c.hmin_deg && h <= c.hmax_deg);
@@ -298,7 +302,7 @@ async function start() {
     Object.assign(state, { config: s.config, live: s.live, width: s.width, height: s.height });
     canvas.width = s.width; canvas.height = s.height;
     $("#source").textContent = `${s.source}${s.live ? " (live)" : ""}`;
-    $("#out").textContent = s.out; $("#save").textContent = `Save to ${s.out}`;
+    $("#out").textContent = s.out; $("#save").title = `write ${s.out}`;
     $("#margin").value = String(s.margin_deg);
     buildCards();
     await analyze();
