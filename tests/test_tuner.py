@@ -287,6 +287,19 @@ def test_a_video_file_plays_as_a_live_camera(scene, tmp_path: Path) -> None:
         assert len(set(seqs)) >= 3 and an["frame"].startswith("data:image/jpeg"), seqs
 
 
+def test_a_simulated_capture_as_the_source(tmp_path: Path, cell: Cell) -> None:
+    from wsort.tuner import CaptureSpec
+
+    spec = CaptureSpec(scenario="random", seed=0, lighting="warm", cubes=6)
+    with running_tuner(out=tmp_path / "v.yaml", capture=spec) as srv:
+        status, st = call(srv.url + "api/state")
+        assert status == 200 and st["source"] == "simulated capture: scenario random, seed 0, warm light"
+        assert tuple(st["config"]["roi"]) == (56, 71, 529, 337)  # the recognition area through the camera pose
+        status, a = call(srv.url + "api/auto", {"config": st["config"]})
+        status, an = call(srv.url + "api/analyze", {"config": a["config"]})
+        assert sum(c["cubes"] for c in an["counts"]) == 6
+
+
 @pytest.mark.parametrize(("args", "needle"), [
     (["--serve", "--auto"], "--serve cannot be combined with --auto"),
     (["--capture"], "--camera and --capture need --serve"),

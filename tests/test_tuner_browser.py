@@ -22,7 +22,7 @@ from wsort.config import Cell
 from wsort.vision import detect, load_vision
 
 WAIT_S = 20.0  # longest wait for the page to react [s]
-WINDOW = (1400, 1000)  # browser window [px]
+WINDOW = (1400, 1100)  # browser window [px]
 HUE_KEY_PRESSES = 30  # arrow-key steps of 0.5 deg on the hue slider: 15 deg into green's cubes
 CHROMIUM_FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                   "--disable-background-networking", "--disable-component-update", "--disable-sync",
@@ -139,11 +139,23 @@ def test_tune_in_the_browser(browser: Any, tmp_path: Path, cell: Cell, run_cli: 
         assert out.read_bytes() == saved
 
         # the automatic tuner, its summary and warnings on the page
+        roi0 = browser.execute_script("return state.config.roi")
+        roi_probe = (roi0[0] + 6, roi0[1] + 6)  # the table, in the ROI's corner
         browser.find_element(By.ID, "auto").click()
         until_text("#status", lambda t: t.startswith("auto-tuned: red"))
         until_text("#problem", lambda t: t == "")
         assert [c.get_attribute("data-name") for c in browser.find_elements(By.CSS_SELECTOR, ".color")] == [
             "red", "green", "blue"]
+
+        # a colour started from the grey table comes with a warning on the page; remove it again
+        ActionChains(browser).move_to_element_with_offset(canvas, *canvas_offset(roi_probe[0], roi_probe[1])).click().perform()
+        until_text("#pixel-readout", lambda t: t.startswith(f"({roi_probe[0]}, {roi_probe[1]})"))
+        browser.find_element(By.ID, "sample").click()
+        until_text("#warnings", lambda t: "close to the table" in t)
+        cards = browser.find_elements(By.CSS_SELECTOR, ".color")
+        assert len(cards) == 4
+        cards[-1].find_element(By.CSS_SELECTOR, "button.remove").click()
+        wait.until(lambda d: len(d.find_elements(By.CSS_SELECTOR, ".color")) == 3)
 
         # drag the ROI's bottom-right corner to the image's: the pads come in, rejected, each with why
         roi = browser.execute_script("return state.config.roi")
