@@ -174,6 +174,31 @@ def test_tune_in_the_browser(browser: Any, tmp_path: Path, cell: Cell, run_cli: 
 
         shot = Path(os.environ.get("WSORT_TUNER_SCREENSHOT", tmp_path / "tuner.png"))
         assert browser.save_screenshot(str(shot)) and shot.stat().st_size > 10_000
+        errors = [e for e in browser.get_log("browser") if e.get("level") == "SEVERE"]
+        browser.get("about:blank")
+    assert not errors, errors
 
-    errors = [e for e in browser.get_log("browser") if e.get("level") == "SEVERE"]
+
+def test_a_live_source_keeps_the_page_moving(browser: Any, tmp_path: Path, cell: Cell) -> None:
+    """--camera with a video file (looped at 10 frames/s): the page redraws each new frame by itself."""
+    import cv2
+    import numpy as np
+    from selenium.webdriver.common.by import By
+    from selenium.webdriver.support.ui import WebDriverWait
+
+    _, frame = write_capture(tmp_path, cell)
+    video = tmp_path / "cam.avi"
+    writer = cv2.VideoWriter(str(video), cv2.VideoWriter_fourcc(*"MJPG"), 10.0, (640, 480))
+    for k in range(4):
+        writer.write(cv2.cvtColor(np.roll(frame.image, 15 * k, axis=1), cv2.COLOR_RGB2BGR))
+    writer.release()
+    with running_tuner(out=tmp_path / "v.yaml", camera=str(video)) as srv:
+        browser.get(srv.url)
+        wait = WebDriverWait(browser, WAIT_S)
+        wait.until(lambda d: d.find_element(By.TAG_NAME, "body").get_attribute("data-ready") == "1")
+        assert browser.find_element(By.ID, "source").text.endswith("(looped) (live)")
+        first = browser.execute_script("return state.seq")
+        wait.until(lambda d: d.execute_script("return state.seq") >= first + 3)  # three new frames, no input
+        errors = [e for e in browser.get_log("browser") if e.get("level") == "SEVERE"]
+        browser.get("about:blank")  # stop polling before the server stops
     assert not errors, errors
