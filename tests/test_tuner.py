@@ -197,6 +197,21 @@ def test_the_page_writes_only_the_out_file(scene, tmp_path: Path, tuned: VisionC
     assert sorted(p.name for p in tmp_path.iterdir()) == ["vision.yaml"]
 
 
+def test_the_page_loads_nothing_from_outside(scene, tmp_path: Path) -> None:
+    import urllib.request
+
+    png, _, _ = scene
+    with running_tuner(out=tmp_path / "v.yaml", image=png) as srv:
+        for path in ("", "static/tuner.js", "static/tuner.css"):
+            with urllib.request.urlopen(srv.url + path, timeout=10) as r:
+                body = r.read().decode()
+                assert r.status == 200 and "://" not in body and "@import" not in body, path
+                csp = r.headers["Content-Security-Policy"]
+                assert "default-src 'none'" in csp and "script-src 'self'" in csp
+        assert call(srv.url + "static/../../pyproject.toml")[0] == 404
+        assert call(srv.url + "static/app.py")[0] == 404
+
+
 def test_the_guard_refuses_foreign_hosts_origins_types_and_large_bodies(scene, tmp_path: Path) -> None:
     png, _, _ = scene
     with running_tuner(out=tmp_path / "v.yaml", image=png) as srv:
