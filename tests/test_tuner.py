@@ -396,14 +396,14 @@ def test_ctrl_c_stops_the_command_cleanly(scene, tmp_path: Path, sig: int) -> No
     assert "tuner stopped" in out and "Traceback" not in err, err
 
 
-@pytest.mark.parametrize(("ci", "outcome"), [("true", "1 error"), ("", "1 skipped")], ids=["ci", "local"])
+@pytest.mark.parametrize(("ci", "outcome"), [("true", r"\b2 errors\b"), ("", r"\b2 skipped\b")], ids=["ci", "local"])
 def test_without_a_browser_the_browser_test_fails_in_ci_and_skips_locally(tmp_path: Path, ci: str,
                                                                            outcome: str) -> None:
     root = Path(__file__).resolve().parent.parent
     env = {**os.environ, "CI": ci, "PATH": str(tmp_path)}  # no chromium, no chromedriver on this PATH
     r = subprocess.run([sys.executable, "-m", "pytest", "-q", "-p", "no:cacheprovider", "-p", "no:xdist", "-rfs",
                         "tests/test_tuner_browser.py"], cwd=root, env=env, capture_output=True, text=True, timeout=120)
-    assert outcome in r.stdout, r.stdout + r.stderr
+    assert re.search(outcome, r.stdout) and "passed" not in r.stdout, r.stdout + r.stderr  # both browser tests
     assert r.returncode == (1 if ci else 0)
     if ci:
         assert "the browser test cannot run in CI: no chromium / chromedriver on PATH" in r.stdout
