@@ -2,7 +2,7 @@
 
 from wsort.vision.annotate import annotate_image, write_annotated
 from wsort.vision.autotune import AutoTuneReport, ColorReport, auto_tune, canonical_hues
-from wsort.vision.detect import Detection, detect
+from wsort.vision.detect import Detection, DetectionReport, Rejection, detect, detect_all
 from wsort.vision.detections_io import load_detections, save_detections
 from wsort.vision.preview import preview_image, write_preview
 from wsort.vision.roi import roi_from_frame
@@ -15,6 +15,8 @@ __all__ = [
     "ColorReport",
     "CubeShape",
     "Detection",
+    "DetectionReport",
+    "Rejection",
     "RosImport",
     "VisionConfig",
     "annotate_image",
@@ -22,6 +24,7 @@ __all__ = [
     "canonical_hues",
     "default_vision",
     "detect",
+    "detect_all",
     "import_ros",
     "load_detections",
     "load_vision",

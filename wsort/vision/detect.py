@@ -35,6 +35,8 @@ IMAGE_TO_TABLE_AXES = np.array([[0.0, -1.0], [-1.0, 0.0]])  # (dx, dy) = M @ (du
 SIDE_TOLERANCE = (0.8, 1.25)  # accepted rectangle sides / sqrt(area_px): a cube, not a piece of a larger patch
 MAX_TOUCHING_CUBES = 6  # a blob of more cube areas than this is not a cluster of cubes (e.g. a pad)
 YAW_PROBE_PX = 10.0  # length of the edge direction mapped through ``to_table`` [px]
+CORNER_SLACK_PX = 1.0  # added to the corner limit: a pixel-centre hull misses a sharp corner by up to ~0.7 px
+REPORT_FRACTION = 0.3  # top-face blobs smaller than this x a cube's area are specks, not reported as rejected
 
 
 @dataclass(frozen=True)
@@ -58,6 +60,37 @@ class Detection:
 
 
 @dataclass(frozen=True)
+class Rejection:
+    """A colour blob that was not taken for a cube, and why.
+
+    Attributes:
+        color: Colour name whose range holds the blob.
+        u, v: Centroid of the blob's top-face pixels [px], full-image coordinates.
+        area_px: Its top-face area [px].
+        reason: Why it is not a cube's top face, e.g. ``"corners: 4 of 4 empty (round?)"``.
+    """
+
+    color: str
+    u: float
+    v: float
+    area_px: float
+    reason: str
+
+
+@dataclass(frozen=True)
+class DetectionReport:
+    """Everything one pass of detection found: the cubes and the blobs it turned down.
+
+    Attributes:
+        detections: One per cube, as :func:`detect` returns them.
+        rejected: Every colour blob of at least a third of a cube's area that was not taken for a cube.
+    """
+
+    detections: tuple[Detection, ...]
+    rejected: tuple[Rejection, ...]
+
+
+@dataclass(frozen=True)
 class _Face:
     """A top face found in the image, before the mapping to the table."""
 
@@ -68,8 +101,14 @@ class _Face:
     edge: tuple[float, float]  # unit edge direction (du, dv) of the minimum-area rectangle
 
 
-def _shape_ok(points: np.ndarray, shape: CubeShape) -> tuple[bool, tuple[float, float]]:
-    """Whether a pixel set, shape (N, 2), looks like one top face; and its edge direction (du, dv)."""
+def shape_problem(points: np.ndarray, shape: CubeShape) -> tuple[str | None, tuple[float, float]]:
+    """Why a pixel set, shape (N, 2), is not one cube's top face (``None``: it is one); and its edge (du, dv).
+
+    A top face is a square of the expected edge ``sqrt(area_px)``: both sides of the minimum-area
+    rectangle within :data:`SIDE_TOLERANCE` of it, their ratio at most ``max_aspect``, every corner of the
+    rectangle reached by the blob (within ``corner_fraction`` of the edge: a disc leaves ``0.21 d``
+    empty), and solid (pixels / lattice-polygon count of the hull at least ``min_solidity``).
+    """
     import cv2
 
     pts = points.astype(np.float32)
@@ -81,33 +120,66 @@ def _shape_ok(points: np.ndarray, shape: CubeShape) -> tuple[bool, tuple[float, 
     edge = (float(e[0] / norm), float(e[1] / norm)) if norm > 0 else (1.0, 0.0)
     # pixel centres span one pixel less than the face: add it back before comparing sides
     w, h = rect[1][0] + 1.0, rect[1][1] + 1.0
-    aspect = max(w, h) / min(w, h)
     side = math.sqrt(shape.area_px)
-    sides_ok = all(SIDE_TOLERANCE[0] * side <= s <= SIDE_TOLERANCE[1] * side for s in (w, h))
+    lo, hi = SIDE_TOLERANCE[0] * side, SIDE_TOLERANCE[1] * side
+    if not all(lo <= s <= hi for s in (w, h)):
+        return f"sides {w:.1f} x {h:.1f} px, expected {lo:.1f}-{hi:.1f} (edge {side:.1f} px)", edge
+    aspect = max(w, h) / min(w, h)
+    if aspect > shape.max_aspect:
+        return f"aspect {aspect:.2f} above {shape.max_aspect:g}", edge
+    hv = hull.reshape(-1, 2)
+    gaps = [float(np.min(np.hypot(hv[:, 0] - c[0], hv[:, 1] - c[1]))) for c in box]
+    limit = shape.corner_fraction * side + CORNER_SLACK_PX
+    empty = sum(g > limit for g in gaps)
+    if empty:
+        return f"corners: {empty} of 4 empty (up to {max(gaps):.1f} px from the blob, limit {limit:.1f}; round or cut?)", edge
     # Pick's theorem: a lattice polygon of area A and perimeter P holds about A + P/2 + 1 pixel centres
     solidity = len(pts) / (cv2.contourArea(hull) + cv2.arcLength(hull, True) / 2 + 1.0)
-    return sides_ok and aspect <= shape.max_aspect and solidity >= shape.min_solidity, edge
+    if solidity < shape.min_solidity:
+        return f"solidity {solidity:.2f} below {shape.min_solidity:g}", edge
+    return None, edge
 
 
-def _faces_in_blob(color: str, points: np.ndarray, shape: CubeShape) -> list[_Face]:
-    """The cubes in one top-face blob (pixel coordinates, shape (N, 2)): none, one, or several touching."""
+def _faces_in_blob(color: str, points: np.ndarray, shape: CubeShape,
+                   rejected: list[Rejection] | None = None) -> list[_Face]:
+    """The cubes in one top-face blob (pixel coordinates, shape (N, 2)): none, one, or several touching.
+
+    Blobs turned down are appended to ``rejected`` with the reason, when it is given.
+    """
     lo, hi = shape.area_ratio
     ratio = len(points) / shape.area_px
+
+    def reject(pts: np.ndarray, reason: str) -> None:
+        if rejected is not None:
+            c = pts.mean(axis=0)
+            rejected.append(Rejection(color, float(c[0]), float(c[1]), float(len(pts)), reason))
+
     if ratio < lo:
+        reject(points, f"area {len(points)} px is {ratio:.2f} cube areas, below {lo:g} (expected {shape.area_px:.0f} px)")
         return []
     k = max(1, int(round(ratio)))
-    if (k == 1 and ratio > hi) or k > MAX_TOUCHING_CUBES:
+    if k == 1 and ratio > hi:
+        reject(points, f"area {len(points)} px is {ratio:.2f} cube areas: above {hi:g} for one, too few for two")
+        return []
+    if k > MAX_TOUCHING_CUBES:
+        reject(points, f"area {len(points)} px is {ratio:.1f} cube areas: more than {MAX_TOUCHING_CUBES} touching cubes")
         return []
     labels = split_squares(points, k) if k > 1 else np.zeros(len(points), dtype=int)
     faces = []
     for j in range(k):
         part = points[labels == j]
-        if not lo <= len(part) / shape.area_px <= hi:
+        of = f" (part {j + 1} of a blob of {k} cube areas)" if k > 1 else ""
+        if len(part) == 0:
             continue
-        ok, edge = _shape_ok(part, shape)
-        if ok:
+        if not lo <= len(part) / shape.area_px <= hi:
+            reject(part, f"area {len(part)} px is {len(part) / shape.area_px:.2f} cube areas, outside {lo:g}-{hi:g}{of}")
+            continue
+        problem, edge = shape_problem(part, shape)
+        if problem is None:
             c = part.mean(axis=0)
             faces.append(_Face(color, float(c[0]), float(c[1]), float(len(part)), edge))
+        else:
+            reject(part, problem + of)
     return faces
 
 
@@ -117,12 +189,14 @@ def _bright_level(values: np.ndarray) -> float:
     return float(np.partition(values, k)[k])
 
 
-def find_faces(image: np.ndarray, cfg: VisionConfig) -> list[_Face]:
+def find_faces(image: np.ndarray, cfg: VisionConfig,
+               rejected: list[Rejection] | None = None) -> list[_Face]:
     """Top faces of every colour, in configuration order, each colour's sorted by (v, u).
 
     The full ROI is thresholded once with the loosest S/V bounds of all colours and traced (outer
     contours); the per-colour thresholds, morphology, labelling and the top-face selection then run on each
-    candidate's bounding box alone, which keeps a 640x480 frame at a few ms.
+    candidate's bounding box alone, which keeps a 640x480 frame at a few ms. Blobs turned down are
+    appended to ``rejected`` when it is given.
     """
     import cv2
 
@@ -139,6 +213,7 @@ def find_faces(image: np.ndarray, cfg: VisionConfig) -> list[_Face]:
     contours, _ = cv2.findContours(loose, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     min_component = MIN_COMPONENT_FRACTION * shape.area_px * shape.area_ratio[0]
     min_face = shape.area_px * shape.area_ratio[0]
+    min_reported = REPORT_FRACTION * shape.area_px
     pad = max(cfg.open_px, cfg.close_px, 1)
     found: list[list[_Face]] = [[] for _ in colors]
     for cnt in contours:
@@ -162,16 +237,19 @@ def find_faces(image: np.ndarray, cfg: VisionConfig) -> list[_Face]:
             for i in range(1, n):
                 if stats[i, cv2.CC_STAT_AREA] < min_component:
                     continue
-                inside = labels == i
-                bright = _bright_level(v_box[inside])
-                top = (inside & (v_box >= shape.top_face_fraction * bright)).astype(np.uint8)
+                cx, cy, cw, ch = (int(stats[i, j]) for j in range(4))
+                inside = labels[cy:cy + ch, cx:cx + cw] == i
+                v_sub = v_box[cy:cy + ch, cx:cx + cw]
+                bright = _bright_level(v_sub[inside])
+                top = (inside & (v_sub >= shape.top_face_fraction * bright)).astype(np.uint8)
                 m, top_labels, top_stats, _ = cv2.connectedComponentsWithStats(top, connectivity=8)
                 for t in range(1, m):
-                    if top_stats[t, cv2.CC_STAT_AREA] < min_face:
+                    area = top_stats[t, cv2.CC_STAT_AREA]
+                    if area < min_face and (rejected is None or area < min_reported):
                         continue
                     rows, cols = np.nonzero(top_labels == t)
-                    points = np.stack([cols + (bx0 + x0), rows + (by0 + y0)], axis=1).astype(np.float64)
-                    found[ci].extend(_faces_in_blob(name, points, shape))
+                    points = np.stack([cols + (cx + bx0 + x0), rows + (cy + by0 + y0)], axis=1).astype(np.float64)
+                    found[ci].extend(_faces_in_blob(name, points, shape, rejected))
     return [f for per_color in found for f in sorted(per_color, key=lambda f: (f.v, f.u))]
 
 
@@ -179,21 +257,7 @@ def _yaw_deg(dx: float, dy: float) -> float:
     return math.degrees(math.atan2(dy, dx)) % 90.0
 
 
-def detect(image: np.ndarray, cfg: VisionConfig, to_table: PixelToTable | None = None) -> list[Detection]:
-    """Find every cube of every configured colour.
-
-    Args:
-        image: RGB image, shape (H, W, 3), uint8.
-        cfg: Vision configuration (ROI, colour ranges, cube shape).
-        to_table: Optional mapping of pixels (u, v), shape (N, 2), to table positions (x, y) [m], shape (N, 2).
-
-    Returns:
-        One detection per cube, in configuration colour order, then by image row.
-
-    Raises:
-        InputError: The image is not (H, W, 3) or the ROI is empty / outside the image.
-    """
-    faces = find_faces(image, cfg)
+def _to_detections(faces: list[_Face], to_table: PixelToTable | None) -> list[Detection]:
     if not faces:
         return []
     if to_table is None:
@@ -210,3 +274,32 @@ def detect(image: np.ndarray, cfg: VisionConfig, to_table: PixelToTable | None =
                       _yaw_deg(float(xy[n + i, 0] - xy[i, 0]), float(xy[n + i, 1] - xy[i, 1])),
                       (float(xy[i, 0]), float(xy[i, 1])))
             for i, f in enumerate(faces)]
+
+
+def detect(image: np.ndarray, cfg: VisionConfig, to_table: PixelToTable | None = None) -> list[Detection]:
+    """Find every cube of every configured colour.
+
+    Args:
+        image: RGB image, shape (H, W, 3), uint8.
+        cfg: Vision configuration (ROI, colour ranges, cube shape).
+        to_table: Optional mapping of pixels (u, v), shape (N, 2), to table positions (x, y) [m], shape (N, 2).
+
+    Returns:
+        One detection per cube, in configuration colour order, then by image row.
+
+    Raises:
+        InputError: The image is not (H, W, 3) or the ROI is empty / outside the image.
+    """
+    return _to_detections(find_faces(image, cfg), to_table)
+
+
+def detect_all(image: np.ndarray, cfg: VisionConfig, to_table: PixelToTable | None = None) -> DetectionReport:
+    """:func:`detect`, and every colour blob it turned down with the reason (for ``detect -v`` and tuning UIs).
+
+    Args and errors as :func:`detect`; the rejected blobs are in colour order, then by image row.
+    """
+    rejected: list[Rejection] = []
+    dets = _to_detections(find_faces(image, cfg, rejected), to_table)
+    order = {name: i for i, name in enumerate(cfg.colors)}
+    rejected.sort(key=lambda r: (order.get(r.color, len(order)), r.v, r.u))
+    return DetectionReport(tuple(dets), tuple(rejected))
