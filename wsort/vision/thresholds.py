@@ -18,7 +18,7 @@ The file, version 1::
       max_aspect: 1.35                                  # longer / shorter side of the min-area rectangle
       min_solidity: 0.85                                # pixels / convex-hull area
       top_face_fraction: 0.85                           # top face: V >= this x the blob's bright level
-      corner_fraction: 0.12                             # rectangle corner to blob, at most this x the edge
+      corner_fraction: 0.15                             # rectangle corner to blob, at most this x the edge
     morphology: {open_px: 3, close_px: 3}               # kernel sizes (0: off)
 """
 
@@ -113,7 +113,7 @@ class CubeShape:
     max_aspect: float = 1.35
     min_solidity: float = 0.85
     top_face_fraction: float = 0.85
-    corner_fraction: float = 0.12
+    corner_fraction: float = 0.15
 
 
 @dataclass(frozen=True)
