@@ -59,8 +59,13 @@ def capture(scenario: str, seed: int, lighting: str) -> Frame:
 @cache
 def tuned() -> VisionConfig:
     """Thresholds from one neutral ABC image, ROI from its camera pose (what tune-hsv --auto does)."""
+    from wsort.vision.geometry import cube_area_from_pose
+
     f = capture("ABC", 0, "neutral")
-    cfg, _ = auto_tune(f.image, roi_from_frame(f, _cell()), canonical_hues=canonical_hues(_cell().colors))
+    assert f.T_camera_to_base is not None
+    cfg, _ = auto_tune(f.image, roi_from_frame(f, _cell()), canonical_hues=canonical_hues(_cell().colors),
+                       cube_area_px=cube_area_from_pose(f.camera, f.T_camera_to_base, _cell()),
+                       expected=list(_cell().colors))
     return cfg
 
 

@@ -30,14 +30,34 @@ err_console = Console(stderr=True)
 EXIT_BAD_INPUT = 2
 
 
+_verbose = {"on": False}  # set by -v before or after the subcommand
+
+
+def set_verbose() -> None:
+    """Log every stage (INFO) to stderr; idempotent, so ``wsort -v detect -v`` logs once."""
+    if _verbose["on"]:
+        return
+    from rich.logging import RichHandler
+
+    _verbose["on"] = True
+    handler = RichHandler(console=err_console, show_path=False, show_time=False)
+    logging.getLogger("wsort").addHandler(handler)
+    logging.getLogger("wsort").setLevel(logging.INFO)
+
+
+def is_verbose() -> bool:
+    """Whether -v was given (before or after the subcommand)."""
+    return _verbose["on"]
+
+
 @app.callback()
 def _root(verbose: Annotated[bool, typer.Option("--verbose", "-v", help="Log every stage and state transition.")] = False) -> None:
+    _verbose["on"] = False
+    for h in list(logging.getLogger("wsort").handlers):  # a fresh run (tests call main() repeatedly)
+        if type(h).__name__ == "RichHandler":
+            logging.getLogger("wsort").removeHandler(h)
     if verbose:
-        from rich.logging import RichHandler
-
-        handler = RichHandler(console=err_console, show_path=False, show_time=False)
-        logging.getLogger("wsort").addHandler(handler)
-        logging.getLogger("wsort").setLevel(logging.INFO)
+        set_verbose()
 
 
 def fail(message: str, code: int = EXIT_BAD_INPUT) -> typer.Exit:

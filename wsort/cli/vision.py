@@ -10,15 +10,20 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 from rich.table import Table
 
-from wsort.cli.app import app, console, err_console
+from wsort.cli.app import app, console, err_console, is_verbose, set_verbose
 from wsort.cli.options import CellFile, Cubes, Distortion, Lighting, Noise, Scenario, Seed
 from wsort.errors import InputError
 
 if TYPE_CHECKING:
-    from wsort.vision import VisionConfig
+    from rich.console import Console
+
+    from wsort.camera import Frame
+    from wsort.config import Cell
+    from wsort.vision import Rejection, VisionConfig
 
 DEFAULT_VISION = Path("calib/vision.yaml")
 
+Verbose = Annotated[bool, typer.Option("--verbose", "-v", help="Log every stage; list the blobs not taken for cubes and why.")]
 Image = Annotated[Path | None, typer.Argument(help="Input image (PNG; a capture's sidecar YAML beside it is used).")]
 
 
@@ -61,14 +66,20 @@ def tune_hsv(
     margin: Annotated[float, typer.Option("--margin", min=0.0, max=60.0, help="--auto: hue margin each side [deg].")] = 12.0,
     preview: Annotated[Path | None, typer.Option("--preview", help="PNG: the image and each colour's mask.")] = None,
     import_ros_file: Annotated[Path | None, typer.Option("--import-ros", help="Convert the course's ROS vision_config.yaml.")] = None,
-    hue_scale: Annotated[int, typer.Option("--hue-scale", help="Hue scale of --import-ros: 180, 255 or 360.")] = 180,
+    hue_scale: Annotated[int | None, typer.Option("--hue-scale", help="Hue scale of --import-ros: 180, 255 or 360 (default: inferred from the values).")] = None,
+    no_wrap: Annotated[bool, typer.Option("--no-wrap", help="--import-ros: keep a red range that touches 0 as it is (no wrap through 0).")] = False,
+    replace: Annotated[bool, typer.Option("--replace", help="--auto/--import-ros: replace the file's colours instead of merging into them.")] = False,
+    calib: Annotated[Path | None, typer.Option("--calib", help="--auto: calibration file, for the cube's size when the image has no sidecar.")] = None,
     out: Annotated[Path, typer.Option("--out", "-o", help="Vision file to write (others' colours are kept).")] = DEFAULT_VISION,
     cell_file: CellFile = None,
+    verbose: Verbose = False,
 ) -> None:
     """Set the HSV thresholds by hand (--color), from the image (--auto) or from a ROS file (--import-ros)."""
     from wsort.vision import default_vision, load_vision, save_vision
     from wsort.vision.thresholds import ColorRange
 
+    if verbose:
+        set_verbose()
     modes = [name for name, on in (("--auto", auto), ("--import-ros", import_ros_file is not None),
                                    ("--color", color is not None)) if on]
     if len(modes) > 1:
@@ -79,6 +90,10 @@ def tune_hsv(
         raise InputError("nothing to do: give --auto, --color NAME, --import-ros FILE, --roi or --preview")
     if color is None and any(v is not None for v in (hmin, hmax, smin, smax, vmin, vmax)):
         raise InputError("--hmin/--hmax/--smin/--smax/--vmin/--vmax need --color NAME")
+    if replace and not (auto or import_ros_file is not None):
+        raise InputError("--replace goes with --auto or --import-ros")
+    if calib is not None and not auto:
+        raise InputError("--calib goes with --auto (the cube's size from the calibration)")
     roi_px = _parse_roi(roi) if roi is not None else None
     existing = load_vision(out) if out.exists() else None
     cfg = existing if existing is not None else default_vision()
@@ -86,18 +101,26 @@ def tune_hsv(
 
     if auto:
         assert image is not None
-        cfg, header = _auto(image, roi_px, existing, margin, cell_file)
+        tuned, header = _auto(image, roi_px, existing, margin, cell_file, calib)
+        cfg = _merge(existing, tuned, replace, out)
     elif import_ros_file is not None:
         from wsort.vision import import_ros
 
-        res = import_ros(import_ros_file, hue_scale, cfg.cube)
-        cfg = res.config if roi_px is None else res.config.with_roi(roi_px)
-        header = f"converted by wsort tune-hsv --import-ros {import_ros_file} --hue-scale {hue_scale}"
+        res = import_ros(import_ros_file, hue_scale, cfg.cube, wrap=not no_wrap)
+        imported = res.config if roi_px is None else res.config.with_roi(roi_px)
+        header = (f"converted by wsort tune-hsv --import-ros {import_ros_file} (hue scale {res.hue_scale}"
+                  f"{', given' if hue_scale is not None else ', inferred'})")
         for note in res.ignored:
             console.print(f"[yellow]left out[/] {note}")
         for note in res.defaulted:
             console.print(f"[yellow]default[/] {note}")
-        _print_ranges(cfg, f"imported from {import_ros_file} (hue scale {hue_scale})")
+        for note in res.notes:
+            if note.startswith("warning: "):
+                err_console.print(f"[yellow]warning:[/] {note[len('warning: '):]}")
+            else:
+                console.print(f"[cyan]note[/] {note}")
+        _print_ranges(imported, f"imported from {import_ros_file} (hue scale {res.hue_scale})")
+        cfg = _merge(existing, imported, replace, out)
     else:
         if roi_px is not None:
             cfg = cfg.with_roi(roi_px)
@@ -133,8 +156,41 @@ def tune_hsv(
         console.print(f"wrote [bold]{preview}[/]")
 
 
+def _merge(existing: VisionConfig | None, new: VisionConfig, replace: bool, out: Path) -> VisionConfig:
+    """The new colours merged into the existing file's (or replacing them), said on the terminal."""
+    from wsort.vision.merge import merge_vision
+
+    m = merge_vision(existing, new, replace)
+    if existing is not None:
+        if replace:
+            console.print(f"--replace: the colours of {out} ({', '.join(existing.colors)}) are replaced")
+        else:
+            parts = [f"{label} {', '.join(names)}" for label, names in
+                     (("updated", m.updated), ("added", m.added), ("kept", m.kept)) if names]
+            console.print(f"merged into {out}: {'; '.join(parts)} (--replace to drop the others)")
+    for d in m.dropped:
+        err_console.print(f"[yellow]warning:[/] left out {d}")
+    return m.config
+
+
+def _cube_area(frame: Frame, cell: Cell, calib: Path | None, roi: tuple[int, int, int, int] | None
+               ) -> tuple[float | None, str]:
+    """Expected top-face area [px] from the geometry: the sidecar's camera pose, else --calib; else None."""
+    from wsort.vision.geometry import cube_area_from_map, cube_area_from_pose
+
+    if frame.T_camera_to_base is not None:
+        return cube_area_from_pose(frame.camera, frame.T_camera_to_base, cell), "camera pose and intrinsics (sidecar)"
+    if calib is not None:
+        from wsort.calibration import load_calibration
+
+        cal = load_calibration(calib)
+        x, y, w, h = roi if roi is not None else (0, 0, frame.camera.width, frame.camera.height)
+        return cube_area_from_map(cal.pixel_to_table, (x + w / 2, y + h / 2), cell.cube.edge), f"calibration {calib}"
+    return None, "no geometry: mode of the square blobs"
+
+
 def _auto(image: Path, roi_px: tuple[int, int, int, int] | None, existing: VisionConfig | None, margin: float,
-          cell_file: Path | None) -> tuple[VisionConfig, str]:
+          cell_file: Path | None, calib: Path | None = None) -> tuple[VisionConfig, str]:
     """Auto-tune: ROI from --roi, else the sidecar's camera pose, else the existing file's, else the default."""
     from wsort.camera import load_frame
     from wsort.config import load_cell
@@ -151,20 +207,22 @@ def _auto(image: Path, roi_px: tuple[int, int, int, int] | None, existing: Visio
     else:
         roi_used, roi_from = None, "the default"
     shape = existing.cube if existing is not None else None
+    area, area_from = _cube_area(frame, cell, calib, roi_used)
     cfg, rep = auto_tune(frame.image, roi_used, canonical_hues=canonical_hues(cell.colors), margin_deg=margin,
-                         shape=shape)
+                         shape=shape, cube_area_px=area, expected=list(cell.colors))
     t = Table(title=f"auto-tuned from {image}: ROI {cfg.roi} ({roi_from})")
-    for col in ("colour", "hue \\[deg]", "cluster", "S", "V", "pixels", "margin \\[deg]"):
+    for col in ("colour", "hue \\[deg]", "cubes' hue", "cubes", "S", "V", "pixels", "margin \\[deg]"):
         t.add_column(col, justify="right")
     for c in rep.colors:
         r = c.range
         margin_text = "-" if c.margin_deg is None else f"{c.margin_deg:.1f} to {c.nearest}"
-        t.add_row(c.name, _hue_range_text(r.hmin_deg, r.hmax_deg), f"{c.mean_hue_deg:.1f}", f"{r.smin}-{r.smax}",
+        t.add_row(c.name, _hue_range_text(r.hmin_deg, r.hmax_deg), f"{c.mean_hue_deg:.1f}", str(c.cubes), f"{r.smin}-{r.smax}",
                   f"{r.vmin}-{r.vmax}", str(c.pixels), margin_text)
     console.print(t)
-    console.print(f"background: S median {rep.background_s:.0f} (p95 {rep.background_s_p95:.0f}), "
-                  f"V median {rep.background_v:.0f}; clustered S > {rep.saturation_cut:.0f}; "
-                  f"cube top face {rep.cube_area_px:.0f} px")
+    console.print(f"background: chroma {rep.background_chroma:.0f} at hue {rep.background_hue_deg:.0f} deg, "
+                  f"S median {rep.background_s:.0f}, V median {rep.background_v:.0f}; candidates > "
+                  f"{rep.saturation_cut:.0f} from it; cube top face {rep.cube_area_px:.0f} px "
+                  f"({area_from if area is not None else rep.area_source})")
     for w in rep.warnings:
         err_console.print(f"[yellow]warning:[/] {w}")
     made = (f"image: {frame.source} capture, scenario {frame.scenario}, seed {frame.seed}, {frame.lighting} light "
@@ -173,6 +231,19 @@ def _auto(image: Path, roi_px: tuple[int, int, int, int] | None, existing: Visio
     header = (f"produced by: wsort tune-hsv {image} --auto --margin {margin:g}\n{made}"
               f"ROI from {roi_from}; hue in degrees (0-360, hmin > hmax wraps through 0), S and V 0-255")
     return cfg, header
+
+
+def _print_rejected(rejected: tuple[Rejection, ...], say: Console) -> None:
+    """The blobs detection turned down, and why (for -v)."""
+    if not rejected:
+        say.print("no blob was turned down")
+        return
+    t = Table(title=f"{len(rejected)} blob(s) not taken for cubes")
+    for col in ("colour", "u \\[px]", "v \\[px]", "area \\[px]", "why"):
+        t.add_column(col, justify="left" if col == "why" else "right")
+    for r in rejected:
+        t.add_row(r.color, f"{r.u:.1f}", f"{r.v:.1f}", f"{r.area_px:.0f}", r.reason)
+    say.print(t)
 
 
 def _print_ranges(cfg: VisionConfig, title: str) -> None:
@@ -200,12 +271,14 @@ def detect(
     distortion: Distortion = "0,0",
     noise: Noise = 0.0,
     cell_file: CellFile = None,
+    verbose: Verbose = False,
 ) -> None:
     """Find every cube of every colour in vision.yaml: colour, top-face centre, area, yaw (and table x, y)."""
     from wsort.camera import read_image
-    from wsort.vision import detect as run_detect
-    from wsort.vision import load_vision, save_detections, write_annotated
+    from wsort.vision import detect_all, load_vision, save_detections, write_annotated
 
+    if verbose:
+        set_verbose()
     if capture == (image is not None):
         raise InputError("give an IMAGE or --capture (one of them)")
     vision_path = vision if vision is not None else _vision_default()
@@ -225,8 +298,11 @@ def detect(
     else:
         assert image is not None
         rgb, source = read_image(image), str(image)
-    dets = run_detect(rgb, cfg, to_table)
+    report = detect_all(rgb, cfg, to_table)
+    dets = list(report.detections)
     say = err_console if as_json else console
+    if is_verbose():
+        _print_rejected(report.rejected, say)
     if out is not None:
         save_detections(out, dets, image=source, vision=str(vision_path),
                         calibration=None if calib is None else str(calib), roi=cfg.roi)

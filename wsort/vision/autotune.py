@@ -360,12 +360,12 @@ def auto_tune(image: np.ndarray, roi: tuple[int, int, int, int] | None = None, *
     # the cubes of each cluster, and the clusters that hold none
     kept: list[tuple[_Cluster, np.ndarray, int]] = []  # cluster, its cubes' top-face pixels (N, 2), cubes
     left_out: list[str] = []
-    blob_mask = np.zeros(hue.shape, np.uint8)
+    blob_mask: np.ndarray = np.zeros(hue.shape, np.uint8)
     for c, m, (cubes_pts, reasons) in zip(clusters, masks, _cube_faces(masks, val, cube, max(min_px // 2, 8)),
                                           strict=True):
         if cubes_pts:
             kept.append((c, np.vstack(cubes_pts), len(cubes_pts)))
-            blob_mask |= m
+            blob_mask = cv2.bitwise_or(blob_mask, m)
         else:
             why = reasons[0] if reasons else "no blob of a top face's size"
             left_out.append(f"hue {c.mean_deg:.0f} deg ({c.pixels} px): no cube-shaped blob ({why})")
@@ -382,9 +382,9 @@ def auto_tune(image: np.ndarray, roi: tuple[int, int, int, int] | None = None, *
     masks2 = [cv2.morphologyEx(color_mask(hsv, r.range), cv2.MORPH_OPEN, kernel) for r in reports]
     faces2 = _cube_faces(masks2, val, cube, max(min_px // 2, 8))
     if all(f for f, _ in faces2):
-        blob2 = np.zeros(hue.shape, np.uint8)
+        blob2: np.ndarray = np.zeros(hue.shape, np.uint8)
         for m in masks2:
-            blob2 |= m
+            blob2 = cv2.bitwise_or(blob2, m)
         bg2 = cv2.dilate(blob2, grow) == 0
         reports, names, spans, problems = _fit_ranges(hsv, [(np.vstack(f), len(f)) for f, _ in faces2], bg2,
                                                       canonical, margin_deg, bg_v)
