@@ -58,7 +58,8 @@ DEFAULT_MIN_PIXELS = 80  # smallest hue cluster without geometry [px] (a far cam
 MIN_PIXELS_FRACTION = 0.25  # with geometry: smallest hue cluster, x the expected top-face area
 MODE_BANDWIDTH = 0.08  # kernel width of the log-area mode of square blobs [ln px]
 SQUARE_MAX_ASPECT = 1.25  # a blob votes for the cube size when its rectangle is this square ...
-SQUARE_MIN_FILL = 0.85  # ... and it fills this much of it
+SQUARE_MIN_FILL = 0.72  # ... and it fills this much of it (the candidates' faces carry a blurred rim)
+SQUARE_MIN_SOLIDITY = 0.75  # ... and is this solid (a far camera's 24 px face with its rim: ~0.83)
 MIN_SQUARE_AREA_PX = 64.0  # smallest blob that votes for the cube size [px] (an 8 px square)
 
 
@@ -206,7 +207,7 @@ def _square_area(points: np.ndarray) -> float | None:
     w, h = rect[1][0] + 1.0, rect[1][1] + 1.0
     if max(w, h) / min(w, h) > SQUARE_MAX_ASPECT or len(points) / (w * h) < SQUARE_MIN_FILL:
         return None
-    problem, _ = shape_problem(points, CubeShape(area_px=float(len(points))))
+    problem, _ = shape_problem(points, CubeShape(area_px=float(len(points)), min_solidity=SQUARE_MIN_SOLIDITY))
     return float(len(points)) if problem is None else None
 
 
