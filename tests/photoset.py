@@ -447,6 +447,7 @@ def _cover(rng: np.random.Generator, img: np.ndarray, truth: list[TruthCube],
     """A finger or a sheet of paper over a third to a half of ``count`` cubes' top faces."""
     out = list(truth)
     order = rng.permutation(len(truth))[:count]
+    covers = np.zeros((HEIGHT, WIDTH), np.float32)
     for i in order:
         top = tops[i][0]
         c = top.mean(axis=0)
@@ -470,13 +471,15 @@ def _cover(rng: np.random.Generator, img: np.ndarray, truth: list[TruthCube],
             rgb = np.array([0.93, 0.93, 0.91])
             what = "paper"
         _paint(img, poly, rgb)
-        # how much of the face is left: a cube only when almost all of it is
-        face, cov = _full_coverage(top), _full_coverage(poly)
-        left = face * (1 - cov)
-        kept = float(left.sum() / max(face.sum(), 1e-9))
-        t = out[i]
-        out[i] = TruthCube(t.color, t.x, t.y, t.yaw, t.u, t.v, visible=kept > 0.9)
-        notes.append(f"{what} over the {t.color} cube at ({t.u:.0f}, {t.v:.0f}): {100 * (1 - kept):.0f} % of its face")
+        np.maximum(covers, _full_coverage(poly), out=covers)
+        notes.append(f"{what} over the {out[i].color} cube at ({out[i].u:.0f}, {out[i].v:.0f})")
+    # how much of each face is left (a cover may reach a neighbour too): a cube only when almost all of it is
+    for i, t in enumerate(out):
+        face = _full_coverage(tops[i][0])
+        kept = float((face * (1 - covers)).sum() / max(face.sum(), 1e-9))
+        if kept < 0.999:
+            out[i] = TruthCube(t.color, t.x, t.y, t.yaw, t.u, t.v, visible=kept > 0.9)
+            notes.append(f"the {t.color} cube at ({t.u:.0f}, {t.v:.0f}): {100 * (1 - kept):.0f} % of its face covered")
     return out
 
 

@@ -21,12 +21,9 @@ from wsort.vision import auto_tune, canonical_hues, detect, roi_from_frame
 from wsort.vision.geometry import cube_area_from_pose
 
 MAX_CENTRE_ERROR_PX = 1.5
-# The issue asks for 98 % and every present colour in every image; measured today: 446 of 457 (97.6 %) and
-# 59 of 64 images with every present colour (a colour whose only cubes are dim, small or shaded is left out,
-# and named as missing). These bounds hold what is reached, so that a regression fails; they are not the goal.
-MIN_RECALL = 0.97
-MIN_IMAGES_WITH_EVERY_COLOUR = 0.9
-MIN_RECALL_PER_KIND = 0.85
+MIN_RECALL = 0.98  # over the whole set (the issue's bar)
+MIN_RECALL_PER_KIND = 0.9  # no kind of scene may fall far behind
+MIN_RECALL_WITHOUT_GEOMETRY = 0.95  # the square-blob mode instead of the camera pose (measured: 97.4 %)
 
 
 @cache
@@ -84,6 +81,7 @@ def test_each_kind_finds_its_colours_and_nothing_else(kind: str) -> None:
     res = [outcomes()[f"{kind}-{i}"] for i in range(SCENES_PER_KIND)]
     assert all(r.spurious == 0 for r in res), res
     assert all(r.missing_named for r in res), res
+    assert all(r.colours_ok for r in res), res
     assert sum(r.found for r in res) >= MIN_RECALL_PER_KIND * sum(r.visible for r in res), res
 
 
@@ -107,7 +105,7 @@ def test_the_whole_set(capsys: pytest.CaptureFixture[str]) -> None:
         print("\n" + "\n".join(lines))
     assert s == 0
     assert all(o.missing_named for o in outcomes().values())
-    assert sum(o.colours_ok for o in outcomes().values()) >= MIN_IMAGES_WITH_EVERY_COLOUR * len(outcomes())
+    assert all(o.colours_ok for o in outcomes().values())
     assert f / v >= MIN_RECALL
 
 
@@ -121,3 +119,15 @@ def test_without_geometry_the_square_blob_mode_gives_the_size() -> None:
         truth = cube_area_from_pose(f.camera, f.T_camera_to_base, _cell())
         assert rep.area_source.startswith("mode of")
         assert abs(rep.cube_area_px / truth - 1) < 0.15, (kind, rep.cube_area_px, truth)
+
+
+def test_without_geometry_the_whole_set_still_holds(capsys: pytest.CaptureFixture[str]) -> None:
+    """No sidecar, no calibration: the size from the square blobs' mode; no spurious detection, >= 95 %."""
+    res = [evaluate(make_scene(k, i), geometry=False) for k, i in all_scenes()]
+    v, f, s = sum(r.visible for r in res), sum(r.found for r in res), sum(r.spurious for r in res)
+    with capsys.disabled():
+        print(f"\nwithout geometry: {f} of {v} cubes ({100 * f / v:.1f} %), {s} spurious, every present colour "
+              f"in {sum(r.colours_ok for r in res)} of {len(res)} images")
+    assert s == 0
+    assert all(r.missing_named for r in res)
+    assert f / v >= MIN_RECALL_WITHOUT_GEOMETRY

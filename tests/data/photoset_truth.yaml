@@ -438,7 +438,7 @@ scenes:
   - {color: blue, u: 287.016, v: 158.318, visible: true}
 - scene: covered-0
   kind: covered
-  colours: [red, green, blue]
+  colours: [red, green]
   camera_height_m: 0.36536
   cubes:
   - {color: blue, u: 181.327, v: 244.713, visible: false}
@@ -448,7 +448,7 @@ scenes:
   - {color: green, u: 493.182, v: 200.985, visible: false}
   - {color: red, u: 468.996, v: 268.127, visible: true}
   - {color: red, u: 225.392, v: 304.205, visible: true}
-  - {color: blue, u: 255.743, v: 237.516, visible: true}
+  - {color: blue, u: 255.743, v: 237.516, visible: false}
 - scene: covered-1
   kind: covered
   colours: [red, green, blue]
@@ -477,7 +477,7 @@ scenes:
   colours: [red, green, blue]
   camera_height_m: 0.37303
   cubes:
-  - {color: green, u: 274.282, v: 247.037, visible: true}
+  - {color: green, u: 274.282, v: 247.037, visible: false}
   - {color: red, u: 448.481, v: 156.288, visible: true}
   - {color: blue, u: 371.033, v: 175.449, visible: true}
   - {color: green, u: 204.356, v: 321.316, visible: false}

@@ -25,6 +25,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 from collections.abc import Mapping, Sequence
@@ -51,6 +52,9 @@ TOP_FACE_FRACTION = 0.85  # as CubeShape.top_face_fraction, for the faces used t
 FACE_PERCENTILE = 0.5  # a range keeps the cubes' top-face pixels from this percentile to 100 - it [%]
 BACKGROUND_PERCENTILE = 99.9  # the background's S (or V) level a floor must stay above [%]
 BACKGROUND_HUE_SLACK_DEG = 6.0  # background pixels this close to a range's hues count against its floors
+CANDIDATE_OPENING_FRACTION = 1 / 6  # candidates are opened with a square this x the expected edge [px]
+FIRST_PASS_SOLIDITY = 0.75  # the first pass sees the candidates' ragged rims: looser than detection ...
+FIRST_PASS_CORNER_FRACTION = 0.2  # ... (the second pass, on the fitted ranges, checks as detection does)
 MIN_CORE_PIXELS = 20  # a face's core smaller than this: the whole face is used
 BACKGROUND_DILATION_FRACTION = 0.25  # the background starts this x the edge away from the cubes' blobs
 MIN_BACKGROUND_PIXELS = 50  # fewer background pixels of a range's hues than this: the table's median S bounds it
@@ -60,6 +64,7 @@ MODE_BANDWIDTH = 0.08  # kernel width of the log-area mode of square blobs [ln p
 SQUARE_MAX_ASPECT = 1.25  # a blob votes for the cube size when its rectangle is this square ...
 SQUARE_MIN_FILL = 0.72  # ... and it fills this much of it (the candidates' faces carry a blurred rim)
 SQUARE_MIN_SOLIDITY = 0.75  # ... and is this solid (a far camera's 24 px face with its rim: ~0.83)
+AREA_REFIT_TOLERANCE = 0.05  # without geometry: re-tune when the detected faces differ this much from the mode
 MIN_SQUARE_AREA_PX = 64.0  # smallest blob that votes for the cube size [px] (an 8 px square)
 
 
@@ -327,6 +332,11 @@ def auto_tune(image: np.ndarray, roi: tuple[int, int, int, int] | None = None, *
     cut = max(CHROMA_NOISE_FACTOR * spread, MIN_CHROMA_DISTANCE)
     bg_v = float(np.median(val))
     cand = (dist > cut) & (val >= DARK_FRACTION_OF_BACKGROUND * bg_v)
+    # thin structures (a mat's grid lines, wood grain, JPEG rims) are not cubes: an opening a sixth of an
+    # edge wide removes them before they chain the cubes' hues to the table's
+    edge_px = math.sqrt(cube_area_px if cube_area_px is not None else DEFAULT_CUBE_AREA_PX)
+    k_open = max(3, int(round(CANDIDATE_OPENING_FRACTION * edge_px)) | 1)
+    cand = cv2.morphologyEx(cand.astype(np.uint8), cv2.MORPH_OPEN, np.ones((k_open, k_open), np.uint8)) > 0
     base = shape if shape is not None else CubeShape()
     min_px = int(min_pixels) if min_pixels is not None else (
         int(MIN_PIXELS_FRACTION * cube_area_px) if cube_area_px is not None else DEFAULT_MIN_PIXELS)
@@ -351,7 +361,21 @@ def auto_tune(image: np.ndarray, roi: tuple[int, int, int, int] | None = None, *
     else:
         votes = [a for faces in faces_per for f in faces if (a := _square_area(f)) is not None]
         if votes:
-            area, area_source = _area_mode(votes), f"mode of {len(votes)} square blobs"
+            # then tune as with geometry, the mode standing in for it (the openings and the smallest cluster
+            # scale with the cube)
+            mode = _area_mode(votes)
+            cfg, rep = auto_tune(image, roi, canonical_hues=canonical_hues, margin_deg=margin_deg,
+                                 min_pixels=min_pixels, shape=shape, cube_area_px=mode, expected=expected)
+            # the candidates' faces are not quite what detection sees: once more with the median detected face
+            from wsort.vision.detect import detect
+
+            seen = [d.area_px for d in detect(image, cfg)]
+            if seen and abs(float(np.median(seen)) / mode - 1) > AREA_REFIT_TOLERANCE:
+                cfg, rep = auto_tune(image, roi, canonical_hues=canonical_hues, margin_deg=margin_deg,
+                                     min_pixels=min_pixels, shape=shape, cube_area_px=float(np.median(seen)),
+                                     expected=expected)
+            return cfg, dataclasses.replace(rep, area_source=f"mode of {len(votes)} square blobs, refined on "
+                                                             f"{len(seen)} detected faces")
         else:
             area, area_source = DEFAULT_CUBE_AREA_PX, "default (no square blob)"
             warnings.append(f"no square blob found; cube area left at {DEFAULT_CUBE_AREA_PX:.0f} px")
@@ -362,7 +386,9 @@ def auto_tune(image: np.ndarray, roi: tuple[int, int, int, int] | None = None, *
     kept: list[tuple[_Cluster, np.ndarray, int]] = []  # cluster, its cubes' top-face pixels (N, 2), cubes
     left_out: list[str] = []
     blob_mask: np.ndarray = np.zeros(hue.shape, np.uint8)
-    for c, m, (cubes_pts, reasons) in zip(clusters, masks, _cube_faces(masks, val, cube, max(min_px // 2, 8)),
+    loose = dataclasses.replace(cube, min_solidity=min(cube.min_solidity, FIRST_PASS_SOLIDITY),
+                                corner_fraction=max(cube.corner_fraction, FIRST_PASS_CORNER_FRACTION))
+    for c, m, (cubes_pts, reasons) in zip(clusters, masks, _cube_faces(masks, val, loose, max(min_px // 2, 8)),
                                           strict=True):
         if cubes_pts:
             kept.append((c, np.vstack(cubes_pts), len(cubes_pts)))
@@ -382,13 +408,21 @@ def auto_tune(image: np.ndarray, roi: tuple[int, int, int, int] | None = None, *
     # joined to a cube's blob is gone now), refitted the same way
     masks2 = [cv2.morphologyEx(color_mask(hsv, r.range), cv2.MORPH_OPEN, kernel) for r in reports]
     faces2 = _cube_faces(masks2, val, cube, max(min_px // 2, 8))
-    if all(f for f, _ in faces2):
+    confirmed = [i for i, (f, _) in enumerate(faces2) if f]
+    for i, (f, why) in enumerate(faces2):
+        if not f:  # only the first pass's looser checks took it for a cube
+            left_out.append(f"hue {reports[i].mean_hue_deg:.0f} deg: no cube-shaped blob in its fitted range "
+                            f"({why[0] if why else 'no blob of a top face size'})")
+    if confirmed:
         blob2: np.ndarray = np.zeros(hue.shape, np.uint8)
-        for m in masks2:
-            blob2 = cv2.bitwise_or(blob2, m)
+        for i in confirmed:
+            blob2 = cv2.bitwise_or(blob2, masks2[i])
         bg2 = cv2.dilate(blob2, grow) == 0
-        reports, names, spans, problems = _fit_ranges(hsv, [(np.vstack(f), len(f)) for f, _ in faces2], bg2,
-                                                      canonical, margin_deg, bg_v)
+        reports, names, spans, problems = _fit_ranges(hsv, [(np.vstack(faces2[i][0]), len(faces2[i][0]))
+                                                            for i in confirmed], bg2, canonical, margin_deg, bg_v)
+    else:
+        raise DetectionError(f"auto-tune: no cube-shaped blob of any colour in ROI {used_roi} "
+                             f"(expected top face {area:.0f} px, {area_source}); " + "; ".join(left_out[:3]))
     name_warnings = _name_clusters([sp[0] for sp in spans], canonical)[2]
     warnings += name_warnings
     warnings += problems
