@@ -409,10 +409,10 @@ def auto_tune(image: np.ndarray, roi: tuple[int, int, int, int] | None = None, *
     masks2 = [cv2.morphologyEx(color_mask(hsv, r.range), cv2.MORPH_OPEN, kernel) for r in reports]
     faces2 = _cube_faces(masks2, val, cube, max(min_px // 2, 8))
     confirmed = [i for i, (f, _) in enumerate(faces2) if f]
-    for i, (f, why) in enumerate(faces2):
+    for i, (f, reasons2) in enumerate(faces2):
         if not f:  # only the first pass's looser checks took it for a cube
             left_out.append(f"hue {reports[i].mean_hue_deg:.0f} deg: no cube-shaped blob in its fitted range "
-                            f"({why[0] if why else 'no blob of a top face size'})")
+                            f"({reasons2[0] if reasons2 else 'no blob of a top face size'})")
     if confirmed:
         blob2: np.ndarray = np.zeros(hue.shape, np.uint8)
         for i in confirmed:

@@ -17,6 +17,7 @@ the capture pose's axes are assumed (camera straight down, image up = +x, image 
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -25,7 +26,7 @@ import numpy as np
 
 from wsort.vision.masks import check_image, clean_mask, color_mask, crop, hue_lut, to_hsv
 from wsort.vision.split import split_squares
-from wsort.vision.thresholds import CubeShape, VisionConfig
+from wsort.vision.thresholds import ColorRange, CubeShape, VisionConfig
 
 PixelToTable = Callable[[np.ndarray], np.ndarray]
 
@@ -101,8 +102,20 @@ class _Face:
     edge: tuple[float, float]  # unit edge direction (du, dv) of the minimum-area rectangle
 
 
+def _row_extremes(pts: np.ndarray) -> np.ndarray:
+    """The first and last pixel of every image row of a pixel set (N, 2) in row-major order (as
+    ``np.nonzero`` gives it): the same convex hull from ~2 sqrt(N) points instead of N."""
+    rows = pts[:, 1]
+    if len(pts) < 16 or not bool(np.all(rows[1:] >= rows[:-1])):
+        return pts
+    change = np.flatnonzero(rows[1:] != rows[:-1]) + 1
+    starts = np.concatenate(([0], change))
+    ends = np.concatenate((change - 1, [len(pts) - 1]))
+    return np.concatenate((pts[starts], pts[ends]))
+
+
 def shape_problem(points: np.ndarray, shape: CubeShape) -> tuple[str | None, tuple[float, float]]:
-    """Why a pixel set, shape (N, 2), is not one cube's top face (``None``: it is one); and its edge (du, dv).
+    """Why a pixel set, shape (N, 2) (u, v), is not one cube's top face (``None``: it is one); and its edge (du, dv).
 
     A top face is a square of the expected edge ``sqrt(area_px)``: both sides of the minimum-area
     rectangle within :data:`SIDE_TOLERANCE` of it, their ratio at most ``max_aspect``, every corner of the
@@ -112,7 +125,7 @@ def shape_problem(points: np.ndarray, shape: CubeShape) -> tuple[str | None, tup
     import cv2
 
     pts = points.astype(np.float32)
-    hull = cv2.convexHull(pts)
+    hull = cv2.convexHull(_row_extremes(pts))
     rect = cv2.minAreaRect(hull)
     box = cv2.boxPoints(rect)
     e = box[1] - box[0]
@@ -183,6 +196,14 @@ def _faces_in_blob(color: str, points: np.ndarray, shape: CubeShape,
     return faces
 
 
+@functools.lru_cache(maxsize=64)
+def _cached_lut(rng: ColorRange) -> np.ndarray:
+    """:func:`hue_lut`, built once per range (a frozen, hashable dataclass)."""
+    lut = hue_lut(rng)
+    lut.setflags(write=False)
+    return lut
+
+
 def _bright_level(values: np.ndarray) -> float:
     """The BRIGHT_PERCENTILE of a 1-D array (np.partition: cheaper than np.percentile)."""
     k = int(BRIGHT_PERCENTILE / 100.0 * (len(values) - 1))
@@ -207,7 +228,7 @@ def find_faces(image: np.ndarray, cfg: VisionConfig,
     colors = list(cfg.colors.items())
     if not colors:
         return []
-    luts = [hue_lut(rng) for _, rng in colors]
+    luts = [_cached_lut(rng) for _, rng in colors]
     loose = cv2.inRange(hsv, (0, min(r.smin for _, r in colors), min(r.vmin for _, r in colors)),
                         (255, max(r.smax for _, r in colors), max(r.vmax for _, r in colors)))
     contours, _ = cv2.findContours(loose, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
@@ -228,7 +249,11 @@ def find_faces(image: np.ndarray, cfg: VisionConfig,
         hsv_box = hsv[by0:by1, bx0:bx1]
         hue_box = np.ascontiguousarray(hsv_box[..., 0])
         v_box = hsv_box[..., 2]
+        # the candidate's hue histogram: a colour with too few pixels of its hues here is not looked for
+        hist = cv2.calcHist([hue_box], [0], region, [256], [0, 256]).ravel()
         for ci, (name, rng) in enumerate(colors):
+            if float(hist @ luts[ci]) < min_component * 255.0:
+                continue
             mask = cv2.bitwise_and(color_mask(hsv_box, rng, luts[ci], hue_box), region)
             if cv2.countNonZero(mask) < min_component:
                 continue
