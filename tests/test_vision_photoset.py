@@ -23,7 +23,7 @@ from wsort.vision.geometry import cube_area_from_pose
 MAX_CENTRE_ERROR_PX = 1.5
 MIN_RECALL = 0.98  # over the whole set (the issue's bar)
 MIN_RECALL_PER_KIND = 0.9  # no kind of scene may fall far behind
-MIN_RECALL_WITHOUT_GEOMETRY = 0.95  # the square-blob mode instead of the camera pose (measured: 97.4 %)
+MIN_RECALL_WITHOUT_GEOMETRY = 0.98  # the square-blob mode instead of the camera pose
 
 
 @cache
@@ -122,12 +122,12 @@ def test_without_geometry_the_square_blob_mode_gives_the_size() -> None:
 
 
 def test_without_geometry_the_whole_set_still_holds(capsys: pytest.CaptureFixture[str]) -> None:
-    """No sidecar, no calibration: the size from the square blobs' mode; no spurious detection, >= 95 %."""
+    """No sidecar, no calibration: the size from the square blobs' mode; the same bars as with geometry."""
     res = [evaluate(make_scene(k, i), geometry=False) for k, i in all_scenes()]
     v, f, s = sum(r.visible for r in res), sum(r.found for r in res), sum(r.spurious for r in res)
     with capsys.disabled():
         print(f"\nwithout geometry: {f} of {v} cubes ({100 * f / v:.1f} %), {s} spurious, every present colour "
               f"in {sum(r.colours_ok for r in res)} of {len(res)} images")
     assert s == 0
-    assert all(r.missing_named for r in res)
+    assert all(r.missing_named for r in res) and all(r.colours_ok for r in res)
     assert f / v >= MIN_RECALL_WITHOUT_GEOMETRY

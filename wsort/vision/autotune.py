@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wsort.vision.detect import Rejection, _faces_in_blob, shape_problem
+from wsort.vision.detect import SIDE_TOLERANCE, Rejection, _faces_in_blob, shape_problem
 from wsort.vision.masks import DEG_PER_HUE_STEP, HUE_STEPS, check_image, color_mask, crop, to_hsv
 from wsort.vision.split import split_squares
 from wsort.vision.thresholds import DEFAULT_CUBE_AREA_PX, DEFAULT_ROI_PX, ColorRange, CubeShape, VisionConfig
@@ -55,6 +55,7 @@ BACKGROUND_HUE_SLACK_DEG = 6.0  # background pixels this close to a range's hues
 CANDIDATE_OPENING_FRACTION = 1 / 6  # candidates are opened with a square this x the expected edge [px]
 FIRST_PASS_SOLIDITY = 0.75  # the first pass sees the candidates' ragged rims: looser than detection ...
 FIRST_PASS_CORNER_FRACTION = 0.2  # ... (the second pass, on the fitted ranges, checks as detection does)
+FIRST_PASS_SIDES = (0.75, 1.4)  # ... and their rims make faces a pixel or two wider each side
 MIN_CORE_PIXELS = 20  # a face's core smaller than this: the whole face is used
 BACKGROUND_DILATION_FRACTION = 0.25  # the background starts this x the edge away from the cubes' blobs
 MIN_BACKGROUND_PIXELS = 50  # fewer background pixels of a range's hues than this: the table's median S bounds it
@@ -267,8 +268,8 @@ def _dilation(area_px: float) -> int:
     return max(5, int(BACKGROUND_DILATION_FRACTION * math.sqrt(area_px)) | 1)
 
 
-def _cube_faces(masks: Sequence[np.ndarray], value: np.ndarray, cube: CubeShape, min_px: int
-                ) -> list[tuple[list[np.ndarray], list[str]]]:
+def _cube_faces(masks: Sequence[np.ndarray], value: np.ndarray, cube: CubeShape, min_px: int,
+                sides: tuple[float, float] = SIDE_TOLERANCE) -> list[tuple[list[np.ndarray], list[str]]]:
     """Per mask: the pixel sets (ROI coordinates, (N, 2)) of its cube top faces, and why other blobs are not cubes."""
     out = []
     for m in masks:
@@ -276,7 +277,7 @@ def _cube_faces(masks: Sequence[np.ndarray], value: np.ndarray, cube: CubeShape,
         reasons: list[str] = []
         for pts in _top_faces(m, value, min_px):
             rej: list[Rejection] = []
-            found = _faces_in_blob("?", pts, cube, rej)
+            found = _faces_in_blob("?", pts, cube, rej, sides)
             if found:
                 labels = split_squares(pts, len(found)) if len(found) > 1 else np.zeros(len(pts), int)
                 # a part the split turned down is not a face: keep only the parts whose centroid was accepted
@@ -388,7 +389,8 @@ def auto_tune(image: np.ndarray, roi: tuple[int, int, int, int] | None = None, *
     blob_mask: np.ndarray = np.zeros(hue.shape, np.uint8)
     loose = dataclasses.replace(cube, min_solidity=min(cube.min_solidity, FIRST_PASS_SOLIDITY),
                                 corner_fraction=max(cube.corner_fraction, FIRST_PASS_CORNER_FRACTION))
-    for c, m, (cubes_pts, reasons) in zip(clusters, masks, _cube_faces(masks, val, loose, max(min_px // 2, 8)),
+    for c, m, (cubes_pts, reasons) in zip(clusters, masks, _cube_faces(masks, val, loose, max(min_px // 2, 8),
+                                                                                FIRST_PASS_SIDES),
                                           strict=True):
         if cubes_pts:
             kept.append((c, np.vstack(cubes_pts), len(cubes_pts)))

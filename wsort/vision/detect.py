@@ -114,11 +114,12 @@ def _row_extremes(pts: np.ndarray) -> np.ndarray:
     return np.concatenate((pts[starts], pts[ends]))
 
 
-def shape_problem(points: np.ndarray, shape: CubeShape) -> tuple[str | None, tuple[float, float]]:
+def shape_problem(points: np.ndarray, shape: CubeShape, sides: tuple[float, float] = SIDE_TOLERANCE
+                  ) -> tuple[str | None, tuple[float, float]]:
     """Why a pixel set, shape (N, 2) (u, v), is not one cube's top face (``None``: it is one); and its edge (du, dv).
 
     A top face is a square of the expected edge ``sqrt(area_px)``: both sides of the minimum-area
-    rectangle within :data:`SIDE_TOLERANCE` of it, their ratio at most ``max_aspect``, every corner of the
+    rectangle within ``sides`` (default :data:`SIDE_TOLERANCE`) of it, their ratio at most ``max_aspect``, every corner of the
     rectangle reached by the blob (within ``corner_fraction`` of the edge: a disc leaves ``0.21 d``
     empty), and solid (pixels / lattice-polygon count of the hull at least ``min_solidity``).
     """
@@ -134,7 +135,7 @@ def shape_problem(points: np.ndarray, shape: CubeShape) -> tuple[str | None, tup
     # pixel centres span one pixel less than the face: add it back before comparing sides
     w, h = rect[1][0] + 1.0, rect[1][1] + 1.0
     side = math.sqrt(shape.area_px)
-    lo, hi = SIDE_TOLERANCE[0] * side, SIDE_TOLERANCE[1] * side
+    lo, hi = sides[0] * side, sides[1] * side
     if not all(lo <= s <= hi for s in (w, h)):
         return f"sides {w:.1f} x {h:.1f} px, expected {lo:.1f}-{hi:.1f} (edge {side:.1f} px)", edge
     aspect = max(w, h) / min(w, h)
@@ -154,7 +155,7 @@ def shape_problem(points: np.ndarray, shape: CubeShape) -> tuple[str | None, tup
 
 
 def _faces_in_blob(color: str, points: np.ndarray, shape: CubeShape,
-                   rejected: list[Rejection] | None = None) -> list[_Face]:
+                   rejected: list[Rejection] | None = None, sides: tuple[float, float] = SIDE_TOLERANCE) -> list[_Face]:
     """The cubes in one top-face blob (pixel coordinates, shape (N, 2)): none, one, or several touching.
 
     Blobs turned down are appended to ``rejected`` with the reason, when it is given.
@@ -187,7 +188,7 @@ def _faces_in_blob(color: str, points: np.ndarray, shape: CubeShape,
         if not lo <= len(part) / shape.area_px <= hi:
             reject(part, f"area {len(part)} px is {len(part) / shape.area_px:.2f} cube areas, outside {lo:g}-{hi:g}{of}")
             continue
-        problem, edge = shape_problem(part, shape)
+        problem, edge = shape_problem(part, shape, sides)
         if problem is None:
             c = part.mean(axis=0)
             faces.append(_Face(color, float(c[0]), float(c[1]), float(len(part)), edge))
