@@ -4,13 +4,14 @@
 version: 1
 roi: {x: 56, y: 71, width: 529, height: 337}
 colors:
-  red: {hmin_deg: 347.3, hmax_deg: 12.7, smin: 118, smax: 255, vmin: 41, vmax: 255}
-  green: {hmin_deg: 115.27, hmax_deg: 142.08, smin: 114, smax: 255, vmin: 41, vmax: 255}
-  blue: {hmin_deg: 216.52, hmax_deg: 243.33, smin: 118, smax: 255, vmin: 41, vmax: 255}
+  red: {hmin_deg: 347.3, hmax_deg: 12.7, smin: 119, smax: 255, vmin: 41, vmax: 255}
+  green: {hmin_deg: 116.67, hmax_deg: 142.08, smin: 114, smax: 255, vmin: 41, vmax: 255}
+  blue: {hmin_deg: 216.52, hmax_deg: 241.92, smin: 119, smax: 255, vmin: 41, vmax: 255}
 cube:
-  area_px: 1024.0
+  area_px: 1017.1
   area_ratio: [0.6, 1.45]
   max_aspect: 1.35
   min_solidity: 0.85
   top_face_fraction: 0.85
+  corner_fraction: 0.15
 morphology: {open_px: 3, close_px: 3}

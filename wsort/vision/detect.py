@@ -142,11 +142,12 @@ def shape_problem(points: np.ndarray, shape: CubeShape, sides: tuple[float, floa
     if aspect > shape.max_aspect:
         return f"aspect {aspect:.2f} above {shape.max_aspect:g}", edge
     hv = hull.reshape(-1, 2)
-    gaps = [float(np.min(np.hypot(hv[:, 0] - c[0], hv[:, 1] - c[1]))) for c in box]
+    gaps = np.sqrt(np.min(np.sum((hv[None, :, :] - box[:, None, :]) ** 2, axis=2), axis=1))  # (4,) [px]
     limit = shape.corner_fraction * side + CORNER_SLACK_PX
-    empty = sum(g > limit for g in gaps)
+    empty = int(np.count_nonzero(gaps > limit))
     if empty:
-        return f"corners: {empty} of 4 empty (up to {max(gaps):.1f} px from the blob, limit {limit:.1f}; round or cut?)", edge
+        return (f"corners: {empty} of 4 empty (up to {float(gaps.max()):.1f} px from the blob, limit {limit:.1f}; "
+                f"round or cut?)"), edge
     # Pick's theorem: a lattice polygon of area A and perimeter P holds about A + P/2 + 1 pixel centres
     solidity = len(pts) / (cv2.contourArea(hull) + cv2.arcLength(hull, True) / 2 + 1.0)
     if solidity < shape.min_solidity:
@@ -178,10 +179,10 @@ def _faces_in_blob(color: str, points: np.ndarray, shape: CubeShape,
     if k > MAX_TOUCHING_CUBES:
         reject(points, f"area {len(points)} px is {ratio:.1f} cube areas: more than {MAX_TOUCHING_CUBES} touching cubes")
         return []
-    labels = split_squares(points, k) if k > 1 else np.zeros(len(points), dtype=int)
+    labels = split_squares(points, k) if k > 1 else None
     faces = []
     for j in range(k):
-        part = points[labels == j]
+        part = points if labels is None else points[labels == j]
         of = f" (part {j + 1} of a blob of {k} cube areas)" if k > 1 else ""
         if len(part) == 0:
             continue
@@ -274,7 +275,10 @@ def find_faces(image: np.ndarray, cfg: VisionConfig,
                     if area < min_face and (rejected is None or area < min_reported):
                         continue
                     rows, cols = np.nonzero(top_labels == t)
-                    points = np.stack([cols + (cx + bx0 + x0), rows + (cy + by0 + y0)], axis=1).astype(np.float64)
+                    points = np.empty((len(rows), 2))
+                    points[:, 0] = cols
+                    points[:, 1] = rows
+                    points += (cx + bx0 + x0, cy + by0 + y0)
                     found[ci].extend(_faces_in_blob(name, points, shape, rejected))
     return [f for per_color in found for f in sorted(per_color, key=lambda f: (f.v, f.u))]
 
