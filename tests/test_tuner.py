@@ -62,10 +62,10 @@ def test_overlap_and_empty_ranges_are_refused_on_save(tmp_path: Path, tuned: Vis
     path = tmp_path / "v.yaml"
     assert vision_problem(tuned) is None  # auto-tuned ranges never overlap
     bad = tuned.with_color("green", dataclasses.replace(tuned.colors["green"], hmin_deg=0.0))  # reaches into red
-    with pytest.raises(ConfigError, match=r"colors\.green: overlaps red: hue 0-"):
+    with pytest.raises(ConfigError, match=r"colors\.green: overlaps colors\.red \(hue "):
         save_vision(bad, path)
     empty = tuned.with_color("blue", dataclasses.replace(tuned.colors["blue"], hmin_deg=230.0, hmax_deg=230.0))
-    with pytest.raises(ConfigError, match=r"colors\.blue: hue range 230-230 deg is empty"):
+    with pytest.raises(ConfigError, match=r"colors\.blue: the hue range 230-230 deg is empty"):
         save_vision(empty, path)
     between = tuned.with_color("blue", dataclasses.replace(tuned.colors["blue"], hmin_deg=231.0, hmax_deg=231.9))  # levels at 230.6, 232.0
     with pytest.raises(ConfigError, match="holds no hue level"):
@@ -85,7 +85,7 @@ def test_cli_refuses_an_overlap_with_one_line(run_cli, tmp_path: Path, tuned: Vi
     r = run_cli("tune-hsv", "--color", "green", "--hmin", "0", "--out", path)
     assert r.exit_code == 2, r.output
     assert len(r.err.strip().splitlines()) == 1 and "Traceback" not in r.output
-    assert f"{path}: colors.green: overlaps red" in r.err
+    assert f"{path}: colors.green: overlaps colors.red" in r.err
     assert path.read_bytes() == before
 
 

@@ -128,9 +128,9 @@ def test_tune_in_the_browser(browser: Any, tmp_path: Path, cell: Cell, run_cli: 
 
         # an overlap is shown live and refused on save with the command line's own line
         slider.send_keys(Keys.HOME)  # green from 0 deg: into red
-        problem = until_text("#problem", lambda t: "overlaps red" in t)
+        problem = until_text("#problem", lambda t: "overlaps colors.red" in t)
         browser.find_element(By.ID, "save").click()
-        refused = until_text("#status", lambda t: "overlaps red" in t)
+        refused = until_text("#status", lambda t: "overlaps colors.red" in t)
         assert refused == problem
         assert "error" in (browser.find_element(By.ID, "status").get_attribute("class") or "")
         assert out.read_bytes() == saved
