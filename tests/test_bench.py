@@ -12,12 +12,14 @@ import yaml
 
 from wsort.bench import (
     FAULT_ENV,
+    WORKER_DIED,
     BenchSpec,
     Stats,
     Trial,
     TrialResult,
     TrialSettings,
     aggregate,
+    execute,
     format_seeds,
     headline,
     make_spec,
@@ -29,7 +31,6 @@ from wsort.bench import (
     strip_wall,
     synthetic_trial,
 )
-from wsort.bench.runner import WORKER_DIED, execute
 from wsort.errors import InputError
 
 SCENARIOS = ("ABC", "BCD", "E", "random")
@@ -90,9 +91,10 @@ def test_spec_trials_order_and_moveit_subset() -> None:
 
 
 def test_parse_faults() -> None:
-    faults = parse_faults("ABC:3, random:0:stop-and-go,E:1:exit")
-    assert [(f.scenario, f.seed, f.planner, f.exit) for f in faults] == [
-        ("ABC", 3, None, False), ("random", 0, "stop-and-go", False), ("E", 1, None, True)]
+    faults = parse_faults("ABC:3, random:0:stop-and-go,E:1:exit,BCD:2:wsort:hang")
+    assert [(f.scenario, f.seed, f.planner, f.action) for f in faults] == [
+        ("ABC", 3, None, "raise"), ("random", 0, "stop-and-go", "raise"), ("E", 1, None, "exit"),
+        ("BCD", 2, "wsort", "hang")]
     with pytest.raises(InputError, match=FAULT_ENV):
         parse_faults("ABC")
 
@@ -212,7 +214,7 @@ def test_cli_dry_run_same_yaml_for_jobs_1_and_2(tmp_path: Path, run_cli: Callabl
     assert docs[0]["wall"]["jobs"] == 1 and docs[1]["wall"]["jobs"] == 2
     assert strip_wall(docs[0]) == strip_wall(docs[1])
     # ABC is fixed (the seed changes nothing): once per planner; random: 3 seeds x 2 planners + MoveIt on seed 0
-    assert docs[0]["summary"] == {"trials": 10, "failed": 2, "errors": 2}  # random seed 1: wsort, stop-and-go
+    assert docs[0]["summary"] == {"trials": 10, "failed": 2, "errors": 2, "timed_out": 0}  # random seed 1: wsort, stop-and-go
     assert [t["seed"] for t in docs[0]["trials"] if t["scenario"] == "ABC"] == [0, 0, 0]
     report = (tmp_path / "b2.md").read_text()
     assert "## Headline" in report and "InjectedFault" in report
@@ -229,20 +231,7 @@ def test_cli_bad_option_is_one_line(run_cli: Callable[..., object], tmp_path: Pa
     assert not (tmp_path / "b.yaml").exists()
 
 
-@pytest.mark.slow
-def test_cli_real_trial_writes_yaml_report_and_plots(tmp_path: Path, run_cli: Callable[..., object]) -> None:
-    plots = tmp_path / "plots"
-    r = run_cli("bench", "--scenarios", "ABC", "--seeds", "0", "--planners", "wsort", "--jobs", "1",
-                "--out", tmp_path / "bench.yaml", "--report", tmp_path / "bench.md", "--plots", plots)
-    assert r.exit_code == 0, r.output  # type: ignore[attr-defined]
-    doc = _load(tmp_path / "bench.yaml")
-    (trial,) = doc["trials"]
-    assert trial["success"] and trial["error"] is None and trial["sorted"] == trial["cubes"] == 3
-    assert trial["ratio"] >= 1.0 and trial["task_time_s"] >= trial["lower_bound_s"] > 0
-    assert trial["wall"]["wall_time_s"] > 0 and trial["wall"]["planning_ms_per_pick"] > 0
-    assert "| ABC |" in (tmp_path / "bench.md").read_text()
-    for name in ("task_time.png", "ratio.png", "joint_velocity.png"):
-        assert (plots / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+# the CLI on a real trial, with its plots: tests/test_bench_cluster.py, on the local pool and on a LocalCluster
 
 
 @pytest.mark.slow

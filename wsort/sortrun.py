@@ -96,7 +96,8 @@ class SortResult:
 def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | None = None, lighting: str = "neutral",
              vision_path: str | Path | None = None, calibration_path: str | Path | None = None,
              planner: Any = None, log_path: str | Path | None = None, video_path: str | Path | None = None,
-             on_event: Callable[[Any], None] | None = None, after_capture: Callable[[Any], None] | None = None) -> SortResult:
+             on_event: Callable[[Any], None] | None = None, after_capture: Callable[[Any], None] | None = None,
+             vision: Any = None, calibration: Any = None, on_log: Callable[[Any], None] | None = None) -> SortResult:
     """Populate the cell with a scenario, run the sorting loop to the end and score it from physics.
 
     Args:
@@ -105,6 +106,10 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         video_path: Record an MP4 of the run there (scene camera with a wrist-camera inset).
         on_event: Called with every state-machine event.
         after_capture: Test hook, called with the world after the first capture (e.g. to move a cube).
+        vision: A loaded :class:`~wsort.vision.VisionConfig`, instead of reading ``vision_path``.
+        calibration: A loaded :class:`~wsort.calibration.Calibration`, instead of reading ``calibration_path``
+            (``calibration_path`` then only names it in messages).
+        on_log: Called with the run's :class:`~wsort.robot.JointLog` at the end (a bench trial sends it back).
     """
     from wsort.calibration import check_valid_for, load_calibration
     from wsort.resources import calib_path
@@ -116,9 +121,10 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
 
     t0 = time.perf_counter()
     scn = get_scenario(cell, scenario)
-    vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
+    if vision is None:
+        vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
     cal_path = calibration_path if calibration_path is not None else calib_path("calibration.yaml")
-    cal = load_calibration(cal_path)
+    cal = calibration if calibration is not None else load_calibration(cal_path)
     with SimWorld(cell, lighting, scn, seed=seed, cubes=cubes) as world:
         recorder = None
         if video_path is not None:
@@ -167,6 +173,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
                     det_err.append(1000 * float(min(cands)))
         if log_path is not None:
             sim.robot.log.write_csv(log_path)
+        if on_log is not None:
+            on_log(sim.robot.log)
         v_ratio, a_ratio = _limit_ratios(sim.robot.log, cell)
     lb = ctl.lower_bound_s()
     picks = len(outcome.picks)

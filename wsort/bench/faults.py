@@ -1,16 +1,21 @@
-"""The documented fault-injection hook of the bench: make chosen trials crash, to prove the bench goes on.
+"""The documented fault-injection hook of the bench: make chosen trials crash, die or hang, to prove the bench goes on.
 
-Set ``WSORT_BENCH_INJECT_FAULT`` to a comma list of ``SCENARIO:SEED[:PLANNER][:exit]`` entries. The check runs
-inside the worker process (the variable is inherited by spawned workers), just before the trial function:
+Set ``WSORT_BENCH_INJECT_FAULT`` to a comma list of ``SCENARIO:SEED[:PLANNER][:exit|:hang]`` entries. The
+variable is read where the bench starts and the faults travel with the trials (so they reach the workers of a
+cluster too); the check runs inside the worker, just before the trial function:
 
 - ``ABC:3`` -- every trial of scenario ABC, seed 3, raises :class:`InjectedFault`;
 - ``ABC:3:stop-and-go`` -- only that planner's trial;
-- ``ABC:3:exit`` -- the worker process dies (``os._exit``), as a segfaulting simulator would.
+- ``ABC:3:exit`` -- the worker process dies (``os._exit``), as a segfaulting simulator would;
+- ``ABC:3:hang`` -- the trial never ends (it sleeps in short steps, as a cell with tiny limits steps physics for
+  hours), until the bench's per-trial timeout stops it.
 """
 
 from __future__ import annotations
 
 import os
+import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from wsort.bench.spec import Trial
@@ -18,6 +23,8 @@ from wsort.errors import InputError
 
 FAULT_ENV = "WSORT_BENCH_INJECT_FAULT"
 EXIT_CODE = 70  # exit status of a worker killed by an ``:exit`` fault
+ACTIONS = ("raise", "exit", "hang")
+HANG_STEP_S = 0.01  # [s] a hung trial sleeps in steps this short, so a timeout can stop it between two
 
 
 class InjectedFault(RuntimeError):
@@ -32,13 +39,13 @@ class Fault:
         scenario: Scenario of the trials to crash.
         seed: Seed of the trials to crash.
         planner: Only this planner's trial (``None``: every planner).
-        exit: Kill the worker process instead of raising.
+        action: ``"raise"`` (:class:`InjectedFault`), ``"exit"`` (the worker process dies) or ``"hang"``.
     """
 
     scenario: str
     seed: int
     planner: str | None = None
-    exit: bool = False
+    action: str = "raise"
 
     def matches(self, trial: Trial) -> bool:
         return (trial.scenario == self.scenario and trial.seed == self.seed
@@ -49,33 +56,39 @@ def parse_faults(text: str) -> tuple[Fault, ...]:
     """Parse the value of :data:`FAULT_ENV`.
 
     Raises:
-        InputError: An entry is not ``SCENARIO:SEED[:PLANNER][:exit]``.
+        InputError: An entry is not ``SCENARIO:SEED[:PLANNER][:exit|:hang]``.
     """
     faults = []
     for entry in (e.strip() for e in text.split(",")):
         if not entry:
             continue
         parts = entry.split(":")
-        kill = parts[-1] == "exit"
-        if kill:
+        action = parts[-1] if parts[-1] in ACTIONS[1:] else "raise"
+        if action != "raise":
             parts = parts[:-1]
         if len(parts) not in (2, 3) or not parts[1].strip().isdigit():
-            raise InputError(f"{FAULT_ENV}: expected SCENARIO:SEED[:PLANNER][:exit] entries, got {entry!r}")
-        faults.append(Fault(parts[0], int(parts[1]), parts[2] if len(parts) == 3 else None, kill))
+            raise InputError(f"{FAULT_ENV}: expected SCENARIO:SEED[:PLANNER][:exit|:hang] entries, got {entry!r}")
+        faults.append(Fault(parts[0], int(parts[1]), parts[2] if len(parts) == 3 else None, action))
     return tuple(faults)
 
 
-def check_fault(trial: Trial) -> None:
-    """Crash now if :data:`FAULT_ENV` names ``trial`` (call it inside the worker, before the trial runs).
+def faults_from_env() -> tuple[Fault, ...]:
+    """The faults :data:`FAULT_ENV` names in this process's environment (none when unset)."""
+    return parse_faults(os.environ.get(FAULT_ENV, ""))
+
+
+def check_fault(trial: Trial, faults: Sequence[Fault]) -> None:
+    """Crash, die or hang now if one of ``faults`` names ``trial`` (called inside the worker, before the trial).
 
     Raises:
-        InjectedFault: The variable names this trial.
+        InjectedFault: A ``raise`` fault names this trial.
     """
-    text = os.environ.get(FAULT_ENV, "")
-    if not text:
-        return
-    for fault in parse_faults(text):
+    for fault in faults:
         if fault.matches(trial):
-            if fault.exit:
+            if fault.action == "exit":
                 os._exit(EXIT_CODE)
-            raise InjectedFault(f"injected by {FAULT_ENV}={text}")
+            if fault.action == "hang":
+                while True:
+                    time.sleep(HANG_STEP_S)
+            raise InjectedFault(f"injected by {FAULT_ENV}: {fault.scenario}:{fault.seed}"
+                                + (f":{fault.planner}" if fault.planner else ""))

@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from wsort.bench.aggregate import ALL_SCENARIOS, Aggregate
+from wsort.bench.attempt import TIMEOUT_PREFIX
 from wsort.bench.spec import PLANNERS, BenchSpec, format_seeds
 from wsort.bench.trial import TrialResult
 
@@ -57,25 +58,33 @@ def headline(aggregates: Sequence[Aggregate]) -> tuple[HeadlineRow, ...]:
 
 
 def bench_document(spec: BenchSpec, results: Sequence[TrialResult], aggregates: Sequence[Aggregate],
-                   wall: dict[str, Any], *, dry_run: bool = False) -> dict[str, Any]:
+                   wall: dict[str, Any], *, dry_run: bool = False, trial_timeout_s: float | None = None) -> dict[str, Any]:
     """bench.yaml as plain data.
 
     Args:
         spec: The options.
         dry_run: The trials were synthetic (:func:`~wsort.bench.trial.synthetic_trial`), not physics.
+        trial_timeout_s: The ``--trial-timeout`` given [s] (``None``: the default per planner,
+            :func:`~wsort.bench.budget.default_timeout_s`).
         results: Every trial, in the spec's order.
         aggregates: From :func:`~wsort.bench.aggregate.aggregate`.
         wall: What varies between identical runs: date, jobs, total wall time, output paths.
     """
     return {
         "version": BENCH_VERSION,
-        "options": {**spec.to_yaml(), "dry_run": dry_run},
+        "options": bench_options(spec, dry_run=dry_run, trial_timeout_s=trial_timeout_s),
         "summary": {"trials": len(results), "failed": sum(r.failed for r in results),
-                    "errors": sum(r.error is not None for r in results)},
+                    "errors": sum(r.error is not None for r in results),
+                    "timed_out": sum(r.error is not None and r.error.startswith(TIMEOUT_PREFIX) for r in results)},
         "aggregates": [a.to_yaml() for a in aggregates],
         "trials": [r.to_yaml() for r in results],
         WALL_KEY: wall,
     }
+
+
+def bench_options(spec: BenchSpec, *, dry_run: bool = False, trial_timeout_s: float | None = None) -> dict[str, Any]:
+    """The ``options`` of bench.yaml: what decides the results (the journal's fingerprint holds them too)."""
+    return {**spec.to_yaml(), "dry_run": dry_run, "trial_timeout_s": trial_timeout_s}
 
 
 def strip_wall(doc: Any) -> Any:
@@ -89,12 +98,13 @@ def strip_wall(doc: Any) -> Any:
 
 def markdown_report(spec: BenchSpec, results: Sequence[TrialResult], aggregates: Sequence[Aggregate], *,
                     wall_time_s: float, jobs: int, plots: Sequence[Path] = (), relative_to: Path | None = None,
-                    dry_run: bool = False) -> str:
+                    dry_run: bool = False, executor: str | None = None) -> str:
     """The report: the headline table, the per-(scenario, planner) statistics, the failures, the plots.
 
     Args:
         dry_run: Say that the trials were synthetic, not physics.
         plots: PNG files to link.
+        executor: What ran the trials (e.g. ``"dask local cluster"``), or ``None``.
         relative_to: Folder the report is written to (plot links are made relative to it).
     """
     planners = [p for p in PLANNERS if p in spec.planners]
@@ -104,7 +114,8 @@ def markdown_report(spec: BenchSpec, results: Sequence[TrialResult], aggregates:
         "",
         f"{len(results)} trials: scenarios {', '.join(spec.scenarios)}; seeds {format_seeds(spec.seeds)}; "
         f"lighting {', '.join(spec.lighting)}; planners {', '.join(planners)}. "
-        f"**{len(failed)} failed.** Wall time {wall_time_s:.0f} s with {jobs} worker process{'es' if jobs > 1 else ''}.",
+        f"**{len(failed)} failed.** Wall time {wall_time_s:.0f} s with {jobs} worker process{'es' if jobs > 1 else ''}"
+        + (f" ({executor})." if executor else "."),
         "",
         "Task time is simulated time from the first motion to the last release, scored in physics, under the same "
         "maximum joint speed and acceleration for every planner. The lower bound is, between consecutive gripper "

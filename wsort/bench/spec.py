@@ -9,6 +9,7 @@ from wsort.errors import InputError
 from wsort.motion.baselines import PLANNERS  # the order of every table
 
 MAX_SEED = 2**31 - 1
+DEFAULT_ROBOT = "wx250s"  # the robot of data/cell.yaml: today's only one
 
 
 @dataclass(frozen=True, order=True)
@@ -20,17 +21,20 @@ class Trial:
         seed: Seed of the scenario's random placement and of the image noise.
         lighting: Lighting preset from data/lighting.yaml.
         planner: ``"wsort"`` or a baseline, ``"stop-and-go"`` or ``"moveit-defaults"``.
+        robot: Robot name (data/robots/); it must be the cell's robot (a bench over several robots is to come).
     """
 
     scenario: str
     seed: int
     lighting: str
     planner: str
+    robot: str = DEFAULT_ROBOT
 
     @property
     def label(self) -> str:
-        """``"ABC seed 3 neutral wsort"``."""
-        return f"{self.scenario} seed {self.seed} {self.lighting} {self.planner}"
+        """``"ABC seed 3 neutral wsort"`` (the robot named only when it is not :data:`DEFAULT_ROBOT`)."""
+        text = f"{self.scenario} seed {self.seed} {self.lighting} {self.planner}"
+        return text if self.robot == DEFAULT_ROBOT else f"{text} {self.robot}"
 
 
 @dataclass(frozen=True)

@@ -15,42 +15,55 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from wsort.bench.spec import Trial
+from wsort.bench.faults import Fault, faults_from_env
+from wsort.bench.inputs import InputFile
+from wsort.bench.spec import DEFAULT_ROBOT, Trial
 
 if TYPE_CHECKING:
     from wsort.sortrun import SortResult
 
 
 @dataclass(frozen=True)
-class JointLogRequest:
-    """Write the joint log CSV of one trial (for the joint-velocity plot).
-
-    Attributes:
-        trial: The trial whose log to write.
-        path: Where to write it (``t,<joint names>,gripper``, one row per simulation step).
-    """
-
-    trial: Trial
-    path: Path
-
-
-@dataclass(frozen=True)
 class TrialSettings:
-    """What every trial of a bench shares (sent to each worker with the trial).
+    """What every trial of a bench shares, sent to each worker with the trials: data, not local paths.
 
     Attributes:
-        cell_path: Cell description (``None``: data/cell.yaml).
-        vision_path: HSV thresholds (``None``: calib/vision.yaml).
-        calibration_path: Pixel -> table calibration (``None``: calib/calibration.yaml).
+        cell: The cell file's contents (``None``: the data/cell.yaml shipped with wsort on the worker).
+        vision: The HSV thresholds' contents (``None``: the worker's calib/vision.yaml).
+        calibration: The calibration's contents (``None``: the worker's calib/calibration.yaml).
         cubes: Cube count of the random scenario (``None``: the scenario's own).
-        joint_log: Write one trial's joint log, or ``None``.
+        log_trial: The trial whose joint log comes back with its result (for the joint-velocity plot), or ``None``.
+        faults: Injected faults (:mod:`wsort.bench.faults`); ``None``: those of ``WSORT_BENCH_INJECT_FAULT`` where
+            the bench starts (:func:`~wsort.bench.runner.run_trials` reads it there).
     """
 
-    cell_path: Path | None = None
-    vision_path: Path | None = None
-    calibration_path: Path | None = None
+    cell: InputFile | None = None
+    vision: InputFile | None = None
+    calibration: InputFile | None = None
     cubes: int | None = None
-    joint_log: JointLogRequest | None = None
+    log_trial: Trial | None = None
+    faults: tuple[Fault, ...] | None = None
+
+    @classmethod
+    def from_files(cls, *, cell_path: Path | None = None, vision_path: Path | None = None,
+                   calibration_path: Path | None = None, cubes: int | None = None,
+                   log_trial: Trial | None = None) -> TrialSettings:
+        """Read the input files here, defaults included (data/cell.yaml, calib/vision.yaml, calib/calibration.yaml).
+
+        Raises:
+            InputError: A file cannot be read; names the option (``--cell``, ``--vision``, ``--calib``).
+        """
+        from wsort.resources import calib_path, data_path
+
+        return cls(cell=InputFile.read(cell_path or data_path("cell.yaml"), "--cell"),
+                   vision=InputFile.read(vision_path or calib_path("vision.yaml"), "--vision"),
+                   calibration=InputFile.read(calibration_path or calib_path("calibration.yaml"), "--calib"),
+                   cubes=cubes, log_trial=log_trial, faults=faults_from_env())
+
+    def digests(self) -> dict[str, str | None]:
+        """SHA-256 of each input file's contents (``None`` where not given)."""
+        return {"cell": self.cell.digest if self.cell else None, "vision": self.vision.digest if self.vision else None,
+                "calibration": self.calibration.digest if self.calibration else None}
 
 
 @dataclass(frozen=True)
@@ -77,6 +90,9 @@ class TrialResult:
         wall_time_s: Real time of the trial [s] (wall clock).
         planning_ms: Planning time of every move [ms] (wall clock).
         worker_pid: Process that ran the trial.
+        worker: ``host:pid`` of the process that ran the trial (a cluster has many hosts).
+        joint_log_csv: The joint log (CSV text of :meth:`~wsort.robot.JointLog.to_csv`) of the trial named by
+            :attr:`TrialSettings.log_trial`, else ``None``.
     """
 
     trial: Trial
@@ -97,6 +113,8 @@ class TrialResult:
     wall_time_s: float = field(default=0.0, compare=False)
     planning_ms: tuple[float, ...] = field(default=(), compare=False)
     worker_pid: int = field(default=0, compare=False)
+    worker: str = field(default="", compare=False)
+    joint_log_csv: str | None = field(default=None, compare=False, repr=False)
 
     @property
     def failed(self) -> bool:
@@ -148,7 +166,7 @@ class TrialResult:
         """Plain data: deterministic figures, then the wall-clock ones under ``wall``."""
         return {
             "scenario": self.trial.scenario, "seed": self.trial.seed, "lighting": self.trial.lighting,
-            "planner": self.trial.planner, "success": self.success, "sorted": self.sorted_count,
+            "planner": self.trial.planner, "robot": self.trial.robot, "success": self.success, "sorted": self.sorted_count,
             "cubes": self.cube_count, "task_time_s": rounded(self.task_time_s, 4), "lower_bound_s": rounded(self.lower_bound_s, 4),
             "ratio": rounded(self.ratio, 4), "picks": self.picks, "retries": self.retries,
             "detection_error_mm": {"mean": rounded(self.detection_error_mean_mm, 3), "max": rounded(self.detection_error_max_mm, 3)},
@@ -165,17 +183,29 @@ TrialFn = Callable[[Trial, TrialSettings], TrialResult]
 
 
 def run_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
-    """The real trial: :func:`~wsort.sortrun.run_sort` in this process's own headless PyBullet client."""
+    """The real trial: :func:`~wsort.sortrun.run_sort` in this process's own headless PyBullet client.
+
+    The input files are loaded from the contents the settings carry (:func:`~wsort.bench.inputs.load_inputs`).
+    """
+    import dataclasses
+
+    from wsort.bench.inputs import load_inputs
     from wsort.config import load_cell
     from wsort.motion.baselines import planner_options
     from wsort.sortrun import run_sort
 
-    log = settings.joint_log
-    res = run_sort(load_cell(settings.cell_path), trial.scenario, seed=trial.seed, cubes=settings.cubes,
-                   lighting=trial.lighting, vision_path=settings.vision_path,
-                   calibration_path=settings.calibration_path, planner=planner_options(trial.planner),
-                   log_path=log.path if log is not None and log.trial == trial else None)
-    return TrialResult.from_sort_result(trial, res)
+    inputs = load_inputs(settings.cell, settings.vision, settings.calibration)
+    cell = inputs.cell if inputs.cell is not None else load_cell()
+    if trial.robot != cell.robot.name:
+        raise ValueError(f"the trial's robot is {trial.robot!r} but the cell's is {cell.robot.name!r}")
+    logs: list[str] = []
+    res = run_sort(cell, trial.scenario, seed=trial.seed, cubes=settings.cubes, lighting=trial.lighting,
+                   vision=inputs.vision, calibration=inputs.calibration,
+                   calibration_path=settings.calibration.name if settings.calibration else None,
+                   planner=planner_options(trial.planner),
+                   on_log=(lambda log: logs.append(log.to_csv())) if settings.log_trial == trial else None)
+    result = TrialResult.from_sort_result(trial, res)
+    return dataclasses.replace(result, joint_log_csv=logs[0]) if logs else result
 
 
 SYNTHETIC_SLOWDOWN = {"wsort": 1.25, "stop-and-go": 1.9, "moveit-defaults": 14.0}  # task time / lower bound
@@ -200,8 +230,9 @@ def synthetic_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
                        sim_time_s=task + 0.5, wall_time_s=0.01, planning_ms=(1.0,) * (2 * cubes))
 
 
-def _key(trial: Trial) -> tuple[str, int, str, str]:
-    return (trial.scenario, trial.seed, trial.lighting, trial.planner)
+def _key(trial: Trial) -> tuple[object, ...]:
+    key: tuple[object, ...] = (trial.scenario, trial.seed, trial.lighting, trial.planner)
+    return key if trial.robot == DEFAULT_ROBOT else (*key, trial.robot)
 
 
 def rounded(value: float, digits: int) -> float | None:

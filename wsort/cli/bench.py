@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import bisect
+import math
+import statistics
 import time
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
@@ -14,9 +17,9 @@ from wsort.cli.app import app, console
 from wsort.cli.options import CellFile, Cubes
 
 if TYPE_CHECKING:
-    from collections.abc import Sequence
+    from collections.abc import Callable, Mapping, Sequence
 
-    from wsort.bench import Aggregate, Trial, TrialFn, TrialResult, TrialSettings
+    from wsort.bench import Aggregate, Journal, Trial, TrialExecutor, TrialFn, TrialResult, TrialSettings
 
 DEFAULT_SCENARIOS = "ABC,BCD,E,random"
 
@@ -29,7 +32,12 @@ def bench(
     planners: Annotated[str, typer.Option("--planners", help="Comma list of: wsort, stop-and-go, moveit-defaults.")] = "wsort,stop-and-go,moveit-defaults",
     moveit_seeds: Annotated[str | None, typer.Option("--moveit-seeds", help="Seeds of the MoveIt-defaults baseline (10x the physics of a run): a subset of --seeds, or 'all' (default: the first seed).")] = None,
     cubes: Cubes = None,
-    jobs: Annotated[int | None, typer.Option("--jobs", "-j", min=1, help="Worker processes (default: the number of cores); results do not depend on it.")] = None,
+    jobs: Annotated[int | None, typer.Option("--jobs", "-j", min=1, help="Worker processes of the local pool or of --cluster local (default: the number of cores); results do not depend on it.")] = None,
+    cluster: Annotated[str | None, typer.Option("--cluster", help="Run the trials on a Dask cluster: its scheduler's address (tcp://host:8786), or 'local' for a LocalCluster on 127.0.0.1 (needs wsort[cluster]).")] = None,
+    scheduler_file: Annotated[Path | None, typer.Option("--scheduler-file", help="Run the trials on the Dask cluster of this scheduler file (dask scheduler --scheduler-file).")] = None,
+    trial_timeout: Annotated[float | None, typer.Option("--trial-timeout", min=0.001, help="Wall-clock limit of one trial [s]; a trial past it is recorded as timed out (default: 20x its expected time, at least 60 s).")] = None,
+    resume: Annotated[bool, typer.Option("--resume", help="Continue an interrupted bench from its journal (none there: start it).")] = False,
+    journal: Annotated[Path | None, typer.Option("--journal", help="Where finished trials are appended as they end (default: the --out file's name + .journal).")] = None,
     out: Annotated[Path, typer.Option("--out", "-o", help="Every trial and the aggregates (YAML).")] = Path("bench.yaml"),
     report: Annotated[Path | None, typer.Option("--report", help="Markdown report with the tables.")] = Path("bench.md"),
     plots: Annotated[Path | None, typer.Option("--plots", help="Folder for the PNG plots (created if missing).")] = None,
@@ -40,87 +48,174 @@ def bench(
 ) -> None:
     """Run the competition: each planner on the same trials, task time against the lower bound, side by side.
 
-    Exit code 0 when no trial failed, 1 when any did (crashed or left a cube unsorted), 2 for bad input.
+    Exit code 0 when no trial failed, 1 when any did (crashed, timed out or left a cube unsorted), 2 for bad
+    input, 130 / 143 when interrupted by SIGINT / SIGTERM (the finished trials stay in the journal: --resume).
     """
     import datetime
     import tempfile
 
     from wsort.bench import (
-        JointLogRequest,
+        BenchInterrupted,
+        Journal,
         TrialSettings,
         aggregate,
         bench_document,
         default_jobs,
+        default_timeout_s,
+        expected_trial_s,
+        interrupts_raise,
         make_spec,
         markdown_report,
         run_trial,
         synthetic_trial,
     )
     from wsort.bench.plots import write_plots
+    from wsort.bench.report import bench_options
+    from wsort.calibration import load_calibration
     from wsort.config import atomic_write_text, lighting_names, load_cell, load_scenarios, write_yaml
     from wsort.errors import InputError
+    from wsort.vision import load_vision
 
     cell = load_cell(cell_file)
     scns = load_scenarios(cell)
     spec = make_spec(scenarios=scenarios, seeds=seeds, lighting=lighting, planners=planners, moveit_seeds=moveit_seeds,
                      cubes=cubes, known_scenarios=list(scns), known_lighting=lighting_names(),
                      fixed_scenarios=[n for n, sc in scns.items() if sc.mode != "random"])
+    if cluster is not None and scheduler_file is not None:
+        raise InputError("--cluster and --scheduler-file: give one of the two")
+    if scheduler_file is not None and not scheduler_file.is_file():
+        raise InputError(f"--scheduler-file: {scheduler_file} is not a file")
+    remote = scheduler_file is not None or (cluster is not None and cluster != "local")
+    if remote and jobs is not None:
+        raise InputError("--jobs: sets the workers of this machine; a Dask cluster's are its own (dask worker --nworkers N)")
     if plots is not None:
         if plots.exists() and not plots.is_dir():
             raise InputError(f"--plots: {plots} is not a folder")
         plots.mkdir(parents=True, exist_ok=True)
-    for option, path in (("--out", out), ("--report", report)):
+    journal_path = journal if journal is not None else out.with_name(out.name + ".journal")
+    for option, path in (("--out", out), ("--report", report), ("--journal", journal_path)):
         if path is not None and not path.parent.is_dir():
             raise InputError(f"{option}: folder {path.parent} does not exist")
+    if journal_path.resolve() in {out.resolve(), report.resolve() if report else None}:
+        raise InputError(f"--journal: {journal_path} is also an output (--out or --report)")
     n_jobs = jobs if jobs is not None else default_jobs()
     trials = spec.trials()
+    log_trial = next((t for t in trials if t.planner == "wsort"), trials[0]) if plots is not None else None
+    settings = TrialSettings.from_files(cell_path=cell_file, vision_path=vision, calibration_path=calib, cubes=cubes,
+                                        log_trial=log_trial)
+    load_vision(settings.vision.name if settings.vision else "")  # bad input: one line now, not in every trial
+    load_calibration(settings.calibration.name if settings.calibration else "")
+
+    def timeout_of(trial: Trial) -> float:
+        return trial_timeout if trial_timeout is not None else default_timeout_s(trial, cubes=cubes, dry_run=dry_run)
+
+    fingerprint = {**bench_options(spec, dry_run=dry_run, trial_timeout_s=trial_timeout),
+                   **{f"{name} file": digest for name, digest in settings.digests().items()}}
+    book, finished = Journal.open(journal_path, fingerprint, resume=resume)
+    if resume:
+        console.print(f"resuming from [bold]{journal_path}[/]: {len(finished)} of {len(trials)} trials finished",
+                      soft_wrap=True)
+    trial_fn = synthetic_trial if dry_run else run_trial
+    expected = statistics.median(expected_trial_s(t, cubes=cubes, dry_run=dry_run) for t in trials)
 
     with tempfile.TemporaryDirectory(prefix="wsort-bench-") as tmp:
-        log_req = None
-        if plots is not None:
-            log_trial = next((t for t in trials if t.planner == "wsort"), trials[0])
-            log_req = JointLogRequest(log_trial, Path(tmp) / "joint_log.csv")
-        settings = TrialSettings(cell_path=cell_file, vision_path=vision, calibration_path=calib, cubes=cubes,
-                                 joint_log=log_req)
         t0 = time.perf_counter()
-        results = _run_with_progress(trials, settings, n_jobs, synthetic_trial if dry_run else run_trial)
+        try:
+            with interrupts_raise():
+                try:
+                    executor = _executor(cluster, scheduler_file, n_jobs)
+                    with executor:
+                        results = _run_with_progress(trials, finished, settings, trial_fn, executor, timeout_of,
+                                                     expected, book, spec.planners[0])
+                        workers = executor.workers()
+                finally:
+                    book.close()
+        except BenchInterrupted as exc:
+            raise _interrupted(exc, book.path, len(trials)) from None
         wall_time_s = time.perf_counter() - t0
         aggregates = aggregate(results)
         pngs: list[Path] = []
         if plots is not None:
-            pngs = write_plots(results, plots, joint_log=log_req.path if log_req else None,
-                               joint_log_trial=log_req.trial if log_req else None,
-                               velocity_limits=cell.limits.velocity)
+            log_result = next((r for r in results if r.trial == log_trial and r.joint_log_csv), None)
+            log_path = Path(tmp) / "joint_log.csv"
+            if log_result is not None and log_result.joint_log_csv is not None:
+                log_path.write_text(log_result.joint_log_csv, encoding="utf-8")
+            pngs = write_plots(results, plots, joint_log=log_path if log_result else None,
+                               joint_log_trial=log_trial, velocity_limits=cell.limits.velocity)
 
     wall = {"date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"), "jobs": n_jobs,
+            "executor": executor.describe(), "workers": workers, "resumed_trials": len(finished),
             "wall_time_s": round(wall_time_s, 2),
             "outputs": {"out": str(out), "report": str(report) if report else None,
                         "plots": [str(p) for p in pngs]}}
-    doc = bench_document(spec, results, aggregates, wall, dry_run=dry_run)
+    doc = bench_document(spec, results, aggregates, wall, dry_run=dry_run, trial_timeout_s=trial_timeout)
     write_yaml(out, doc, header="wsort bench: every trial and the aggregates (physics-scored)\n"
                                 "keys named 'wall' hold what varies between identical runs (wall clock, jobs, date)")
     if report is not None:
         folder = report.parent.resolve()
-        atomic_write_text(report, markdown_report(spec, results, aggregates, wall_time_s=wall_time_s, jobs=n_jobs,
+        atomic_write_text(report, markdown_report(spec, results, aggregates, wall_time_s=wall_time_s, jobs=workers,
                                                   plots=[p.resolve() for p in pngs], relative_to=folder,
-                                                  dry_run=dry_run))
+                                                  dry_run=dry_run, executor=executor.describe()))
+    book.remove()  # its trials are in the outputs now
     _summary(aggregates, results)
     console.print(f"wrote [bold]{out}[/]" + (f", {report}" if report else "")
                   + (f", {len(pngs)} plots in {plots}" if plots is not None else "")
-                  + f" ({wall_time_s:.0f} s wall, {n_jobs} jobs)")
+                  + f" ({wall_time_s:.0f} s wall, {workers} workers, {executor.describe()})")
     raise typer.Exit(1 if any(r.failed for r in results) else 0)
 
 
-def _run_with_progress(trials: Sequence[Trial], settings: TrialSettings, jobs: int,
-                       trial_fn: TrialFn) -> tuple[TrialResult, ...]:
-    """Run the trials under a progress bar; print each failure as it arrives."""
+def _executor(cluster: str | None, scheduler_file: Path | None, jobs: int) -> TrialExecutor:
+    """The local pool, or a Dask executor for ``--cluster`` / ``--scheduler-file``."""
+    from wsort.bench import LocalPoolExecutor
+
+    if cluster is None and scheduler_file is None:
+        return LocalPoolExecutor(jobs=jobs)
+    from wsort.bench.dask_cluster import DaskExecutor
+
+    return DaskExecutor(address=cluster, scheduler_file=str(scheduler_file) if scheduler_file else None,
+                        local_workers=jobs)
+
+
+def _interrupted(exc: BaseException, journal: Path, total: int) -> typer.Exit:
+    """The one line of an interrupted bench, and its exit (128 + the signal)."""
+    from wsort.bench import BenchInterrupted
+    from wsort.cli.app import err_console
+
+    assert isinstance(exc, BenchInterrupted)
+    kept = max(0, sum(1 for _ in journal.open("rb")) - 1) if journal.exists() else 0
+    err_console.print(f"[bold red]interrupted[/] by {exc.name}: {kept} of {total} trials finished, kept in {journal}; "
+                      "run the same command with --resume to continue", highlight=False, soft_wrap=True)
+    return typer.Exit(exc.exit_code)
+
+
+def _run_with_progress(trials: Sequence[Trial], finished: Mapping[Trial, TrialResult], settings: TrialSettings,
+                       trial_fn: TrialFn, executor: TrialExecutor, timeout_of: Callable[[Trial], float],
+                       expected_s: float, journal: Journal, ratio_planner: str) -> tuple[TrialResult, ...]:
+    """Run the trials under a progress bar; print each failure as it arrives.
+
+    The bar shows trials done, failed and remaining, the ETA, the median ratio (task time / lower bound) of
+    ``ratio_planner``'s successful trials so far and, on a cluster, its number of workers.
+    """
     from wsort.bench import run_trials
 
-    failed = 0
-    columns = (TextColumn("[bold]bench[/]"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[failed]}"),
-               TimeElapsedColumn(), TimeRemainingColumn(), TextColumn("{task.description}"))
+    on_cluster = executor.describe() != "local pool"
+    ratios = sorted(r.ratio for r in finished.values() if r.trial.planner == ratio_planner and not r.failed)
+    failed = sum(r.failed for r in finished.values())
+    columns = (TextColumn("[bold]bench[/]"), BarColumn(), MofNCompleteColumn(), TextColumn("done"),
+               TextColumn("{task.fields[failed]}"), TextColumn("{task.fields[left]} left"), TimeElapsedColumn(), TextColumn("ETA"),
+               TimeRemainingColumn(), TextColumn("{task.fields[ratio]}"), TextColumn("{task.fields[workers]}"),
+               TextColumn("{task.description}"))
+
+    def fields() -> dict[str, Any]:
+        median = ratios[len(ratios) // 2] if len(ratios) % 2 else (
+            (ratios[len(ratios) // 2 - 1] + ratios[len(ratios) // 2]) / 2 if ratios else None)
+        return {"failed": f"[red]{failed} failed[/]" if failed else "0 failed",
+                "ratio": f"median {ratio_planner}/bound {median:.3f}" if median is not None else "",
+                "workers": f"{executor.workers()} workers" if on_cluster else ""}
+
     with Progress(*columns, console=console, transient=True) as progress:
-        task = progress.add_task("", total=len(trials), failed="")
+        task = progress.add_task("", total=len(trials), completed=len(finished), left=len(trials) - len(finished),
+                                 **fields())
 
         def on_result(res: TrialResult) -> None:
             nonlocal failed
@@ -128,15 +223,20 @@ def _run_with_progress(trials: Sequence[Trial], settings: TrialSettings, jobs: i
                 failed += 1
                 why = res.error or f"{res.sorted_count}/{res.cube_count} sorted"
                 progress.console.print(f"[red]failed:[/] {res.trial.label}: {why}", highlight=False)
-            progress.update(task, advance=1, description=res.trial.label,
-                            failed=f"[red]{failed} failed[/]" if failed else "")
+            elif res.trial.planner == ratio_planner and math.isfinite(res.ratio):
+                bisect.insort(ratios, res.ratio)
+            done = int(progress.tasks[0].completed) + 1
+            progress.update(task, advance=1, description=res.trial.label, left=len(trials) - done, **fields())
 
-        return run_trials(trials, trial_fn=trial_fn, settings=settings, jobs=jobs, on_result=on_result)
+        def on_tick() -> None:
+            progress.update(task, **fields())
+
+        return run_trials(trials, trial_fn=trial_fn, settings=settings, executor=executor, timeout_s=timeout_of,
+                          expected_s=expected_s, journal=journal, finished=finished, on_result=on_result,
+                          on_tick=on_tick)
 
 
 def _summary(aggregates: tuple[Aggregate, ...], results: tuple[TrialResult, ...]) -> None:
-    import math
-
     from wsort.bench.report import PLANNER_TITLES, headline
     from wsort.bench.spec import PLANNERS
 
