@@ -143,3 +143,24 @@ def test_cli_physics_trial_same_on_cluster_and_local_pool_with_plots(cluster: An
     assert trial["ratio"] >= 1.0 and trial["task_time_s"] >= trial["lower_bound_s"] > 0
     assert trial["wall"]["wall_time_s"] > 0 and trial["wall"]["planning_ms_per_pick"] > 0
     assert strip_wall(docs[0]) == strip_wall(docs[1])
+
+
+def test_resume_on_the_cluster_runs_only_the_missing_trials(cluster: Any, tmp_path: Path) -> None:
+    from wsort.bench import Journal
+
+    trials = [Trial("random", seed, "neutral", p) for seed in range(5) for p in ("wsort", "stop-and-go")]
+    ref = [synthetic_trial(t, TrialSettings()) for t in trials]
+    book, _ = Journal.open(tmp_path / "j", {"k": 1}, resume=False)
+    for r in ref[:3]:  # what an interrupted bench had journaled
+        book.append(r)
+    book.close()
+    book, finished = Journal.open(tmp_path / "j", {"k": 1}, resume=True)
+    ran: list[Trial] = []
+    with DaskExecutor(address=cluster.scheduler_address) as ex:
+        out = run_trials(trials, trial_fn=synthetic_trial, executor=ex, journal=book, finished=finished,
+                         on_result=lambda r: ran.append(r.trial))
+    book.close()
+    assert sorted(ran) == sorted(trials[3:])
+    assert [strip_wall(r.to_yaml()) for r in out] == [strip_wall(r.to_yaml()) for r in ref]
+    _, journaled = Journal.open(tmp_path / "j", {"k": 1}, resume=True)
+    assert sorted(journaled) == sorted(trials)

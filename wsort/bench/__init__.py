@@ -3,7 +3,7 @@
 from wsort.bench.aggregate import ALL_SCENARIOS, Aggregate, Stats, aggregate, percentile
 from wsort.bench.attempt import WORKER_DIED, Job, execute, run_batch, timeout_error
 from wsort.bench.budget import batch_size, default_timeout_s, expected_trial_s
-from wsort.bench.executor import TrialExecutor
+from wsort.bench.executor import ExecutorError, TrialExecutor
 from wsort.bench.faults import FAULT_ENV, InjectedFault, parse_faults
 from wsort.bench.guard import TrialTimeout, call_with_timeout
 from wsort.bench.inputs import InputFile
@@ -33,6 +33,7 @@ __all__ = [
     "Aggregate",
     "BenchInterrupted",
     "BenchSpec",
+    "ExecutorError",
     "InjectedFault",
     "InputFile",
     "Job",

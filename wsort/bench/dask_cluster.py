@@ -29,9 +29,9 @@ from typing import Any
 
 from wsort.bench.attempt import WORKER_DIED, Job, run_batch
 from wsort.bench.budget import batch_size
-from wsort.bench.executor import TICK_S, TrialExecutor
+from wsort.bench.executor import TICK_S, ExecutorError, TrialExecutor
 from wsort.bench.trial import TrialFn, TrialResult, TrialSettings
-from wsort.errors import InputError, WsortError
+from wsort.errors import InputError
 
 log = logging.getLogger(__name__)
 
@@ -44,7 +44,7 @@ WORKER_ENV = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THRE
 INSTALL_HINT = "pip install 'wsort[cluster]'"
 
 
-class ClusterError(WsortError):
+class ClusterError(ExecutorError):
     """The Dask cluster cannot be reached or was lost."""
 
 

@@ -20,10 +20,15 @@ from types import TracebackType
 
 from wsort.bench.attempt import Job
 from wsort.bench.trial import TrialFn, TrialResult, TrialSettings
+from wsort.errors import WsortError
 
 WORKER_DEATH_ATTEMPTS = 3  # runs of a trial whose worker died each time before it is reported (Dask's default
 # distributed.scheduler.allowed-failures = 3 gives a cluster's batches 4 runs, then each trial of it 4 alone)
 TICK_S = 0.5  # [s] how often a waiting executor calls ``on_tick`` (progress refresh; interrupts are seen sooner)
+
+
+class ExecutorError(WsortError):
+    """An executor cannot run trials at all (its workers cannot start, its cluster was lost)."""
 
 
 class TrialExecutor(ABC):

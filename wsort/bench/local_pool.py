@@ -26,7 +26,7 @@ from typing import Any
 
 from wsort.bench.attempt import WORKER_DIED, Job, attempt, timeout_error
 from wsort.bench.budget import batch_size
-from wsort.bench.executor import TICK_S, WORKER_DEATH_ATTEMPTS, TrialExecutor
+from wsort.bench.executor import TICK_S, WORKER_DEATH_ATTEMPTS, ExecutorError, TrialExecutor
 from wsort.bench.guard import STOP_GRACE_S
 from wsort.bench.spec import Trial
 from wsort.bench.trial import TrialFn, TrialResult, TrialSettings
@@ -164,8 +164,8 @@ class LocalPoolExecutor(TrialExecutor):
         else:
             self._failed_starts += 1
             if self._failed_starts >= WORKER_DEATH_ATTEMPTS:
-                raise RuntimeError(f"local pool: {self._failed_starts} worker processes in a row exited before "
-                                   f"running a trial (exit code {w.process.exitcode})")
+                raise ExecutorError(f"local pool: {self._failed_starts} worker processes in a row exited before "
+                                    f"running a trial (exit code {w.process.exitcode})")
         if w.batch and w.started is not None:  # it died while running this trial
             job = w.batch.popleft()
             deaths[job.trial] = deaths.get(job.trial, 0) + 1
