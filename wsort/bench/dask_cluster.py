@@ -18,9 +18,11 @@ is split into one task per trial, so the trial that kills its workers is found a
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import queue
 import shutil
+import signal
 import tempfile
 import time
 import uuid
@@ -46,6 +48,16 @@ INSTALL_HINT = "pip install 'wsort[cluster]'"
 
 class ClusterError(ExecutorError):
     """The Dask cluster cannot be reached or was lost."""
+
+
+def dask_setup(worker: Any) -> None:
+    """Dask's preload hook, run in each worker process of a local cluster: ignore SIGINT.
+
+    A Ctrl-C goes to the terminal's whole process group; the bench's process handles it and shuts the
+    cluster down, so the workers must not die of it first (each printing a ``KeyboardInterrupt`` traceback).
+    """
+    with contextlib.suppress(ValueError):  # not the main thread: nothing to do
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
 def _import_distributed() -> Any:
@@ -86,7 +98,8 @@ class DaskExecutor(TrialExecutor):
                     self._cluster = distributed.LocalCluster(
                         n_workers=local_workers, threads_per_worker=1, processes=True, host=LOOPBACK,
                         dashboard_address=None, scheduler_kwargs={"dashboard_address": f"{LOOPBACK}:0"},
-                        local_directory=self._tmp, silence_logs=logging.CRITICAL, env=dict(WORKER_ENV))
+                        local_directory=self._tmp, silence_logs=logging.CRITICAL, env=dict(WORKER_ENV),
+                        preload=[__name__])  # dask_setup below
                 self._client = distributed.Client(self._cluster, set_as_default=False)
             elif scheduler_file is not None:
                 self._client = distributed.Client(scheduler_file=scheduler_file, timeout=CONNECT_TIMEOUT_S,
