@@ -8,11 +8,11 @@ from pathlib import Path
 
 import pytest
 import yaml
-from wsort.sim.capture import capture_sim
 
 from wsort.camera import Frame
 from wsort.config import Cell, load_cell
 from wsort.errors import ConfigError
+from wsort.sim.capture import capture_sim
 from wsort.vision import (
     ColorRange,
     VisionConfig,

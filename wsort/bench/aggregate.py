@@ -13,7 +13,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from wsort.bench.spec import PLANNERS
+from wsort.bench.spec import DEFAULT_ROBOT, PLANNERS
 from wsort.bench.trial import TrialResult, rounded
 
 ALL_SCENARIOS = "all"  # the scenario name of the aggregate over every scenario
@@ -128,18 +128,24 @@ class Aggregate:
         }
 
 
+def scenario_label(result: TrialResult) -> str:
+    """A trial's scenario as the tables name it: ``ABC``, or ``ABC ur5`` for a robot other than the default."""
+    t = result.trial
+    return t.scenario if t.robot == DEFAULT_ROBOT else f"{t.scenario} {t.robot}"
+
+
 def aggregate(results: Sequence[TrialResult]) -> tuple[Aggregate, ...]:
     """Aggregates per (scenario, planner) in order of first appearance, then per planner over every scenario.
 
     The over-every-scenario rows (scenario :data:`ALL_SCENARIOS`) are added only with more than one scenario.
     """
-    scenarios = list(dict.fromkeys(r.trial.scenario for r in results))
+    scenarios = list(dict.fromkeys(scenario_label(r) for r in results))
     planners = [p for p in PLANNERS if any(r.trial.planner == p for r in results)]
     planners += sorted({r.trial.planner for r in results} - set(planners))
     out = []
     for scenario in scenarios:
         for planner in planners:
-            group = [r for r in results if r.trial.scenario == scenario and r.trial.planner == planner]
+            group = [r for r in results if scenario_label(r) == scenario and r.trial.planner == planner]
             if group:
                 out.append(Aggregate.of(scenario, planner, group))
     if len(scenarios) > 1:

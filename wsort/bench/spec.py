@@ -9,6 +9,7 @@ from wsort.errors import InputError
 from wsort.motion.baselines import PLANNERS  # the order of every table
 
 MAX_SEED = 2**31 - 1
+DEFAULT_ROBOT = "wx250s"  # the robot of data/cell.yaml: today's only one
 
 
 @dataclass(frozen=True, order=True)
@@ -20,17 +21,20 @@ class Trial:
         seed: Seed of the scenario's random placement and of the image noise.
         lighting: Lighting preset from data/lighting.yaml.
         planner: ``"wsort"`` or a baseline, ``"stop-and-go"`` or ``"moveit-defaults"``.
+        robot: Robot name (data/robots/).
     """
 
     scenario: str
     seed: int
     lighting: str
     planner: str
+    robot: str = DEFAULT_ROBOT
 
     @property
     def label(self) -> str:
-        """``"ABC seed 3 neutral wsort"``."""
-        return f"{self.scenario} seed {self.seed} {self.lighting} {self.planner}"
+        """``"ABC seed 3 neutral wsort"`` (the robot named only when it is not :data:`DEFAULT_ROBOT`)."""
+        text = f"{self.scenario} seed {self.seed} {self.lighting} {self.planner}"
+        return text if self.robot == DEFAULT_ROBOT else f"{text} {self.robot}"
 
 
 @dataclass(frozen=True)
@@ -45,6 +49,7 @@ class BenchSpec:
         moveit_seeds: Seeds on which the MoveIt-defaults baseline runs (it costs ~10x the physics of a run);
             a subset of ``seeds``.
         cubes: Cube count of the random scenario (``None``: the scenario's own).
+        robots: The robots, each running every trial (robot folder names).
     """
 
     scenarios: tuple[str, ...]
@@ -54,6 +59,7 @@ class BenchSpec:
     moveit_seeds: tuple[int, ...] = ()
     cubes: int | None = None
     fixed_scenarios: tuple[str, ...] = ()
+    robots: tuple[str, ...] = (DEFAULT_ROBOT,)
 
     def trials(self) -> tuple[Trial, ...]:
         """Every trial, in a fixed order: scenario, lighting, seed, planner (the order of every output).
@@ -62,14 +68,15 @@ class BenchSpec:
         so it runs with the first seed only.
         """
         out = []
-        for scenario in self.scenarios:
-            seeds = self.seeds[:1] if scenario in self.fixed_scenarios else self.seeds
-            for lighting in self.lighting:
-                for seed in seeds:
-                    for planner in self.planners:
-                        if planner == "moveit-defaults" and seed not in self.moveit_seeds:
-                            continue
-                        out.append(Trial(scenario, seed, lighting, planner))
+        for robot in self.robots:
+            for scenario in self.scenarios:
+                seeds = self.seeds[:1] if scenario in self.fixed_scenarios else self.seeds
+                for lighting in self.lighting:
+                    for seed in seeds:
+                        for planner in self.planners:
+                            if planner == "moveit-defaults" and seed not in self.moveit_seeds:
+                                continue
+                            out.append(Trial(scenario, seed, lighting, planner, robot))
         return tuple(out)
 
     def to_yaml(self) -> dict[str, object]:
@@ -140,7 +147,8 @@ def parse_names(text: str, option: str, known: Sequence[str]) -> tuple[str, ...]
 
 def make_spec(*, scenarios: str, seeds: str, lighting: str = "neutral", planners: str = ",".join(PLANNERS),
               moveit_seeds: str | None = None, cubes: int | None = None, known_scenarios: Sequence[str],
-              known_lighting: Sequence[str], fixed_scenarios: Sequence[str] = ()) -> BenchSpec:
+              known_lighting: Sequence[str], fixed_scenarios: Sequence[str] = (),
+              robots: Sequence[str] | None = None) -> BenchSpec:
     """Validate the command-line options of a bench into a :class:`BenchSpec`.
 
     Args:
@@ -180,4 +188,5 @@ def make_spec(*, scenarios: str, seeds: str, lighting: str = "neutral", planners
         moveit_seeds=mseeds if "moveit-defaults" in chosen else (),
         cubes=cubes,
         fixed_scenarios=tuple(n for n in chosen_scenarios if n in fixed_scenarios),
+        robots=tuple(robots) if robots else (DEFAULT_ROBOT,),
     )
