@@ -66,3 +66,15 @@ class ExecutionError(WsortError):
         self.actual = actual
         super().__init__(f"trajectory starts at {joint} = {expected:.4f} rad but the arm is at {actual:.4f} rad "
                          f"(tolerance {tolerance} rad)")
+
+
+class TrajectoryRefused(WsortError):
+    """A ROS 2 trajectory (file or export) is refused: over the robot's limits, or for joints it does not have.
+
+    Attributes:
+        source: The file or run at fault.
+    """
+
+    def __init__(self, source: object, problem: str) -> None:
+        self.source = str(source)
+        super().__init__(f"{self.source}: {problem}")

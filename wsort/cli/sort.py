@@ -39,6 +39,8 @@ def sort(
     log: Annotated[Path | None, typer.Option("--log", help="Joint log CSV: one row per simulation step.")] = None,
     video: Annotated[Path | None, typer.Option("--video", help="Record the run (scene camera + wrist inset, 30 fps).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON instead of tables.")] = False,
+    trajectory_out: Annotated[Path | None, typer.Option("--trajectory-out", help="Write the executed motion as ROS 2 messages (YAML, ros2 topic pub layout).")] = None,
+    bag: Annotated[Path | None, typer.Option("--bag", help="Write the executed motion as a ROS 2 bag folder.")] = None,
     cell_file: CellFile = None,
     robot: Robot = None,
 ) -> None:
@@ -62,6 +64,9 @@ def sort(
         suffix = f"-{n}" if len(names) > 1 else ""
         log_path = log.with_name(f"{log.stem}{suffix}{log.suffix}") if log else None
         video_path = video.with_name(f"{video.stem}{suffix}{video.suffix}") if video else None
+        ros_paths = (trajectory_out.with_name(f"{trajectory_out.stem}{suffix}{trajectory_out.suffix}") if trajectory_out else None,
+                     bag.with_name(f"{bag.name}{suffix}") if bag else None)
+        recorders: list[Any] = []
         status = _Status(n)
         live = contextlib.nullcontext() if as_json else Live(status.render(), console=console, transient=True)
         with live:
@@ -71,9 +76,17 @@ def sort(
                     live.update(status.render())
 
             res = run_sort(cell, n, seed=seed, cubes=cubes, lighting=lighting, vision_path=vision, calibration_path=calib,
-                           planner=opts, log_path=log_path, video_path=video_path, on_event=on_event)
+                           planner=opts, log_path=log_path, video_path=video_path, on_event=on_event,
+                           wrap_cell=_recording(recorders) if any(ros_paths) else None)
         results.append(res)
-        written += [p for p in (log_path, video_path) if p is not None]
+        if recorders:
+            from wsort.ros import export_program, run_metadata
+
+            meta = run_metadata(cell, res, planner=planner, cubes=cubes, source="wsort sort")
+            export_program(recorders[0].program(meta), cell, yaml_path=ros_paths[0], bag_path=ros_paths[1],
+                           source=f"wsort sort --scenario {n}", header=f"wsort sort --scenario {n} --seed {seed}: "
+                           "ROS 2 messages of the executed motion")
+        written += [p for p in (log_path, video_path, *ros_paths) if p is not None]
         if not as_json:
             _summary(res, planner)
     doc: dict[str, Any] = results[0].to_yaml() if len(results) == 1 else {
@@ -85,6 +98,17 @@ def sort(
         extra = [str(p) for p in written]
         console.print(f"wrote [bold]{out}[/]" + "".join(f", {p}" for p in extra))
     raise typer.Exit(0 if all(r.success for r in results) else 1)
+
+
+def _recording(into: list[Any]) -> Any:
+    """A ``run_sort`` cell wrapper that records every command (kept in ``into``)."""
+    from wsort.ros import RecordingCell
+
+    def wrap(sim: Any) -> Any:
+        into.append(RecordingCell(sim))
+        return into[-1]
+
+    return wrap
 
 
 class _Status:

@@ -96,7 +96,8 @@ class SortResult:
 def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | None = None, lighting: str = "neutral",
              vision_path: str | Path | None = None, calibration_path: str | Path | None = None,
              planner: Any = None, log_path: str | Path | None = None, video_path: str | Path | None = None,
-             on_event: Callable[[Any], None] | None = None, after_capture: Callable[[Any], None] | None = None) -> SortResult:
+             on_event: Callable[[Any], None] | None = None, after_capture: Callable[[Any], None] | None = None,
+             wrap_cell: Callable[[Any], Any] | None = None) -> SortResult:
     """Populate the cell with a scenario, run the sorting loop to the end and score it from physics.
 
     Args:
@@ -105,6 +106,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         video_path: Record an MP4 of the run there (scene camera with a wrist-camera inset).
         on_event: Called with every state-machine event.
         after_capture: Test hook, called with the world after the first capture (e.g. to move a cube).
+        wrap_cell: Called with the simulated cell before the run; the loop drives the cell it returns (e.g. a
+            :class:`~wsort.ros.RecordingCell` that keeps every command for ``--trajectory-out``).
     """
     from wsort.calibration import check_valid_for, load_calibration
     from wsort.resources import calib_path
@@ -149,7 +152,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             if on_event is not None:
                 on_event(ev)
 
-        ctl = SortController(cell, sim, vision, cal, SortOptions(planner=planner), on_state=event_hook)
+        iface = wrap_cell(sim) if wrap_cell is not None else sim
+        ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner), on_state=event_hook)
         try:
             outcome = ctl.run()
         finally:
