@@ -90,11 +90,14 @@ def test_a_results_folder_exports_from_its_joint_log_and_replays_the_same(run_cl
 def test_the_yaml_is_ros2_topic_pub_syntax_with_the_drivers_names(abc_run: Path, cell: Cell) -> None:
     doc = yaml.safe_load((abc_run / "run.yaml").read_text())
     msgs = doc["messages"]
-    trajs = [m for m in msgs if m["type"] == "trajectory_msgs/msg/JointTrajectory"]
-    tools = [m for m in msgs if m["type"] == "interbotix_xs_msgs/msg/JointSingleCommand"]
-    assert (len(trajs), len(tools)) == (ABC_MOVES, ABC_TOOL)
-    assert [m["msg"]["cmd"] for m in tools] == [-250.0, 250.0] * 3  # close (grip), open (release), per cube
-    assert all(m["topic"] == "/wx250s/commands/joint_single" and m["msg"]["name"] == "gripper" for m in tools)
+    trajs = [m for m in msgs if m["topic"] == "/wx250s/arm_controller/joint_trajectory"]
+    tools = [m for m in msgs if m["topic"] == "/wx250s/gripper_controller/joint_trajectory"]
+    assert (len(trajs), len(tools)) == (ABC_MOVES, ABC_TOOL) and len(msgs) == ABC_MOVES + ABC_TOOL
+    assert {m["type"] for m in msgs} == {"trajectory_msgs/msg/JointTrajectory"}
+    # close on the cube (the finger joint's lower limit), open (its upper limit), per cube, over the actuation time
+    assert [m["msg"]["points"][-1]["positions"] for m in tools] == [[0.015], [0.037]] * 3
+    assert all(m["msg"]["joint_names"] == ["left_finger"] for m in tools)
+    assert tools[0]["msg"]["points"][-1]["time_from_start"] == {"sec": 0, "nanosec": round(cell.tool.actuation_time * 1e9)}
     t = trajs[0]["msg"]
     assert t["joint_names"] == list(ros_joint_names(cell.robot))
     assert set(t) == {"header", "joint_names", "points"}
@@ -111,9 +114,8 @@ def test_the_bag_opens_with_rosbags_in_another_process_with_the_declared_types_a
     script = (
         "import json, sys\n"
         "from rosbags.rosbag2 import Reader\n"
-        "from rosbags.typesys import Stores, get_typestore, get_types_from_msg\n"
+        "from rosbags.typesys import Stores, get_typestore\n"
         "ts = get_typestore(Stores.ROS2_JAZZY)\n"
-        "ts.register(get_types_from_msg('string name\\nfloat32 cmd\\n', 'interbotix_xs_msgs/msg/JointSingleCommand'))\n"
         "with Reader(sys.argv[1]) as r:\n"
         "    out = {c.topic: [c.msgtype, c.msgcount] for c in r.connections}\n"
         "    first = [ts.deserialize_cdr(raw, c.msgtype) for c, t, raw in r.messages()][0]\n"
@@ -127,7 +129,7 @@ def test_the_bag_opens_with_rosbags_in_another_process_with_the_declared_types_a
     declared = {t["topic_metadata"]["name"]: [t["topic_metadata"]["type"], t["message_count"]]
                 for t in meta["topics_with_message_count"]}
     assert declared == {"/wx250s/arm_controller/joint_trajectory": ["trajectory_msgs/msg/JointTrajectory", ABC_MOVES],
-                        "/wx250s/commands/joint_single": ["interbotix_xs_msgs/msg/JointSingleCommand", ABC_TOOL]}
+                        "/wx250s/gripper_controller/joint_trajectory": ["trajectory_msgs/msg/JointTrajectory", ABC_TOOL]}
     assert {k: v for k, v in got.items() if k != "first"} == declared
     assert got["first"][0] == ["waist", "shoulder", "elbow", "forearm_roll", "wrist_angle", "wrist_rotate"]
     assert got["first"][1] > 100 and got["first"][2] == 1  # 240 Hz points over a move of 1-2 s
@@ -186,7 +188,8 @@ def move(cell: Cell, scale: float = 1.0) -> Trajectory:
 def write_program(cell: Cell, path: Path, program: RobotProgram, names: list[str] | None = None) -> Path:
     from wsort.ros.yaml_io import write_program_yaml
 
-    msgs = program_messages(program, load_driver(cell.robot), names or list(ros_joint_names(cell.robot)))
+    msgs = program_messages(program, load_driver(cell.robot), names or list(ros_joint_names(cell.robot)),
+                            cell.tool.actuation_time)
     return write_program_yaml(path, msgs, {"scenario": "ABC", "seed": 0})
 
 
@@ -254,7 +257,7 @@ def test_bad_files_are_one_line_and_exit_2(run_cli, cell: Cell, tmp_path: Path) 
 
 def test_a_bag_is_replaced_whole_and_a_folder_that_is_not_a_bag_is_left_alone(cell: Cell, tmp_path: Path) -> None:
     prog = RobotProgram((TrajectoryCommand(0.0, move(cell)), ToolCommand(1.5, "grip")))
-    msgs = program_messages(prog, load_driver(cell.robot), ros_joint_names(cell.robot))
+    msgs = program_messages(prog, load_driver(cell.robot), ros_joint_names(cell.robot), cell.tool.actuation_time)
     write_bag(tmp_path / "b", msgs, {"scenario": "ABC"})
     write_bag(tmp_path / "b", msgs[:1], {"scenario": "BCD"})
     back, meta = read_bag(tmp_path / "b")
@@ -274,7 +277,7 @@ def test_a_suction_cup_robot_without_ros_yaml_gets_a_bool_on_an_io_topic(cell: C
     driver = load_driver(robot)
     assert driver.trajectory_topic == "/joint_trajectory_controller/joint_trajectory"
     prog = RobotProgram((ToolCommand(0.0, "grip"), ToolCommand(1.0, "release")))
-    msgs = program_messages(prog, driver, ros_joint_names(robot))
+    msgs = program_messages(prog, driver, ros_joint_names(robot), cup.actuation_time)
     assert [(m.topic, m.type, dict(m.msg)) for m in msgs] == [("/vacuum", "std_msgs/msg/Bool", {"data": True}),
                                                              ("/vacuum", "std_msgs/msg/Bool", {"data": False})]
     assert msgs[1].t_ns == 1_000_000_000 and not math.isnan(driver.tool.grip)

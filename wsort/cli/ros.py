@@ -22,6 +22,7 @@ def export(
     out: Annotated[Path | None, typer.Option("--out", "-o", help="Trajectory YAML (ros2 topic pub layout); default run.yaml unless only --bag is given.")] = None,
     bag: Annotated[Path | None, typer.Option("--bag", help="Also write a ROS 2 bag folder (sqlite3) for ros2 bag play.")] = None,
     rate: Annotated[float | None, typer.Option("--rate", help="Resample the trajectories at this rate [Hz] (default: as executed, the simulation rate).")] = None,
+    speed: Annotated[float, typer.Option("--speed", help="Fraction (0, 1] of the planned speed: every time divided by it (a first run on hardware).")] = 1.0,
     scenario: Annotated[str | None, typer.Option("--scenario", "-s", help="Scenario of the run (default: from results.yaml).")] = None,
     seed: Annotated[int | None, typer.Option("--seed", help="Seed of the run (default: from results.yaml).")] = None,
     cubes: Annotated[int | None, typer.Option("--cubes", min=1, help="Cube count of a random scenario (default: from results.yaml).")] = None,
@@ -57,7 +58,7 @@ def export(
                                                                  "lighting": lighting})
     if out is None and bag is None:
         out = Path("run.yaml")
-    summary = export_program(program, cell, yaml_path=out, bag_path=bag, rate_hz=rate, source=source,
+    summary = export_program(program, cell, yaml_path=out, bag_path=bag, rate_hz=rate, speed=speed, source=source,
                              header=f"wsort export {source}: ROS 2 messages of the executed motion")
     _print_export(summary)
 

@@ -23,17 +23,19 @@ JOINT_TRAJECTORY = "trajectory_msgs/msg/JointTrajectory"
 JOINT_SINGLE_COMMAND = "interbotix_xs_msgs/msg/JointSingleCommand"
 BOOL = "std_msgs/msg/Bool"
 FLOAT64_ARRAY = "std_msgs/msg/Float64MultiArray"
-ToolMessageType = Literal["interbotix_xs_msgs/msg/JointSingleCommand", "std_msgs/msg/Bool", "std_msgs/msg/Float64MultiArray"]
+ToolMessageType = Literal["trajectory_msgs/msg/JointTrajectory", "interbotix_xs_msgs/msg/JointSingleCommand",
+                          "std_msgs/msg/Bool", "std_msgs/msg/Float64MultiArray"]
 
 
 class ToolTopic(FileModel):
     """The tool's command: topic, message type and the values that grip and release.
 
     Attributes:
-        topic: e.g. ``/wx250s/commands/joint_single``.
-        type: ``interbotix_xs_msgs/msg/JointSingleCommand`` (``name``, ``cmd``), ``std_msgs/msg/Bool`` (true grips)
-            or ``std_msgs/msg/Float64MultiArray`` (``data: [value]``).
-        name: The tool joint's name (JointSingleCommand only).
+        topic: e.g. ``/wx250s/gripper_controller/joint_trajectory``.
+        type: ``trajectory_msgs/msg/JointTrajectory`` (a gripper's joint_trajectory_controller: joint ``name`` to
+            the value over the tool's actuation time), ``interbotix_xs_msgs/msg/JointSingleCommand`` (``name``,
+            ``cmd``), ``std_msgs/msg/Bool`` (true grips) or ``std_msgs/msg/Float64MultiArray`` (``data: [value]``).
+        name: The tool joint's name (JointTrajectory, JointSingleCommand).
         grip: Value that grips (PWM, current or an opening [m], as the driver takes it; unused for Bool).
         release: Value that releases.
     """

@@ -20,6 +20,7 @@ import numpy as np
 from wsort.cell.joint_log import JointLog
 from wsort.config import Cell, load_yaml, to_plain
 from wsort.errors import ConfigError, InputError
+from wsort.motion.trajectory import Trajectory
 from wsort.ros.bag import write_bag
 from wsort.ros.checks import LimitUse, check_program_limits, stretch_to_limits
 from wsort.ros.driver import load_driver, ros_joint_names
@@ -74,20 +75,26 @@ def run_metadata(cell: Cell, result: Any, *, planner: str | None, cubes: int | N
 
 
 def export_program(program: RobotProgram, cell: Cell, *, yaml_path: str | Path | None = None,
-                   bag_path: str | Path | None = None, rate_hz: float | None = None, source: object = "export",
-                   header: str = "") -> ExportSummary:
+                   bag_path: str | Path | None = None, rate_hz: float | None = None, speed: float = 1.0,
+                   source: object = "export", header: str = "") -> ExportSummary:
     """Check a program against the cell's limits and write it as YAML and/or a bag.
 
     Args:
         program: Trajectories in the robot's joint order.
         cell: The cell (its robot's driver and joint names, its limits).
         rate_hz: Resample every trajectory at this rate [Hz] (default: as they are, the simulation rate).
+        speed: Play everything at this fraction of the planned speed (a first run on hardware): every time, of
+            the trajectories' points and of the commands, divided by it (see :func:`slowed`).
         source: Names the run in a refusal.
 
     Raises:
         TrajectoryRefused: A trajectory exceeds the limits at its sampling rate; nothing is written.
     """
-    rate = float(rate_hz) if rate_hz is not None else cell.sim_rate_hz
+    if not (0 < speed <= 1):
+        raise InputError(f"--speed: expected a fraction of the planned speed in (0, 1], got {speed:g}")
+    if speed != 1:
+        program = slowed(program, speed)
+    rate = float(rate_hz) if rate_hz is not None else cell.sim_rate_hz * speed  # slowed: the grid is stretched too
     if rate_hz is not None:
         if not (0 < rate_hz <= 10 * cell.sim_rate_hz):
             raise InputError(f"--rate: expected a rate in (0, {10 * cell.sim_rate_hz:g}] Hz, got {rate_hz:g}")
@@ -97,8 +104,10 @@ def export_program(program: RobotProgram, cell: Cell, *, yaml_path: str | Path |
     names = ros_joint_names(cell.robot)
     use = check_program_limits(program, cell.limits.velocity, cell.limits.acceleration, names, source)
     driver = load_driver(cell.robot)
-    meta = to_plain({**dict(program.metadata), "rate_hz": rate, "driver": driver.driver, "joint_names": list(names)})
-    messages = program_messages(program, driver, names)
+    first = program.trajectories[0].trajectory.start if program.trajectories else None
+    meta = to_plain({**dict(program.metadata), "rate_hz": rate, "speed": speed, "driver": driver.driver,
+                     "joint_names": list(names), "start_positions": None if first is None else first.tolist()})
+    messages = program_messages(program, driver, names, cell.tool.actuation_time)
     paths = []
     if yaml_path is not None:
         paths.append(write_program_yaml(yaml_path, messages, meta, header))
@@ -106,6 +115,19 @@ def export_program(program: RobotProgram, cell: Cell, *, yaml_path: str | Path |
         paths.append(write_bag(bag_path, messages, meta))
     return ExportSummary(tuple(paths), len(program.trajectories), len(program.tool_commands), rate, use,
                          _counts(messages))
+
+
+def slowed(program: RobotProgram, speed: float) -> RobotProgram:
+    """The program at ``speed`` (0, 1] of its pace: ``q(t * speed)``, velocities x speed, accelerations x speed^2,
+    every command's time / speed (the tool's actuation fits in the longer gaps). The recorded outcome's timing no
+    longer applies: the metadata's ``result.task_time_s`` is dropped."""
+    cmds = tuple(replace(c, t_s=c.t_s / speed, trajectory=Trajectory(c.trajectory.t / speed, c.trajectory.q,
+                                                                     c.trajectory.qd * speed, c.trajectory.qdd * speed**2))
+                 if isinstance(c, TrajectoryCommand) else replace(c, t_s=c.t_s / speed) for c in program.commands)
+    meta = dict(program.metadata)
+    if isinstance(meta.get("result"), dict):
+        meta["result"] = {k: v for k, v in meta["result"].items() if k != "task_time_s"}
+    return RobotProgram(cmds, meta)
 
 
 def _counts(messages: Sequence[RosMessage]) -> dict[str, int]:
@@ -164,4 +186,5 @@ def program_from_results(source: str | Path, cell: Cell, *, q_start: np.ndarray 
         "trajectories": len(stretched), "max_percent": round(100 * (max(stretched) - 1), 4) if stretched else 0.0}})
 
 
-__all__ = ["JOINTS_FILE", "RESULTS_FILE", "ExportSummary", "export_program", "program_from_results", "run_metadata"]
+__all__ = ["JOINTS_FILE", "RESULTS_FILE", "ExportSummary", "export_program", "program_from_results", "run_metadata",
+           "slowed"]

@@ -61,10 +61,16 @@ def trajectory_message(traj: Trajectory, joint_names: Sequence[str]) -> dict[str
             "points": points}
 
 
-def tool_message(driver: RosDriver, grip: bool) -> dict[str, Any]:
-    """The tool's command as the driver takes it (see :class:`~wsort.ros.driver.ToolTopic`)."""
+def tool_message(driver: RosDriver, grip: bool, actuation_s: float) -> dict[str, Any]:
+    """The tool's command as the driver takes it (see :class:`~wsort.ros.driver.ToolTopic`); a trajectory of the
+    tool's joint reaches its value in the tool's actuation time ``actuation_s`` [s]."""
     tool = driver.tool
     value = tool.grip if grip else tool.release
+    if tool.type == JOINT_TRAJECTORY:
+        point = {"positions": [float(value)], "velocities": [], "accelerations": [], "effort": [],
+                 "time_from_start": duration(actuation_s)}
+        return {"header": {"stamp": {"sec": 0, "nanosec": 0}, "frame_id": ""}, "joint_names": [tool.name],
+                "points": [point]}
     if tool.type == JOINT_SINGLE_COMMAND:
         return {"name": tool.name, "cmd": float(value)}
     if tool.type == BOOL:
@@ -72,13 +78,15 @@ def tool_message(driver: RosDriver, grip: bool) -> dict[str, Any]:
     return {"layout": {"dim": [], "data_offset": 0}, "data": [float(value)]}
 
 
-def program_messages(program: RobotProgram, driver: RosDriver, joint_names: Sequence[str]) -> list[RosMessage]:
+def program_messages(program: RobotProgram, driver: RosDriver, joint_names: Sequence[str],
+                     actuation_s: float) -> list[RosMessage]:
     """The program's commands as messages, in order.
 
     Args:
         program: Trajectories in the robot's joint order.
         driver: Topics and tool values.
         joint_names: The driver's names of the arm joints, in the robot's order.
+        actuation_s: The tool's actuation time [s].
     """
     out = []
     for c in program.commands:
@@ -87,14 +95,14 @@ def program_messages(program: RobotProgram, driver: RosDriver, joint_names: Sequ
             out.append(RosMessage(driver.trajectory_topic, JOINT_TRAJECTORY, t_ns,
                                   trajectory_message(c.trajectory, joint_names)))
         else:
-            out.append(RosMessage(driver.tool.topic, driver.tool.type, t_ns, tool_message(driver, c.action == "grip")))
+            out.append(RosMessage(driver.tool.topic, driver.tool.type, t_ns, tool_message(driver, c.action == "grip", actuation_s)))
     return out
 
 
 def messages_program(messages: Sequence[RosMessage], driver: RosDriver, joint_names: Sequence[str], robot: str,
                      source: object, metadata: Mapping[str, Any] | None = None) -> RobotProgram:
-    """The program that messages command, by publication time: every JointTrajectory (any topic) and the tool
-    commands the driver takes (its tool topic and type).
+    """The program that messages command, by publication time: the tool commands the driver takes (its tool topic
+    and type) and every other JointTrajectory (any topic: the arm's).
 
     Args:
         joint_names: The driver's names of the robot's arm joints, in the robot's order.
@@ -113,24 +121,28 @@ def messages_program(messages: Sequence[RosMessage], driver: RosDriver, joint_na
         if t_first is None:
             t_first = m.t_ns
         t_s = m.t_ns / NS
-        if m.type == JOINT_TRAJECTORY:
-            names = [str(n) for n in m.msg.get("joint_names", [])]
-            check_joint_names(names, joint_names, f"{source}: {where}", robot)
-            commands.append(TrajectoryCommand(t_s, _trajectory(m.msg, joint_order(names, joint_names), source, where)))
-        elif m.topic == driver.tool.topic and m.type == driver.tool.type:
+        if m.topic == driver.tool.topic and m.type == driver.tool.type:
             try:
                 grip = _grips(m.msg, driver)
             except (KeyError, TypeError, ValueError, IndexError):
                 raise ConfigError(source, f"{where}.msg", f"not a {m.type} message as {driver.tool.topic} takes it") from None
             if grip is not None:
                 commands.append(ToolCommand(t_s, "grip" if grip else "release"))
+        elif m.type == JOINT_TRAJECTORY:
+            names = [str(n) for n in m.msg.get("joint_names", [])]
+            check_joint_names(names, joint_names, f"{source}: {where}", robot)
+            commands.append(TrajectoryCommand(t_s, _trajectory(m.msg, joint_order(names, joint_names), source, where)))
     return RobotProgram(tuple(commands), dict(metadata or {}))
 
 
 def _grips(msg: Mapping[str, Any], driver: RosDriver) -> bool | None:
     """Whether a tool message grips (``None``: a message for another joint)."""
     tool = driver.tool
-    if tool.type == JOINT_SINGLE_COMMAND:
+    if tool.type == JOINT_TRAJECTORY:
+        if list(msg["joint_names"]) != [tool.name]:
+            return None
+        value = float(msg["points"][-1]["positions"][0])
+    elif tool.type == JOINT_SINGLE_COMMAND:
         if msg["name"] != tool.name:
             return None
         value = float(msg["cmd"])
