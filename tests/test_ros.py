@@ -74,6 +74,8 @@ def test_export_then_replay_puts_every_cube_in_the_same_place_in_the_same_time(r
     assert (doc["trajectories"], doc["tool_commands"]) == (ABC_MOVES, ABC_TOOL)
     assert_reproduces(doc, recorded, ABC_MOVES, 1 / cell.sim_rate_hz)
     assert doc["late_s"] < 1e-6  # every command started at its recorded time
+    # the planned set points, step for step: the same physics, to rounding
+    assert doc["worst_displacement_mm"] < 1e-3 and abs(doc["task_time_difference_s"]) < 1e-9
 
 
 def test_a_results_folder_exports_from_its_joint_log_and_replays_the_same(run_cli, abc_run: Path, cell: Cell) -> None:

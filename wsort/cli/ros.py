@@ -42,6 +42,8 @@ def export(
     from wsort.ros import export_program, load_program, program_from_results, read_messages
 
     meta: dict[str, Any] = {}
+    if source.is_file() and source.name == "results.yaml":  # a results file stands for its folder
+        source = source.parent
     is_program = source.is_dir() and (source / "metadata.yaml").is_file() or (source.is_file() and source.suffix in (".yaml", ".yml"))
     msgs = read_messages(source) if is_program else None
     if msgs is not None:

@@ -25,8 +25,11 @@ import numpy as np
 from wsort.config import Cell, get_scenario
 from wsort.errors import ExecutionError, TrajectoryRefused
 from wsort.motion.limits import lower_bound
-from wsort.ros.program import RobotProgram, ToolCommand, TrajectoryCommand
+from wsort.motion.trajectory import Trajectory
+from wsort.ros.program import Command, RobotProgram, ToolCommand, TrajectoryCommand
 from wsort.sim.scoring import CubeScore
+
+GRID_SNAP_S = 1e-9  # [s] a time this close to a physics step is that step (files hold whole nanoseconds)
 
 
 @dataclass(frozen=True)
@@ -144,7 +147,7 @@ def replay(program: RobotProgram, cell: Cell, *, scenario: str, seed: int = 0, c
         late = 0.0
         n_traj = 0
         with sim:
-            for i, cmd in enumerate(program.commands):
+            for i, cmd in enumerate(on_grid(program, dt).commands):
                 due = cmd.t_s - (world.time - origin)
                 steps = round(due / dt)
                 if steps > 0:
@@ -183,6 +186,24 @@ def replay(program: RobotProgram, cell: Cell, *, scenario: str, seed: int = 0, c
         trajectories=n_traj, tool_commands=actuations, late_s=late, step_s=dt, collisions=tuple(audit.summary))
 
 
+def on_grid(program: RobotProgram, dt: float) -> RobotProgram:
+    """Times within a nanosecond of a physics step put on it: a file's times are whole nanoseconds, and a sample
+    0.5 ns after its step would be interpolated with its predecessor instead of commanded as it is."""
+    def snap(t: np.ndarray) -> np.ndarray:
+        k = np.round(t / dt)
+        return np.where(np.abs(t - k * dt) <= GRID_SNAP_S, k * dt, t)
+
+    cmds: list[Command] = []
+    for c in program.commands:
+        t_s = float(snap(np.array([c.t_s]))[0])
+        if isinstance(c, TrajectoryCommand):
+            tr = c.trajectory
+            cmds.append(TrajectoryCommand(t_s, Trajectory(snap(tr.t), tr.q, tr.qd, tr.qdd)))
+        else:
+            cmds.append(ToolCommand(t_s, c.action))
+    return RobotProgram(tuple(cmds), program.metadata)
+
+
 def _num(v: Any) -> float | None:
     return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
 
@@ -202,4 +223,4 @@ def _compare(scores: Sequence[CubeScore], recorded: Any) -> tuple[CubeComparison
     return tuple(out)
 
 
-__all__ = ["CubeComparison", "ReplayResult", "replay"]
+__all__ = ["GRID_SNAP_S", "CubeComparison", "ReplayResult", "on_grid", "replay"]
