@@ -92,7 +92,7 @@ class TrialResult:
         planning_ms: Planning time of every move [ms] (wall clock).
         worker_pid: Process that ran the trial.
         worker: ``host:pid`` of the process that ran the trial (a cluster has many hosts).
-        joint_log_csv: The joint log (CSV text of :meth:`~wsort.robot.JointLog.to_csv`) of the trial named by
+        joint_log_csv: The joint log (CSV text of :meth:`~wsort.cell.JointLog.to_csv`) of the trial named by
             :attr:`TrialSettings.log_trial`, else ``None``.
     """
 
@@ -184,7 +184,7 @@ TrialFn = Callable[[Trial, TrialSettings], TrialResult]
 
 
 def run_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
-    """The real trial: :func:`~wsort.sortrun.run_sort` in this process's own headless PyBullet client.
+    """The real trial: :func:`~wsort.sim.episode.run_sort` in this process's own headless PyBullet client.
 
     The input files are loaded from the contents the settings carry (:func:`~wsort.bench.inputs.load_inputs`).
     """

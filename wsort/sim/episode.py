@@ -106,7 +106,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
              vision_path: str | Path | None = None, calibration_path: str | Path | None = None,
              planner: Any = None, log_path: str | Path | None = None, video_path: str | Path | None = None,
              on_event: Callable[[Any], None] | None = None, after_capture: Callable[[Any], None] | None = None,
-             vision: Any = None, calibration: Any = None, on_log: Callable[[Any], None] | None = None) -> SortResult:
+             vision: Any = None, calibration: Any = None, on_log: Callable[[Any], None] | None = None,
+             wrap_cell: Callable[[Any], Any] | None = None) -> SortResult:
     """Populate the cell with a scenario, run the sorting loop to the end and score it from physics.
 
     Args:
@@ -118,7 +119,9 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         vision: A loaded :class:`~wsort.vision.VisionConfig`, instead of reading ``vision_path``.
         calibration: A loaded :class:`~wsort.calibration.Calibration`, instead of reading ``calibration_path``
             (``calibration_path`` then only names it in messages).
-        on_log: Called with the run's :class:`~wsort.robot.JointLog` at the end (a bench trial sends it back).
+        on_log: Called with the run's :class:`~wsort.cell.JointLog` at the end (a bench trial sends it back).
+        wrap_cell: Called with the simulated cell before the run; the loop drives the cell it returns (e.g. a
+            :class:`~wsort.ros.RecordingCell` that keeps every command for ``--trajectory-out``).
     """
     from wsort.calibration import check_valid_for, load_calibration
     from wsort.resources import calib_path
@@ -164,7 +167,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             if on_event is not None:
                 on_event(ev)
 
-        ctl = SortController(cell, sim, vision, cal, SortOptions(planner=planner), on_state=event_hook)
+        iface = wrap_cell(sim) if wrap_cell is not None else sim
+        ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner), on_state=event_hook)
         try:
             outcome = ctl.run()
         finally:
