@@ -12,7 +12,7 @@ $(BIN)/python:
 
 $(STAMP): pyproject.toml hatch_build.py wsort/motion/_distances.cpp | $(BIN)/python
 	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e ".[dev]"
+	$(BIN)/python -m pip install -q -e ".[dev,viz]"
 	touch $(STAMP)
 
 demo: $(STAMP)

@@ -96,7 +96,7 @@ def run_calibration(cell: Cell, *, points: int = 5, method: str = DEFAULT_METHOD
                     seed: int = 0, distortion: tuple[float, float] = (0.0, 0.0), noise: float = 0.0,
                     vision_path: str | Path | None = None, color: str = "red", undistort: bool = True,
                     holdout: int = HELDOUT_POINTS, prompt: Callable[[str], None] | None = None,
-                    progress: Callable[[str], None] | None = None) -> CalibrationRun:
+                    progress: Callable[[str], None] | None = None, rerun_path: str | Path | None = None) -> CalibrationRun:
     """Run the automatic calibration in the simulated cell (:func:`calibrate_cell` on a
     :class:`~wsort.sim.cell.SimCell`) and fit every model.
 
@@ -106,6 +106,7 @@ def run_calibration(cell: Cell, *, points: int = 5, method: str = DEFAULT_METHOD
         undistort: Undistort detections with the camera's known intrinsics before fitting.
         prompt: Called before each capture with an instruction for a person (``--interactive``).
         progress: Called with a short status line per step.
+        rerun_path: Record the session to this Rerun ``.rrd`` file (:mod:`wsort.sim.recording`).
 
     Raises:
         DetectionError: The cube was not seen at a point after :data:`ATTEMPTS_PER_POINT` tries.
@@ -122,9 +123,36 @@ def run_calibration(cell: Cell, *, points: int = 5, method: str = DEFAULT_METHOD
     vcfg = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
     with SimWorld(cell, lighting, None, seed=seed, distortion=distortion, noise=noise) as world:
         world.set_arm(world.capture_configuration())  # the session starts at the capture pose (set-up)
-        with SimCell(world, seed=seed) as sim:
-            return calibrate_cell(cell, sim, vcfg, points=points, method=method, color=color, undistort=undistort,
-                                  holdout=holdout, prompt=prompt, progress=progress)
+        if rerun_path is None:
+            with SimCell(world, seed=seed) as sim:
+                return calibrate_cell(cell, sim, vcfg, points=points, method=method, color=color, undistort=undistort,
+                                      holdout=holdout, prompt=prompt, progress=progress)
+        from wsort.cell.observed import ObservedCell
+        from wsort.sim.recording import RerunRecorder
+
+        rec = RerunRecorder(world, rerun_path, f"calibrate {points} points", {
+            "points": points, "method": method, "lighting": lighting, "distortion": distortion, "noise": noise,
+            "robot": cell.robot.name}, vision=vcfg)
+
+        def report(message: str) -> None:
+            rec.log_message("calibrate", message, world.time)
+            if progress is not None:
+                progress(message)
+
+        try:
+            with SimCell(world, on_step=rec.on_step, seed=seed) as sim:
+                run = calibrate_cell(cell, ObservedCell(sim, [rec]), vcfg, points=points, method=method, color=color,
+                                     undistort=undistort, holdout=holdout, prompt=prompt, progress=report)
+            for m, e in run.errors_mm.items():
+                rec.log_message("result", f"{m}: held-out error mean {e.mean():.3f} mm, max {e.max():.3f} mm", world.time)
+        except Exception as exc:
+            rec.fail(exc)
+            raise
+        except BaseException:
+            rec.abort()
+            raise
+        rec.finish()
+        return run
 
 
 def calibrate_cell(cell: Cell, iface: CellInterface, vision: VisionConfig, *, points: int = 5,

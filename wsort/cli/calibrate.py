@@ -26,6 +26,7 @@ def calibrate(
     vision: Annotated[Path | None, typer.Option("--vision", help="HSV thresholds (default: calib/vision.yaml).")] = None,
     interactive: Annotated[bool, typer.Option("--interactive", help="Prompt a person to place the cube at each point (real rig).")] = False,
     out: Annotated[Path | None, typer.Option("--out", "-o", help="Calibration file to write (default: calib/calibration.yaml; calib/calibration-<robot>.yaml for another robot than the cell's).")] = None,
+    rerun: Annotated[Path | None, typer.Option("--rerun", help="A Rerun recording of the session (.rrd; wsort view opens it; needs wsort[viz]).")] = None,
     cell_file: CellFile = None,
     robot: Robot = None,
 ) -> None:
@@ -37,6 +38,10 @@ def calibrate(
     if method not in METHODS:
         raise InputError(f"--method: {method!r} is not one of: {', '.join(METHODS)}")
     cell = load_cell(cell_file, robot)
+    if rerun is not None:
+        from wsort.sim.recording import import_rerun
+
+        import_rerun()  # fail before anything runs
     k = parse_float_list(distortion, "--distortion", 2)
     if out is None:
         out = Path("calib") / cell.calibration_name
@@ -48,7 +53,8 @@ def calibrate(
     with console.status("calibrating…") as status:
         run = run_calibration(cell, points=points, method=method, lighting=lighting, seed=seed, distortion=(k[0], k[1]),
                               noise=noise, vision_path=vision, color=color, undistort=undistort, holdout=holdout,
-                              prompt=prompt if interactive else None, progress=lambda s: status.update(s))
+                              prompt=prompt if interactive else None, progress=lambda s: status.update(s),
+                              rerun_path=rerun)
     path = save_calibration(run.calibration, out)
 
     t = Table(title=f"held-out points, {method} (fitted on {points} points)")
@@ -67,4 +73,4 @@ def calibrate(
     for name, (mean, mx) in PUBLISHED_MM.items():
         s.add_row(f"published: {name}", f"{mean:.1f}", f"{mx:.1f}")
     console.print(s)
-    console.print(f"wrote [bold]{path}[/]")
+    console.print(f"wrote [bold]{path}[/]" + (f", {rerun}" if rerun is not None else ""))

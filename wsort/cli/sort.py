@@ -37,7 +37,8 @@ def sort(
     calib: Annotated[Path | None, typer.Option("--calib", help="Pixel -> table calibration (default: calib/calibration.yaml).")] = None,
     out: Annotated[Path, typer.Option("--out", "-o", help="Results YAML.")] = Path("results.yaml"),
     log: Annotated[Path | None, typer.Option("--log", help="Joint log CSV: one row per simulation step.")] = None,
-    video: Annotated[Path | None, typer.Option("--video", help="Record the run (scene camera + wrist inset, 30 fps).")] = None,
+    video: Annotated[Path | None, typer.Option("--video", help="A demo video of the run (.mp4 or .avi, 30 fps).")] = None,
+    rerun: Annotated[Path | None, typer.Option("--rerun", help="A Rerun recording of the run (.rrd; wsort view opens it; needs wsort[viz]).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON instead of tables.")] = False,
     cell_file: CellFile = None,
     robot: Robot = None,
@@ -55,6 +56,10 @@ def sort(
         get_scenario(cell, n)  # fail early, before anything runs
     from wsort.motion.baselines import planner_options
 
+    if rerun is not None:
+        from wsort.sim.recording import import_rerun
+
+        import_rerun()  # fail before anything runs
     opts = planner_options(planner)
     results = []
     written: list[Path] = []
@@ -62,6 +67,7 @@ def sort(
         suffix = f"-{n}" if len(names) > 1 else ""
         log_path = log.with_name(f"{log.stem}{suffix}{log.suffix}") if log else None
         video_path = video.with_name(f"{video.stem}{suffix}{video.suffix}") if video else None
+        rerun_path = rerun.with_name(f"{rerun.stem}{suffix}{rerun.suffix}") if rerun else None
         status = _Status(n)
         live = contextlib.nullcontext() if as_json else Live(status.render(), console=console, transient=True)
         with live:
@@ -71,9 +77,10 @@ def sort(
                     live.update(status.render())
 
             res = run_sort(cell, n, seed=seed, cubes=cubes, lighting=lighting, vision_path=vision, calibration_path=calib,
-                           planner=opts, log_path=log_path, video_path=video_path, on_event=on_event)
+                           planner=opts, log_path=log_path, video_path=video_path, on_event=on_event,
+                           rerun_path=rerun_path)
         results.append(res)
-        written += [p for p in (log_path, video_path) if p is not None]
+        written += [p for p in (log_path, video_path, rerun_path) if p is not None]
         if not as_json:
             _summary(res, planner)
     doc: dict[str, Any] = results[0].to_yaml() if len(results) == 1 else {

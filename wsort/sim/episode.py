@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from wsort.cell.observed import ObservedCell
 from wsort.config import Cell, get_scenario, write_yaml
 from wsort.sim.scoring import ContactAudit, CubeScore
 
@@ -96,7 +97,8 @@ class SortResult:
 def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | None = None, lighting: str = "neutral",
              vision_path: str | Path | None = None, calibration_path: str | Path | None = None,
              planner: Any = None, log_path: str | Path | None = None, video_path: str | Path | None = None,
-             on_event: Callable[[Any], None] | None = None, after_capture: Callable[[Any], None] | None = None) -> SortResult:
+             on_event: Callable[[Any], None] | None = None, after_capture: Callable[[Any], None] | None = None,
+             rerun_path: str | Path | None = None, keep_rerun: Callable[[SortResult], bool] | None = None) -> SortResult:
     """Populate the cell with a scenario, run the sorting loop to the end and score it from physics.
 
     Args:
@@ -105,6 +107,10 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         video_path: Record an MP4 of the run there (scene camera with a wrist-camera inset).
         on_event: Called with every state-machine event.
         after_capture: Test hook, called with the world after the first capture (e.g. to move a cube).
+        rerun_path: Record the run to this Rerun ``.rrd`` file (:mod:`wsort.sim.recording`; needs ``wsort[viz]``).
+            A run that raises keeps its recording up to the error; an interrupted one (Ctrl-C) writes none.
+        keep_rerun: Keep the recording only when this returns true for the result (e.g. ``lambda r: not
+            r.success``: failed runs only); ``None``: always.
     """
     from wsort.calibration import check_valid_for, load_calibration
     from wsort.resources import calib_path
@@ -120,19 +126,17 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
     cal_path = calibration_path if calibration_path is not None else calib_path(cell.calibration_name)
     cal = load_calibration(cal_path)
     with SimWorld(cell, lighting, scn, seed=seed, cubes=cubes) as world:
-        recorder = None
-        if video_path is not None:
-            from wsort.sim.video import VideoRecorder
-
-            recorder = VideoRecorder(world, video_path)
+        observers = _observers(world, video_path, rerun_path, f"sort {scenario} seed {seed}",
+                               {"scenario": scenario, "seed": seed, "lighting": lighting, "robot": cell.robot.name})
         audit = ContactAudit(world)
 
         def on_step(ev: Any) -> None:
             audit(ev)
-            if recorder is not None:
-                recorder.on_step(ev)
+            for o in observers:
+                o.on_step(ev)
 
         sim = SimCell(world, on_step=on_step)
+        iface = ObservedCell(sim, observers) if observers else sim
         q_capture = world.capture_configuration()
         check_valid_for(cal, q_capture, cal_path, robot=cell.robot.name)  # a pixel -> table map holds only at its capture pose
         world.set_arm(q_capture)  # the run starts at the capture pose (set-up, not timed)
@@ -146,15 +150,22 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
                 first_capture.append(True)
                 if after_capture is not None:
                     after_capture(world)
+            for o in observers:
+                o.on_event(ev, ctl.outcome)
             if on_event is not None:
                 on_event(ev)
 
-        ctl = SortController(cell, sim, vision, cal, SortOptions(planner=planner), on_state=event_hook)
+        ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner), on_state=event_hook)
         try:
             outcome = ctl.run()
-        finally:
-            if recorder is not None:
-                recorder.close()
+        except Exception as exc:
+            for o in observers:
+                o.fail(exc)
+            raise
+        except BaseException:  # Ctrl-C: no partial video or recording replaces an existing one
+            for o in observers:
+                o.abort()
+            raise
         scores = score(world)
         sim_time = world.time - t_start
         # detection error of the first capture: each detection against the nearest cube of its colour at the start
@@ -170,7 +181,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         v_ratio, a_ratio = _limit_ratios(sim.robot.log, cell)
     lb = ctl.lower_bound_s()
     picks = len(outcome.picks)
-    return SortResult(
+    result = SortResult(
         scenario=scenario, seed=seed, lighting=lighting, success=bool(scores) and all(c.sorted for c in scores),
         task_time_s=outcome.task_time_s, lower_bound_s=lb, wall_time_s=time.perf_counter() - t0, sim_time_s=sim_time,
         velocity_limits=cell.limits.velocity, acceleration_limits=cell.limits.acceleration, picks=picks,
@@ -178,6 +189,37 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         cubes=tuple(scores), detection_error_mm=tuple(det_err), planning_ms=tuple(1000 * t for t in outcome.planning_s),
         skipped=tuple(outcome.skipped), collisions=tuple(audit.summary), max_velocity_ratio=v_ratio,
         max_acceleration_ratio=a_ratio, events=tuple(outcome.events))
+    try:
+        for o in observers:
+            if keep_rerun is not None and o.kind == "rerun" and not keep_rerun(result):
+                o.abort()
+            else:
+                o.finish(result)
+    except BaseException:
+        for o in observers:
+            o.abort()
+        raise
+    return result
+
+
+def _observers(world: Any, video_path: str | Path | None, rerun_path: str | Path | None, title: str,
+               info: dict[str, Any]) -> list[Any]:
+    """The run's recordings: the demo video and the Rerun recording (each only when asked for)."""
+    out: list[Any] = []
+    try:
+        if rerun_path is not None:
+            from wsort.sim.recording import RerunRecorder
+
+            out.append(RerunRecorder(world, rerun_path, title, info))
+        if video_path is not None:
+            from wsort.sim.video import VideoRecorder
+
+            out.append(VideoRecorder(world, video_path))
+    except BaseException:
+        for o in out:
+            o.abort()
+        raise
+    return out
 
 
 def _limit_ratios(log: Any, cell: Cell) -> tuple[float, float]:
