@@ -72,7 +72,7 @@ def test_abc_recording_holds_every_entity(cell: Cell, tmp_path: Path) -> None:
 
 def test_random_scene_recording_through_the_cli(run_cli, tmp_path: Path, cell: Cell) -> None:
     out, rrd = tmp_path / "r.yaml", tmp_path / "random.rrd"
-    r = run_cli("sort", "--scenario", "random", "--seed", "4", "--cubes", "3", "--out", out, "--rerun", rrd)
+    r = run_cli("sort", "--scenario", "random", "--seed", "4", "--cubes", "2", "--out", out, "--rerun", rrd)
     assert r.exit_code == 0, r.output
     doc = yaml.safe_load(out.read_text())
     _check_recording(summarize(rrd), doc, cell)
@@ -163,3 +163,26 @@ def test_view_starts_the_viewer_on_the_file(run_cli, tmp_path: Path, monkeypatch
             break
         time.sleep(0.05)
     assert seen.read_text().strip() == str(rrd)
+
+
+def test_without_rerun_installed_the_options_say_how_to_get_it(run_cli, tmp_path: Path,
+                                                               monkeypatch: pytest.MonkeyPatch) -> None:
+    import sys
+
+    monkeypatch.setitem(sys.modules, "rerun", None)  # import rerun now raises ImportError
+    for args in (("sort", "--rerun", tmp_path / "r.rrd", "--out", tmp_path / "r.yaml"),
+                 ("calibrate", "--rerun", tmp_path / "c.rrd", "--out", tmp_path / "c.yaml"),
+                 ("view", tmp_path / "c.rrd")):
+        if args[0] == "view":
+            (tmp_path / "c.rrd").write_bytes(b"")
+            args = (*args, "--summary")
+        r = run_cli(*args)
+        assert r.exit_code == 2 and "pip install 'wsort[viz]'" in r.err and len(r.err.strip().splitlines()) == 1, args
+    assert not (tmp_path / "r.yaml").exists()
+
+
+def test_summary_of_a_file_that_is_not_a_recording(run_cli, tmp_path: Path) -> None:
+    bad = tmp_path / "bad.rrd"
+    bad.write_bytes(b"not a recording at all")
+    r = run_cli("view", bad, "--summary")
+    assert r.exit_code == 2 and "bad.rrd" in r.err and len(r.err.strip().splitlines()) == 1

@@ -149,3 +149,18 @@ def test_the_video_gets_the_mode_the_umask_gives(cell: Cell, tmp_path: Path) -> 
     finally:
         os.umask(old)
     assert (tmp_path / "m.mp4").stat().st_mode & 0o777 == 0o644
+
+
+def test_a_symlinked_video_path_is_written_through(cell: Cell, tmp_path: Path) -> None:
+    from wsort.sim import SimWorld
+    from wsort.sim.video import VideoRecorder
+
+    target = tmp_path / "real.mp4"
+    target.write_bytes(b"old")
+    link = tmp_path / "link.mp4"
+    link.symlink_to(target)
+    with SimWorld(cell) as world:
+        VideoRecorder(world, link).close()
+    assert link.is_symlink() and target.stat().st_size > 1000
+    with pytest.raises(Exception, match="--video"), SimWorld(cell) as world:
+        VideoRecorder(world, tmp_path)  # a folder

@@ -75,11 +75,11 @@ def _rgb(rgba: Sequence[float]) -> tuple[int, int, int]:
 
 def _quat_xyzw(R: np.ndarray) -> list[float]:
     """Unit quaternion (x, y, z, w) of a rotation matrix."""
-    from wsort.sim.scene_view import _pose
+    from wsort.sim.scene_view import position_quaternion
 
     T = np.eye(4)
     T[:3, :3] = R
-    return _pose(T)[1]
+    return position_quaternion(T)[1]
 
 
 @dataclass

@@ -102,7 +102,7 @@ def _frame_along(d: np.ndarray, origin: np.ndarray, along: int = 0) -> np.ndarra
     return T
 
 
-def _pose(T: np.ndarray) -> tuple[list[float], list[float]]:
+def position_quaternion(T: np.ndarray) -> tuple[list[float], list[float]]:
     """Position and PyBullet quaternion (x, y, z, w) of a 4x4 transform."""
     R = T[:3, :3]
     w = math.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2])) / 2
@@ -269,7 +269,7 @@ class SceneView:
                 self.robot, idx, computeForwardKinematics=True, physicsClientId=c), strict=True)}
             base = _matrix(*p.getBasePositionAndOrientation(self.robot, physicsClientId=c))
             for i, T_shape, body in self._connectors:
-                pos, orn = _pose(link_T.get(i, base) @ T_shape)
+                pos, orn = position_quaternion(link_T.get(i, base) @ T_shape)
                 p.resetBasePositionAndOrientation(body, pos, orn, physicsClientId=c)
         bodies = {p.getBodyUniqueId(i, physicsClientId=w.client) for i in range(p.getNumBodies(physicsClientId=w.client))}
         bodies.discard(w.robot)
