@@ -23,10 +23,6 @@ HERE = Path(__file__).parent
 
 def moments(events: list[dict]) -> dict[str, float]:
     """Simulated times [s] of the four frames, from a run's events."""
-    first = {}
-    for e in events:
-        key = (e["state"], e["message"].split(" ")[0])
-        first.setdefault(key, e["t"])
     t_capture = next(e["t"] for e in events if e["message"] == "image taken")
     t_held = next(e["t"] for e in events if e["state"] == "verify_grasp")
     t_released = next(e["t"] for e in events if e["state"] == "verify_place")
