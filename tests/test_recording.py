@@ -13,7 +13,7 @@ pytest.importorskip("rerun", reason="the viz extra (rerun-sdk) is not installed"
 
 from wsort.sim.rrd_summary import EntitySummary, summarize  # noqa: E402
 
-STEP = 1 / 60 + 1e-6  # [s] poses are sampled at 60 Hz
+STEP = 1 / 30 + 1e-6  # [s] poses are sampled at 30 Hz
 
 
 def _check_recording(s: dict[str, EntitySummary], doc: dict, cell: Cell) -> None:

@@ -89,3 +89,6 @@ class AtomicOutput:
         """Delete the temporary file; the target is left as it was."""
         self.done = True
         self.tmp.unlink(missing_ok=True)
+
+
+__all__ = ["AtomicOutput"]

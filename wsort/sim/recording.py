@@ -6,11 +6,11 @@ Open it with ``wsort view FILE.rrd`` (or ``rerun FILE.rrd``). Needs the optional
 =====================================  ==============================================================================
 ``world``                              the cell frame (x forward, y left, z up, metres)
 ``world/table``, ``world/pads/<c>``    the table and the pads (static boxes)
-``world/robot/<link>``                 each URDF link's pose T_link_to_cell at 60 Hz (physics), with its shapes as
+``world/robot/<link>``                 each URDF link's pose T_link_to_cell at 30 Hz (physics), with its shapes as
                                        children ``shape_<i>`` (boxes, cylinders, spheres from the URDF's visual
                                        geometry, or its collision geometry where a link has no visual; meshes as
                                        Asset3D)
-``world/ground_truth/cube_<i>``        GROUND TRUTH, for scoring only: each cube's true pose at 60 Hz
+``world/ground_truth/cube_<i>``        GROUND TRUTH, for scoring only: each cube's true pose at 30 Hz
 ``world/belief/cubes``                 what the loop believed: each capture's detections mapped to the table
 ``world/wrist_camera``                 the wrist camera's pose and pinhole at each capture; ``.../image`` the image
                                        (JPEG), ``.../image/detections`` the detections as 2D boxes and labels
@@ -24,7 +24,7 @@ Open it with ``wsort view FILE.rrd`` (or ``rerun FILE.rrd``). Needs the optional
 ``run/result``                         the scored result at the end (a text document)
 =====================================  ==============================================================================
 
-Recording costs little time on the run's critical path: poses are read at 60 Hz into buffers and sent as
+Recording costs little time on the run's critical path: poses are read at 30 Hz into buffers and sent as
 columns when the run ends; images are compressed once per capture.
 """
 
@@ -52,7 +52,7 @@ from wsort.sim.world import SimWorld
 log = logging.getLogger(__name__)
 
 TIMELINE = "sim_time"
-POSE_RATE_HZ = 60.0  # link and cube poses, tool paths
+POSE_RATE_HZ = 30.0  # [Hz] link and cube poses, tool paths (the video's frame rate)
 JPEG_QUALITY = 90
 SAME_CUBE_M = 0.03  # [m] a detection this close to a cube seen before (same colour) is that cube
 INSTALL_HINT = "pip install 'wsort[viz]' (or pip install rerun-sdk)"
@@ -305,7 +305,7 @@ class RerunRecorder(RunObserver):
             track.xy = xy
             matched.add(track.name)
 
-    def _track(self, color: str, xy: tuple[float, float], exclude: set[str] = frozenset()) -> _Track | None:  # type: ignore[assignment]
+    def _track(self, color: str, xy: tuple[float, float], exclude: frozenset[str] | set[str] = frozenset()) -> _Track | None:
         best, best_d = None, SAME_CUBE_M
         for tr in self._tracks:
             dist = math.hypot(tr.xy[0] - xy[0], tr.xy[1] - xy[1])
@@ -469,3 +469,6 @@ class RerunRecorder(RunObserver):
                 self.rec.disconnect()
             finally:
                 self._out.abort()
+
+
+__all__ = ["INSTALL_HINT", "TIMELINE", "RerunRecorder", "import_rerun"]

@@ -73,3 +73,6 @@ def summarize(path: str | Path) -> dict[str, EntitySummary]:
     for _, ent, text in sorted(texts, key=lambda x: x[0]):
         out[ent].texts.append(text)
     return out
+
+
+__all__ = ["EntitySummary", "summarize"]

@@ -307,3 +307,6 @@ class SceneView:
     def close(self) -> None:
         if p.isConnected(self.client):
             p.disconnect(self.client)
+
+
+__all__ = ["Connector", "SceneView", "connectors", "frame_camera", "position_quaternion"]

@@ -211,3 +211,6 @@ def thickness(shapes: Sequence[Shape], direction: np.ndarray) -> float:
         if vol > best_vol:
             best, best_vol = t, vol
     return best
+
+
+__all__ = ["Joint", "RobotGeometry", "Shape", "covers", "load_robot_geometry", "thickness"]

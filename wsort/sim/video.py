@@ -209,3 +209,6 @@ class VideoRecorder(RunObserver):
             self._writer = None
             self.view.close()
         self._out.abort()
+
+
+__all__ = ["FPS", "VideoRecorder"]
