@@ -82,6 +82,20 @@ def _quat_xyzw(R: np.ndarray) -> list[float]:
     return position_quaternion(T)[1]
 
 
+def _blueprint() -> Any:
+    """The viewer's default layout: the cell in 3D; the wrist camera and the event logs; the joint series."""
+    import rerun.blueprint as rrb
+
+    return rrb.Blueprint(rrb.Horizontal(
+        rrb.Spatial3DView(origin="world", name="cell (ground truth: world/ground_truth)"),
+        rrb.Vertical(rrb.Spatial2DView(origin="world/wrist_camera/image", name="wrist camera"),
+                     rrb.TextLogView(origin="loop", name="state machine"),
+                     rrb.TextLogView(origin="cubes", name="per cube")),
+        rrb.Vertical(*(rrb.TimeSeriesView(origin=f"joints/{q}", name=f"{q} [{u}]")
+                       for q, u in zip(QUANTITIES, ("rad", "rad/s", "rad/s^2"), strict=True))),
+        column_shares=[3, 2, 2]), collapse_panels=True)
+
+
 @dataclass
 class _Track:
     """A cube as the loop saw it (from detections only)."""
@@ -136,7 +150,7 @@ class RerunRecorder(RunObserver):
         self.world = world
         self.vision = vision
         self.rec = rr.RecordingStream("wsort", recording_id=str(uuid.uuid4()))
-        self.rec.save(str(self._out.tmp))
+        self.rec.save(str(self._out.tmp), default_blueprint=_blueprint())
         self.rec.send_recording_name(title)
         self._closed = False
         self._every = max(1, round(world.cell.sim_rate_hz / POSE_RATE_HZ))
