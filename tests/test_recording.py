@@ -186,3 +186,33 @@ def test_summary_of_a_file_that_is_not_a_recording(run_cli, tmp_path: Path) -> N
     bad.write_bytes(b"not a recording at all")
     r = run_cli("view", bad, "--summary")
     assert r.exit_code == 2 and "bad.rrd" in r.err and len(r.err.strip().splitlines()) == 1
+
+
+def test_refused_input_leaves_no_recording_behind(run_cli, tmp_path: Path) -> None:
+    from wsort.resources import calib_path
+
+    doc = yaml.safe_load(calib_path("calibration.yaml").read_text())
+    doc["capture_pose"]["q"][0] += 0.1  # made at another capture pose: refused before the run
+    bad = tmp_path / "cal.yaml"
+    bad.write_text(yaml.safe_dump(doc))
+    r = run_cli("sort", "--calib", bad, "--out", tmp_path / "r.yaml", "--rerun", tmp_path / "r.rrd",
+                "--video", tmp_path / "r.mp4")
+    assert r.exit_code == 2, r.output
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["cal.yaml"]  # no recording, video or temporary file
+
+
+def test_a_failed_run_keeps_its_recording_up_to_the_error(cell: Cell, tmp_path: Path) -> None:
+    from wsort.errors import PlanningError
+    from wsort.sim.episode import run_sort
+
+    def fail_after_detect(ev: object) -> None:
+        if getattr(ev, "state", "") == "choose":
+            raise PlanningError("injected")
+
+    with pytest.raises(PlanningError):
+        run_sort(cell, "random", seed=1, cubes=1, rerun_path=tmp_path / "f.rrd", video_path=tmp_path / "f.mp4",
+                 on_event=fail_after_detect)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.rrd"]  # the video is not kept, the recording is
+    s = summarize(tmp_path / "f.rrd")
+    assert s["loop/events"].texts[-1] == "[error] PlanningError: injected"
+    assert s["world/wrist_camera/image"].rows == 1

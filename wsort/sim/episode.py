@@ -13,6 +13,7 @@ import numpy as np
 
 from wsort.cell.observed import ObservedCell
 from wsort.config import Cell, get_scenario, write_yaml
+from wsort.sim.observer import RunObservers
 from wsort.sim.scoring import ContactAudit, CubeScore
 
 
@@ -125,9 +126,9 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
     vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
     cal_path = calibration_path if calibration_path is not None else calib_path(cell.calibration_name)
     cal = load_calibration(cal_path)
-    with SimWorld(cell, lighting, scn, seed=seed, cubes=cubes) as world:
-        observers = _observers(world, video_path, rerun_path, f"sort {scenario} seed {seed}",
-                               {"scenario": scenario, "seed": seed, "lighting": lighting, "robot": cell.robot.name})
+    with SimWorld(cell, lighting, scn, seed=seed, cubes=cubes) as world, _observers(
+            world, video_path, rerun_path, f"sort {scenario} seed {seed}",
+            {"scenario": scenario, "seed": seed, "lighting": lighting, "robot": cell.robot.name}) as observers:
         audit = ContactAudit(world)
 
         def on_step(ev: Any) -> None:
@@ -156,16 +157,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
                 on_event(ev)
 
         ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner), on_state=event_hook)
-        try:
-            outcome = ctl.run()
-        except Exception as exc:
-            for o in observers:
-                o.fail(exc)
-            raise
-        except BaseException:  # Ctrl-C: no partial video or recording replaces an existing one
-            for o in observers:
-                o.abort()
-            raise
+        outcome = ctl.run()  # on an exception, the observers end (fail or abort) as the with block exits
         scores = score(world)
         sim_time = world.time - t_start
         # detection error of the first capture: each detection against the nearest cube of its colour at the start
@@ -189,23 +181,14 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         cubes=tuple(scores), detection_error_mm=tuple(det_err), planning_ms=tuple(1000 * t for t in outcome.planning_s),
         skipped=tuple(outcome.skipped), collisions=tuple(audit.summary), max_velocity_ratio=v_ratio,
         max_acceleration_ratio=a_ratio, events=tuple(outcome.events))
-    try:
-        for o in observers:
-            if keep_rerun is not None and o.kind == "rerun" and not keep_rerun(result):
-                o.abort()
-            else:
-                o.finish(result)
-    except BaseException:
-        for o in observers:
-            o.abort()
-        raise
+    observers.finish(result, None if keep_rerun is None else lambda o, r: o.kind != "rerun" or keep_rerun(r))
     return result
 
 
 def _observers(world: Any, video_path: str | Path | None, rerun_path: str | Path | None, title: str,
-               info: dict[str, Any]) -> list[Any]:
+               info: dict[str, Any]) -> RunObservers:
     """The run's recordings: the demo video and the Rerun recording (each only when asked for)."""
-    out: list[Any] = []
+    out = RunObservers()
     try:
         if rerun_path is not None:
             from wsort.sim.recording import RerunRecorder

@@ -8,11 +8,15 @@ when the run was interrupted.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import logging
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from wsort.cell.observed import CellObserver
 from wsort.cell.results import StepEvent
+from wsort.errors import ConfigError, InputError
+
+log = logging.getLogger(__name__)
 
 
 class RunObserver(CellObserver):
@@ -46,4 +50,39 @@ class RunObserver(CellObserver):
         """The run was interrupted: write nothing, leave any existing file as it was."""
 
 
-__all__ = ["RunObserver"]
+class RunObservers(list[RunObserver]):
+    """A run's observers, as a context manager: an exception inside the ``with`` ends each of them, by
+    :meth:`RunObserver.fail` for an error of the run, by :meth:`RunObserver.abort` for an interruption (Ctrl-C)
+    or bad input (nothing was run); the exception goes on. After a normal exit, :meth:`finish` writes them."""
+
+    def __enter__(self) -> RunObservers:
+        return self
+
+    def __exit__(self, exc_type: Any, exc: BaseException | None, tb: Any) -> None:
+        if exc is None:
+            return
+        for o in self:
+            try:
+                if isinstance(exc, Exception) and not isinstance(exc, (InputError, ConfigError)):
+                    o.fail(exc)
+                else:
+                    o.abort()
+            except Exception:  # never hide the run's own exception
+                log.exception("%s observer could not end", o.kind)
+                o.abort()
+
+    def finish(self, result: Any, keep: Callable[[RunObserver, Any], bool] | None = None) -> None:
+        """Finish each observer with the result (or abort those ``keep(observer, result)`` refuses)."""
+        try:
+            for o in self:
+                if keep is not None and not keep(o, result):
+                    o.abort()
+                else:
+                    o.finish(result)
+        except BaseException:
+            for o in self:
+                o.abort()
+            raise
+
+
+__all__ = ["RunObserver", "RunObservers"]

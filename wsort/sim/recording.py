@@ -153,6 +153,7 @@ class RerunRecorder(RunObserver):
         self.rec.save(str(self._out.tmp), default_blueprint=_blueprint())
         self.rec.send_recording_name(title)
         self._closed = False
+        self._t_last = 0.0  # [s] the latest time anything was logged at
         self._every = max(1, round(world.cell.sim_rate_hz / POSE_RATE_HZ))
         self._T_base = world.cell.robot.T_base_to_cell()
         self._steps_t: list[float] = []
@@ -175,6 +176,7 @@ class RerunRecorder(RunObserver):
 
     # ------------------------------------------------------------------ helpers
     def _at(self, t: float) -> None:
+        self._t_last = max(self._t_last, float(t))
         self.rec.set_time(TIMELINE, duration=float(t))
 
     def _static(self, info: dict[str, Any]) -> None:
@@ -472,7 +474,7 @@ class RerunRecorder(RunObserver):
     def fail(self, error: BaseException) -> None:
         """The run raised ``error``: keep the recording up to there (the most useful one to look at), with the
         error as its last event."""
-        t = self._steps_t[-1] if self._steps_t else 0.0
+        t = max(self._t_last, self._steps_t[-1] if self._steps_t else 0.0)
         self.log_message("error", f"{type(error).__name__}: {error}", t, level="ERROR")
         self.finish()
 
