@@ -164,3 +164,15 @@ def test_a_symlinked_video_path_is_written_through(cell: Cell, tmp_path: Path) -
     assert link.is_symlink() and target.stat().st_size > 1000
     with pytest.raises(Exception, match="--video"), SimWorld(cell) as world:
         VideoRecorder(world, tmp_path)  # a folder
+
+
+def test_a_mesh_robot_is_drawn_from_its_meshes_without_connectors() -> None:
+    pybullet_data = pytest.importorskip("pybullet_data")
+    from wsort.sim.scene_view import connectors
+    from wsort.sim.urdf_geometry import load_robot_geometry
+
+    root = Path(pybullet_data.getDataPath())
+    geom = load_robot_geometry(root / "franka_panda" / "panda.urdf", [root])
+    meshes = [s for shapes in geom.links.values() for s in shapes if s.kind == "mesh"]
+    assert len(meshes) >= 8 and all(s.mesh is not None and s.mesh.is_file() for s in meshes)
+    assert connectors(geom) == []  # meshes already reach the joints
