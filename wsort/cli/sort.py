@@ -37,7 +37,8 @@ def sort(
     calib: Annotated[Path | None, typer.Option("--calib", help="Pixel -> table calibration (default: calib/calibration.yaml).")] = None,
     out: Annotated[Path, typer.Option("--out", "-o", help="Results YAML.")] = Path("results.yaml"),
     log: Annotated[Path | None, typer.Option("--log", help="Joint log CSV: one row per simulation step.")] = None,
-    video: Annotated[Path | None, typer.Option("--video", help="Record the run (scene camera + wrist inset, 30 fps).")] = None,
+    video: Annotated[Path | None, typer.Option("--video", help="A demo video of the run (.mp4 or .avi, 30 fps).")] = None,
+    rerun: Annotated[Path | None, typer.Option("--rerun", help="A Rerun recording of the run (.rrd; wsort view opens it; needs wsort[viz]).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON instead of tables.")] = False,
     trajectory_out: Annotated[Path | None, typer.Option("--trajectory-out", help="Write the executed motion as ROS 2 messages (YAML, ros2 topic pub layout).")] = None,
     bag: Annotated[Path | None, typer.Option("--bag", help="Write the executed motion as a ROS 2 bag folder.")] = None,
@@ -57,6 +58,10 @@ def sort(
         get_scenario(cell, n)  # fail early, before anything runs
     from wsort.motion.baselines import planner_options
 
+    if rerun is not None:
+        from wsort.sim.recording import import_rerun
+
+        import_rerun()  # fail before anything runs
     opts = planner_options(planner)
     results = []
     written: list[Path] = []
@@ -67,6 +72,7 @@ def sort(
         ros_paths = (trajectory_out.with_name(f"{trajectory_out.stem}{suffix}{trajectory_out.suffix}") if trajectory_out else None,
                      bag.with_name(f"{bag.name}{suffix}") if bag else None)
         recorders: list[Any] = []
+        rerun_path = rerun.with_name(f"{rerun.stem}{suffix}{rerun.suffix}") if rerun else None
         status = _Status(n)
         live = contextlib.nullcontext() if as_json else Live(status.render(), console=console, transient=True)
         with live:
@@ -77,7 +83,7 @@ def sort(
 
             res = run_sort(cell, n, seed=seed, cubes=cubes, lighting=lighting, vision_path=vision, calibration_path=calib,
                            planner=opts, log_path=log_path, video_path=video_path, on_event=on_event,
-                           wrap_cell=_recording(recorders) if any(ros_paths) else None)
+                           wrap_cell=_recording(recorders) if any(ros_paths) else None, rerun_path=rerun_path)
         results.append(res)
         if recorders:
             from wsort.ros import export_program, run_metadata
@@ -86,7 +92,7 @@ def sort(
             export_program(recorders[0].program(meta), cell, yaml_path=ros_paths[0], bag_path=ros_paths[1],
                            source=f"wsort sort --scenario {n}", header=f"wsort sort --scenario {n} --seed {seed}: "
                            "ROS 2 messages of the executed motion")
-        written += [p for p in (log_path, video_path, *ros_paths) if p is not None]
+        written += [p for p in (log_path, video_path, rerun_path, *ros_paths) if p is not None]
         if not as_json:
             _summary(res, planner)
     doc: dict[str, Any] = results[0].to_yaml() if len(results) == 1 else {

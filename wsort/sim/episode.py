@@ -11,7 +11,9 @@ from typing import Any
 
 import numpy as np
 
+from wsort.cell.observed import ObservedCell
 from wsort.config import Cell, get_scenario, write_yaml
+from wsort.sim.observer import RunObservers
 from wsort.sim.scoring import ContactAudit, CubeScore
 
 
@@ -107,7 +109,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
              planner: Any = None, log_path: str | Path | None = None, video_path: str | Path | None = None,
              on_event: Callable[[Any], None] | None = None, after_capture: Callable[[Any], None] | None = None,
              vision: Any = None, calibration: Any = None, on_log: Callable[[Any], None] | None = None,
-             wrap_cell: Callable[[Any], Any] | None = None) -> SortResult:
+             wrap_cell: Callable[[Any], Any] | None = None, rerun_path: str | Path | None = None,
+             keep_rerun: Callable[[SortResult], bool] | None = None) -> SortResult:
     """Populate the cell with a scenario, run the sorting loop to the end and score it from physics.
 
     Args:
@@ -122,6 +125,10 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         on_log: Called with the run's :class:`~wsort.cell.JointLog` at the end (a bench trial sends it back).
         wrap_cell: Called with the simulated cell before the run; the loop drives the cell it returns (e.g. a
             :class:`~wsort.ros.RecordingCell` that keeps every command for ``--trajectory-out``).
+        rerun_path: Record the run to this Rerun ``.rrd`` file (:mod:`wsort.sim.recording`; needs ``wsort[viz]``).
+            A run that raises keeps its recording up to the error; an interrupted one (Ctrl-C) writes none.
+        keep_rerun: Keep the recording only when this returns true for the result (e.g. ``lambda r: not
+            r.success``: failed runs only); ``None``: always.
     """
     from wsort.calibration import check_valid_for, load_calibration
     from wsort.resources import calib_path
@@ -137,18 +144,15 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
     cal_path = calibration_path if calibration_path is not None else calib_path(cell.calibration_name)
     cal = calibration if calibration is not None else load_calibration(cal_path)
-    with SimWorld(cell, lighting, scn, seed=seed, cubes=cubes) as world:
-        recorder = None
-        if video_path is not None:
-            from wsort.sim.video import VideoRecorder
-
-            recorder = VideoRecorder(world, video_path)
+    with SimWorld(cell, lighting, scn, seed=seed, cubes=cubes) as world, _observers(
+            world, video_path, rerun_path, f"sort {scenario} seed {seed}",
+            {"scenario": scenario, "seed": seed, "lighting": lighting, "robot": cell.robot.name}) as observers:
         audit = ContactAudit(world)
 
         def on_step(ev: Any) -> None:
             audit(ev)
-            if recorder is not None:
-                recorder.on_step(ev)
+            for o in observers:
+                o.on_step(ev)
 
         sim = SimCell(world, on_step=on_step)
         q_capture = world.capture_configuration()
@@ -164,16 +168,16 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
                 first_capture.append(True)
                 if after_capture is not None:
                     after_capture(world)
+            for o in observers:
+                o.on_event(ev, ctl.outcome)
             if on_event is not None:
                 on_event(ev)
 
-        iface = wrap_cell(sim) if wrap_cell is not None else sim
+        iface: Any = ObservedCell(sim, observers) if observers else sim
+        if wrap_cell is not None:
+            iface = wrap_cell(iface)
         ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner), on_state=event_hook)
-        try:
-            outcome = ctl.run()
-        finally:
-            if recorder is not None:
-                recorder.close()
+        outcome = ctl.run()  # on an exception, the observers end (fail or abort) as the with block exits
         scores = score(world)
         sim_time = world.time - t_start
         # detection error of the first capture: each detection against the nearest cube of its colour at the start
@@ -192,7 +196,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
     lb = ctl.lower_bound_s()
     best = task_best_bound(cell, scn, seed, cubes, q_capture)
     picks = len(outcome.picks)
-    return SortResult(
+    result = SortResult(
         scenario=scenario, seed=seed, lighting=lighting, success=bool(scores) and all(c.sorted for c in scores),
         task_time_s=outcome.task_time_s, lower_bound_s=lb, wall_time_s=time.perf_counter() - t0, sim_time_s=sim_time,
         velocity_limits=cell.limits.velocity, acceleration_limits=cell.limits.acceleration, picks=picks,
@@ -200,6 +204,28 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         cubes=tuple(scores), detection_error_mm=tuple(det_err), planning_ms=tuple(1000 * t for t in outcome.planning_s),
         skipped=tuple(outcome.skipped), collisions=tuple(audit.summary), max_velocity_ratio=v_ratio,
         max_acceleration_ratio=a_ratio, events=tuple(outcome.events), lower_bound_best_s=best)
+    observers.finish(result, None if keep_rerun is None else lambda o, r: o.kind != "rerun" or keep_rerun(r))
+    return result
+
+
+def _observers(world: Any, video_path: str | Path | None, rerun_path: str | Path | None, title: str,
+               info: dict[str, Any]) -> RunObservers:
+    """The run's recordings: the demo video and the Rerun recording (each only when asked for)."""
+    out = RunObservers()
+    try:
+        if rerun_path is not None:
+            from wsort.sim.recording import RerunRecorder
+
+            out.append(RerunRecorder(world, rerun_path, title, info))
+        if video_path is not None:
+            from wsort.sim.video import VideoRecorder
+
+            out.append(VideoRecorder(world, video_path))
+    except BaseException:
+        for o in out:
+            o.abort()
+        raise
+    return out
 
 
 def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_capture: np.ndarray) -> float:
