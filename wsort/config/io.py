@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import math
 import os
+import stat
 import tempfile
 from collections.abc import Mapping
 from pathlib import Path
@@ -35,34 +37,98 @@ def load_yaml(path: str | Path) -> Any:
         raise ConfigError(p, None, f"not valid YAML{where}: {problem}") from None
 
 
-def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
-    """Write ``data`` to ``path`` through a temporary file and a rename.
+def _umask() -> int:
+    """The process's umask (read by setting and restoring it; there is no read-only call)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
+def resolve_output(path: str | Path) -> Path:
+    """The file an output to ``path`` really replaces: symlinks are followed (written through).
 
     Raises:
-        InputError: The folder does not exist or cannot be written.
+        InputError: ``path`` is a folder, a device or another non-regular file, or its folder is missing.
     """
     from wsort.errors import InputError
 
     p = Path(path)
-    folder = p.parent if str(p.parent) else Path(".")
+    target = Path(os.path.realpath(p)) if p.is_symlink() else p
+    try:
+        st = os.stat(target)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise InputError(f"{p}: cannot write ({exc.strerror})") from None
+    if st is not None and stat.S_ISDIR(st.st_mode):
+        raise InputError(f"{p}: is a folder, expected a file path")
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        raise InputError(f"{p}: is a device or special file, not a regular file; refusing to replace it")
+    folder = target.parent if str(target.parent) else Path(".")
     if not folder.is_dir():
         raise InputError(f"{p}: output folder {folder} does not exist")
+    return target
+
+
+def atomic_write_bytes(path: str | Path, data: bytes) -> Path:
+    """Write ``data`` to ``path`` through a uniquely named temporary file in its folder and a rename.
+
+    A symlink is written through (its target is replaced, the link kept); a folder, a device or another
+    special file is never replaced. The new file keeps an existing file's permission bits, else gets the mode
+    the umask gives (0666 & ~umask), as ``open()`` would. The file is fsynced before the rename and the folder
+    after it, so a crash leaves either the old or the new contents.
+
+    Raises:
+        InputError: The path is a folder or a special file, or the folder does not exist or cannot be written.
+    """
+    from wsort.errors import InputError
+
+    p = Path(path)
+    target = resolve_output(p)
+    folder = target.parent if str(target.parent) else Path(".")
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=folder)
+        mode = stat.S_IMODE(os.stat(target).st_mode)
+    except OSError:
+        mode = 0o666 & ~_umask()
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
     except OSError as exc:
         raise InputError(f"{p}: cannot write to folder {folder} ({exc.strerror})") from None
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
-        os.replace(tmp, p)
+            fh.flush()
+            os.fchmod(fh.fileno(), mode)
+            os.fsync(fh.fileno())
+        os.replace(tmp, target)
     except OSError as exc:
         Path(tmp).unlink(missing_ok=True)
         raise InputError(f"{p}: cannot write ({exc.strerror})") from None
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    _fsync_folder(folder)
     return p
 
 
+def _fsync_folder(folder: Path) -> None:
+    """Flush a folder's entry list to disk (the rename); a file system that cannot is left as it is."""
+    try:
+        fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
 def atomic_write_text(path: str | Path, text: str) -> Path:
-    return atomic_write_bytes(path, text.encode("utf-8"))
+    """Write ``text`` as UTF-8 atomically (:func:`atomic_write_bytes`); a file name that is not UTF-8 quoted in
+    it is written with ``\\udcNN`` escapes rather than failing."""
+    return atomic_write_bytes(path, text.encode("utf-8", "backslashreplace"))
 
 
 def to_plain(value: Any) -> Any:
@@ -104,6 +170,8 @@ def parse_float_list(text: str, option: str, n: int | None = None) -> list[float
         vals = [float(t) for t in text.split(",") if t.strip()]
     except ValueError:
         raise InputError(f"{option}: expected comma-separated numbers, got {text!r}") from None
+    if not all(math.isfinite(v) for v in vals):
+        raise InputError(f"{option}: expected finite numbers, got {text!r}")
     if n is not None and len(vals) != n:
         raise InputError(f"{option}: expected {n} comma-separated numbers, got {text!r}")
     return vals
