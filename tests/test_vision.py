@@ -437,6 +437,7 @@ def test_cli_detect_with_calibration(run_cli, neutral_png: Path, tmp_path: Path,
             return exact_pixel_to_table(f)(uv)
 
     monkeypatch.setattr(calibration, "load_calibration", lambda path: Exact())
+    monkeypatch.setattr(calibration, "check_valid_for", lambda *a, **k: None)  # the stand-in has no capture pose
     vision, out = tmp_path / "vision.yaml", tmp_path / "det.yaml"
     save_vision(tuned(), vision)
     r = run_cli("detect", neutral_png, "--vision", vision, "--calib", tmp_path / "cal.yaml", "--out", out)

@@ -7,6 +7,7 @@ The optical frame has z forward (viewing direction), x right, y down.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -160,17 +161,57 @@ class Frame:
         return png_path, side
 
 
-def read_image(path: str | Path) -> np.ndarray:
-    """Read an image file as RGB uint8, shape (H, W, 3)."""
+MAX_IMAGE_SIDE = 4096  # [px] larger images are refused: the vision file's ROI and cube area are in a camera's pixels
+
+
+def decode_image(data: bytes, name: str | Path) -> np.ndarray:
+    """Decode image file contents as RGB uint8, shape (H, W, 3) (``name`` is for messages only).
+
+    Raises:
+        InputError: Not an image, a grayscale or 16-bit one, or larger than :data:`MAX_IMAGE_SIDE` per side.
+    """
     import cv2
 
-    p = Path(path)
-    if not p.exists():
-        raise InputError(f"{p}: image file not found")
-    img = cv2.imread(str(p), cv2.IMREAD_COLOR)
+    buf = np.frombuffer(data, dtype=np.uint8)
+    img = cv2.imdecode(buf, cv2.IMREAD_UNCHANGED) if len(buf) else None
     if img is None:
-        raise InputError(f"{p}: not a readable image")
-    return cv2.cvtColor(img, cv2.COLOR_BGR2RGB)
+        raise InputError(f"{_shown(name)}: not a readable image")
+    if img.ndim == 2 or (img.ndim == 3 and img.shape[2] in (1, 2)):
+        raise InputError(f"{_shown(name)}: a grayscale image; cubes are found by colour, give an RGB image")
+    if img.ndim != 3 or img.shape[2] not in (3, 4):
+        raise InputError(f"{_shown(name)}: expected an RGB image, got {img.shape} channels")
+    if img.dtype != np.uint8:
+        raise InputError(f"{_shown(name)}: expected 8 bits per channel, got {img.dtype}")
+    h, w = img.shape[:2]
+    if max(h, w) > MAX_IMAGE_SIDE:
+        raise InputError(f"{_shown(name)}: a {w}x{h} image; at most {MAX_IMAGE_SIDE} px per side (the vision file's "
+                         "ROI and cube area are in the camera's pixels: resize it to the camera's size)")
+    code = cv2.COLOR_BGRA2RGB if img.shape[2] == 4 else cv2.COLOR_BGR2RGB
+    return cv2.cvtColor(img, code)
+
+
+def read_image(path: str | Path) -> np.ndarray:
+    """Read an image file as RGB uint8, shape (H, W, 3).
+
+    The bytes are read by Python and decoded by ``cv2.imdecode``: OpenCV never sees the file name (its
+    ``imread`` crashes on names that are not UTF-8).
+
+    Raises:
+        InputError: Missing, unreadable, not an image, grayscale, or too large (see :func:`decode_image`).
+    """
+    p = Path(path)
+    try:
+        data = p.read_bytes()
+    except FileNotFoundError:
+        raise InputError(f"{_shown(p)}: image file not found") from None
+    except OSError as exc:
+        raise InputError(f"{_shown(p)}: cannot read ({exc.strerror})") from None
+    return decode_image(data, p)
+
+
+def _shown(name: str | Path) -> str:
+    """A file name printable on any terminal (bytes that are not UTF-8 shown as \\xNN)."""
+    return os.fsencode(str(name)).decode("utf-8", "backslashreplace")
 
 
 def load_frame(path: str | Path) -> Frame:

@@ -70,6 +70,9 @@ def load_calibration(path: str | Path) -> Calibration:
         ConfigError: Missing file, invalid YAML or a missing/invalid key (named).
     """
     n = Node.load(path)
+    unknown = sorted(set(n.keys()) - set(CALIBRATION_KEYS))
+    if unknown:
+        raise n.error(unknown[0], f"unknown key; expected one of: {', '.join(CALIBRATION_KEYS)}")
     n.version()
     method = n.str("method", choices=METHODS)
     shape = {"regression": (2, 2), "affine": (2, 3), "homography": (3, 3)}[method]
@@ -84,10 +87,51 @@ def load_calibration(path: str | Path) -> Calibration:
     held = n.node("heldout") if n.has("heldout") else None
     hx = np.array(held.raw("points", []), dtype=float).reshape(-1, 2) if held else np.zeros((0, 2))
     he = np.array(held.raw("error_mm", []), dtype=float) if held else np.zeros(0)
+    _check_invertible(n, method, params)
+    if K is not None and not (K[0, 0] > 0 and K[1, 1] > 0 and np.allclose(K[2], (0.0, 0.0, 1.0))):
+        raise cam.error("K", "expected camera intrinsics [[fx, 0, cx], [0, fy, cy], [0, 0, 1]] with fx, fy > 0")
     model = PixelToTable(method, params, K, (dist[0], dist[1]))
+    _check_finite_over_image(n, model, fit_uv)
     tp = cap.vec("tool_position", 3)
     return Calibration(model, cap.vec("q"), (tp[0], tp[1], tp[2]), fit_uv, fit_xy, hx, he, n.str("date", ""),
                        dict(n.raw("comparison_mm", {}) or {}), n.str("robot") if n.has("robot") else None)
+
+
+CALIBRATION_KEYS = ("version", "robot", "method", "params", "camera", "capture_pose", "reg_x", "reg_y", "fit_points",
+                    "heldout", "comparison_mm", "date")
+SINGULAR_RATIO = 1e-10  # smallest / largest singular value below which a map is singular (pixels collapse to a line)
+MIN_DENOMINATOR = 1e-9  # a homography's w = h3 . (u, v, 1) this close to 0 sends a pixel to infinity
+
+
+def _check_invertible(n: Node, method: str, params: np.ndarray) -> None:
+    """Refuse a map that sends the image onto a line or a point (a zero or singular matrix, a zero slope)."""
+    if method == "regression":
+        if not (abs(params[0, 0]) > 0 and abs(params[1, 0]) > 0):
+            raise n.error("params", "a regression slope k1 or k2 is 0: every pixel would map to one line")
+        return
+    m = params[:, :2] if method == "affine" else params
+    s = np.linalg.svd(m, compute_uv=False)
+    if not s[0] > 0 or s[-1] <= SINGULAR_RATIO * s[0]:
+        raise n.error("params", f"the {method} matrix is singular (or zero): the image would collapse onto a line; "
+                      "run wsort calibrate")
+
+
+def _check_finite_over_image(n: Node, model: PixelToTable, fit_uv: np.ndarray) -> None:
+    """A homography must map the whole image (its corners, from K, and the fitted pixels) to finite points on
+    one side of its horizon."""
+    if model.method != "homography":
+        return
+    pts = [fit_uv.reshape(-1, 2)]
+    if model.K is not None:
+        w, h = 2 * model.K[0, 2], 2 * model.K[1, 2]
+        pts.append(np.array([[0, 0], [w, 0], [0, h], [w, h], [w / 2, h / 2]]))
+    uv = np.vstack(pts)
+    if not len(uv):
+        return
+    den = np.hstack([uv, np.ones((len(uv), 1))]) @ model.params[2]
+    if not (np.all(den > MIN_DENOMINATOR) or np.all(den < -MIN_DENOMINATOR)):
+        raise n.error("params", "the homography sends part of the image to infinity (its horizon crosses the "
+                      "image); run wsort calibrate")
 
 
 def _matrix(n: Node, key: str, shape: tuple[int, int]) -> np.ndarray:

@@ -119,18 +119,20 @@ def run_calibration(cell: Cell, *, points: int = 5, method: str = DEFAULT_METHOD
         raise InputError(f"--method: {method!r} is not one of: {', '.join(METHODS)}")
     if color not in cell.colors:
         raise InputError(f"--color: {color!r} is not one of: {', '.join(cell.colors)}")
-    vcfg = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
+    vpath = Path(vision_path) if vision_path is not None else calib_path("vision.yaml")
+    vcfg = load_vision(vpath)
     with SimWorld(cell, lighting, None, seed=seed, distortion=distortion, noise=noise) as world:
         world.set_arm(world.capture_configuration())  # the session starts at the capture pose (set-up)
         with SimCell(world, seed=seed) as sim:
             return calibrate_cell(cell, sim, vcfg, points=points, method=method, color=color, undistort=undistort,
-                                  holdout=holdout, prompt=prompt, progress=progress)
+                                  holdout=holdout, prompt=prompt, progress=progress, vision_source=str(vpath))
 
 
 def calibrate_cell(cell: Cell, iface: CellInterface, vision: VisionConfig, *, points: int = 5,
                    method: str = DEFAULT_METHOD, color: str = "red", undistort: bool = True,
                    holdout: int = HELDOUT_POINTS, prompt: Callable[[str], None] | None = None,
-                   progress: Callable[[str], None] | None = None) -> CalibrationRun:
+                   progress: Callable[[str], None] | None = None,
+                   vision_source: str = "the vision file") -> CalibrationRun:
     """The course's calibration procedure on any cell, through its interface alone.
 
     The arm moves (planned, collision-checked motions) to a point above each calibration point; the cell is
@@ -138,6 +140,9 @@ def calibrate_cell(cell: Cell, iface: CellInterface, vision: VisionConfig, *, po
     arm moves back to the capture pose, around the cube; the camera sees it; the pair (pixel, tool position
     from the arm's own joint readings) is recorded. Then the cube is put at the held-out points, with the
     arm at the capture pose, and every model's error is measured there.
+
+    Args:
+        vision_source: The vision file ``vision`` was read from, named when the cube is not seen.
 
     Raises:
         DetectionError: The cube was not seen at a point after :data:`ATTEMPTS_PER_POINT` tries.
@@ -190,7 +195,7 @@ def calibrate_cell(cell: Cell, iface: CellInterface, vision: VisionConfig, *, po
         finally:
             iface.request_removal(f"{label}: take the {color} cube away")
         raise DetectionError(f"calibration {label}: the {color} cube at ({at[0]:.3f}, {at[1]:.3f}) m was not "
-                             f"detected in {ATTEMPTS_PER_POINT} captures (check the vision file and the lighting)")
+                             f"detected in {ATTEMPTS_PER_POINT} captures (check {vision_source} and the lighting)")
 
     fit_obs = [observe(xy, f"point {i + 1}/{len(fit_xy)}", True) for i, xy in enumerate(fit_xy)]
     held_obs = [observe(xy, f"test point {i + 1}/{len(test_xy)}", False) for i, xy in enumerate(test_xy)]

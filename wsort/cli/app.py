@@ -30,8 +30,18 @@ err_console = Console(stderr=True)
 EXIT_BAD_INPUT = 2
 
 
+def _print_version(value: bool) -> None:
+    if value:
+        from wsort import __version__
+
+        console.print(f"wsort {__version__}", highlight=False)
+        raise typer.Exit(0)
+
+
 @app.callback()
-def _root(verbose: Annotated[bool, typer.Option("--verbose", "-v", help="Log every stage and state transition.")] = False) -> None:
+def _root(verbose: Annotated[bool, typer.Option("--verbose", "-v", help="Log every stage and state transition.")] = False,
+          version: Annotated[bool, typer.Option("--version", is_eager=True, callback=_print_version,
+                                                help="Print wsort's version and exit.")] = False) -> None:
     if verbose:
         from rich.logging import RichHandler
 
@@ -49,6 +59,10 @@ def fail(message: str, code: int = EXIT_BAD_INPUT) -> typer.Exit:
 def main(argv: list[str] | None = None) -> int:
     """Console-script entry point: runs the app and turns expected failures into one line and exit code 2."""
     command = typer.main.get_command(app)
+    for stream in (sys.stdout, sys.stderr):  # a file name that is not UTF-8 is printed escaped, never a crash
+        reconfigure = getattr(stream, "reconfigure", None)
+        if reconfigure is not None:
+            reconfigure(errors="backslashreplace")
     try:
         result = command.main(args=argv if argv is not None else sys.argv[1:], prog_name="wsort", standalone_mode=False)
     except WsortError as exc:

@@ -9,7 +9,7 @@ import typer
 from rich.table import Table
 
 from wsort.cli.app import app, console
-from wsort.cli.options import CellFile, Distortion, Lighting, Noise, Robot, Seed
+from wsort.cli.options import CellFile, Distortion, Lighting, Noise, Robot, Seed, parse_distortion
 
 
 @app.command()
@@ -31,16 +31,21 @@ def calibrate(
 ) -> None:
     """Calibrate pixel -> table automatically: visit points, place the cube, detect it, fit, verify on held-out points."""
     from wsort.calibration import METHODS, PUBLISHED_MM, run_calibration, save_calibration
-    from wsort.config import load_cell, parse_float_list
+    from wsort.config import load_cell
     from wsort.errors import InputError
 
     if method not in METHODS:
         raise InputError(f"--method: {method!r} is not one of: {', '.join(METHODS)}")
     cell = load_cell(cell_file, robot)
-    k = parse_float_list(distortion, "--distortion", 2)
+    k = parse_distortion(distortion)
+    from wsort.config import check_outputs
+    from wsort.resources import calib_path
+
     if out is None:
         out = Path("calib") / cell.calibration_name
         out.parent.mkdir(exist_ok=True)
+    check_outputs({"--out": out}, {"--vision": vision if vision is not None else calib_path("vision.yaml"),
+                                   "--cell": cell_file})
 
     def prompt(message: str) -> None:
         typer.prompt(message, default="", show_default=False)

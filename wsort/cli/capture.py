@@ -11,7 +11,18 @@ import typer
 from rich.table import Table
 
 from wsort.cli.app import app, console
-from wsort.cli.options import CellFile, Cubes, Distortion, Lighting, Noise, Robot, Scenario, Seed
+from wsort.cli.options import (
+    CellFile,
+    Cubes,
+    Distortion,
+    Lighting,
+    Noise,
+    Robot,
+    Scenario,
+    Seed,
+    check_cubes,
+    parse_distortion,
+)
 
 
 @app.command()
@@ -29,15 +40,22 @@ def capture(
 ) -> None:
     """Move the arm to the capture pose and take a wrist-camera image (PNG + sidecar YAML)."""
     from wsort.cell.device import capture_device
-    from wsort.config import load_cell, parse_float_list
+    from wsort.config import check_outputs, check_sidecar_target, load_cell, sidecar_of
+    from wsort.errors import InputError
     from wsort.sim.capture import capture_sim
 
     cell = load_cell(cell_file, robot)
-    k = parse_float_list(distortion, "--distortion", 2)
+    k = parse_distortion(distortion)
+    if out.suffix.lower() != ".png":
+        raise InputError(f"--out: expected a .png path, got {out}")
+    camera_file = Path(camera) if camera is not None and not camera.isdigit() else None
+    check_outputs({"--out": out, "--out (sidecar)": sidecar_of(out)}, {"--camera": camera_file, "--cell": cell_file})
+    check_sidecar_target("--out", sidecar_of(out))
     if camera is not None:
         frame = capture_device(cell, camera)
     else:
-        frame = capture_sim(cell, scenario, seed, lighting, cubes, (k[0], k[1]), noise)
+        check_cubes(cell, scenario, cubes)
+        frame = capture_sim(cell, scenario, seed, lighting, cubes, k, noise)
     png, side = frame.save(out)
     console.print(f"wrote [bold]{png}[/] and [bold]{side}[/] ({frame.camera.width}x{frame.camera.height}, {frame.source})")
     if frame.truth:

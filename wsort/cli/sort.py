@@ -12,7 +12,7 @@ from rich.live import Live
 from rich.table import Table
 
 from wsort.cli.app import app, console
-from wsort.cli.options import CellFile, Cubes, Lighting, Robot, Seed
+from wsort.cli.options import CellFile, Cubes, Lighting, Robot, Seed, check_cubes
 
 COURSE_TASKS = ("ABC", "E", "BCD", "random")  # --scenario all, in the course's order
 def parse_limit(text: str | None, option: str) -> float | list[float] | None:
@@ -47,21 +47,29 @@ def sort(
     Exit code 0 when every cube ended on its pad (measured in physics), 1 when any did not, 2 for bad input.
     """
     from wsort.config import atomic_write_text, dump_yaml, get_scenario, load_cell
+    from wsort.robots.limits import check_limits
     from wsort.sim.episode import run_sort
 
     cell = load_cell(cell_file, robot).with_limits(parse_limit(vmax, "--vmax"), parse_limit(amax, "--amax"))
+    if vmax is not None or amax is not None:
+        check_limits(cell.robot, cell.limits.velocity, cell.limits.acceleration)
     names = list(COURSE_TASKS) if scenario == "all" else [scenario]
     for n in names:
         get_scenario(cell, n)  # fail early, before anything runs
+    check_cubes(cell, scenario, cubes)
     from wsort.motion.baselines import planner_options
 
     opts = planner_options(planner)
+
+    def per_run(path: Path | None, n: str) -> Path | None:
+        suffix = f"-{n}" if len(names) > 1 else ""
+        return path.with_name(f"{path.stem}{suffix}{path.suffix}") if path else None
+
+    _check_paths(cell, names, out, log, video, vision, calib, cell_file, per_run)
     results = []
     written: list[Path] = []
     for n in names:
-        suffix = f"-{n}" if len(names) > 1 else ""
-        log_path = log.with_name(f"{log.stem}{suffix}{log.suffix}") if log else None
-        video_path = video.with_name(f"{video.stem}{suffix}{video.suffix}") if video else None
+        log_path, video_path = per_run(log, n), per_run(video, n)
         status = _Status(n)
         live = contextlib.nullcontext() if as_json else Live(status.render(), console=console, transient=True)
         with live:
@@ -85,6 +93,22 @@ def sort(
         extra = [str(p) for p in written]
         console.print(f"wrote [bold]{out}[/]" + "".join(f", {p}" for p in extra))
     raise typer.Exit(0 if all(r.success for r in results) else 1)
+
+
+def _check_paths(cell: Any, names: list[str], out: Path, log: Path | None, video: Path | None, vision: Path | None,
+                 calib: Path | None, cell_file: Path | None, per_run: Any) -> None:
+    """Every output writable, distinct and none an input, before any physics runs."""
+    from wsort.config import check_outputs
+    from wsort.resources import calib_path
+
+    outputs: dict[str, Path | None] = {"--out": out}
+    for n in names:
+        tag = f" ({n})" if len(names) > 1 else ""
+        outputs[f"--log{tag}"] = per_run(log, n)
+        outputs[f"--video{tag}"] = per_run(video, n)
+    inputs = {"--vision": vision if vision is not None else calib_path("vision.yaml"),
+              "--calib": calib if calib is not None else calib_path(cell.calibration_name), "--cell": cell_file}
+    check_outputs(outputs, inputs)
 
 
 class _Status:

@@ -11,7 +11,18 @@ import typer
 from rich.table import Table
 
 from wsort.cli.app import app, console, err_console
-from wsort.cli.options import CellFile, Cubes, Distortion, Lighting, Noise, Robot, Scenario, Seed
+from wsort.cli.options import (
+    CellFile,
+    Cubes,
+    Distortion,
+    Lighting,
+    Noise,
+    Robot,
+    Scenario,
+    Seed,
+    check_cubes,
+    parse_distortion,
+)
 from wsort.errors import InputError
 
 if TYPE_CHECKING:
@@ -40,6 +51,31 @@ def _parse_roi(text: str) -> tuple[int, int, int, int]:
     if x < 0 or y < 0:
         raise InputError(f"--roi: x and y must be >= 0, got {text!r}")
     return x, y, w, h
+
+
+def yaw_mod_90(yaw_deg: float, decimals: int) -> float:
+    """A yaw [deg] rounded to ``decimals`` and kept in [0, 90): 89.97 prints as 0.0, never as 90.0."""
+    y = round(yaw_deg, decimals) % 90.0
+    return 0.0 if y >= 90.0 else y
+
+
+def _checked_calibration(calib: Path, image: Path | None, cell: Any) -> Any:
+    """``--calib``, refused (as sort refuses it) when made for another robot or at another capture pose than the
+    image's (its sidecar's ``q``; without one, or for --capture, the cell's capture pose)."""
+    import numpy as np
+
+    from wsort.calibration import check_valid_for, load_calibration
+    from wsort.camera import load_frame
+    from wsort.motion.kinematics import arm_kinematics, capture_configuration
+
+    cal = load_calibration(calib)
+    q = None
+    if image is not None and image.with_suffix(".yaml").exists():
+        q = load_frame(image).q
+    if q is None:
+        q = capture_configuration(cell, arm_kinematics(cell.robot))
+    check_valid_for(cal, np.asarray(q), calib, robot=cell.robot.name)
+    return cal
 
 
 def _hue_range_text(lo: float, hi: float) -> str:
@@ -80,7 +116,18 @@ def tune_hsv(
     if color is None and any(v is not None for v in (hmin, hmax, smin, smax, vmin, vmax)):
         raise InputError("--hmin/--hmax/--smin/--smax/--vmin/--vmax need --color NAME")
     roi_px = _parse_roi(roi) if roi is not None else None
-    existing = load_vision(out) if out.exists() else None
+    changed = bool(modes) or roi_px is not None
+    from wsort.config import check_outputs, sidecar_of
+
+    if changed and out == DEFAULT_VISION:
+        out.parent.mkdir(exist_ok=True)  # as calibrate does for calib/calibration.yaml
+    check_outputs({"--out": out if changed else None, "--preview": preview},
+                  {"IMAGE": image, "IMAGE (sidecar)": sidecar_of(image) if image is not None else None,
+                   "--import-ros": import_ros_file, "--cell": cell_file, "--out (read)": None if changed else out})
+    # the file to start from: --out itself, or for the default path without a local calib/ the shipped one
+    # (what detect uses), so "known:" and the kept colours are the same as detect's
+    start_from = out if out.exists() else (_vision_default() if out == DEFAULT_VISION else None)
+    existing = load_vision(start_from) if start_from is not None and start_from.exists() else None
     cfg = existing if existing is not None else default_vision()
     header = ""
 
@@ -116,7 +163,6 @@ def tune_hsv(
             cfg = cfg.with_color(color, rng)
         if cfg.colors:
             _print_ranges(cfg, str(out))
-    changed = bool(modes) or roi_px is not None
     if changed:
         if not cfg.colors:
             raise InputError("no colour defined yet: add one with --color NAME --hmin H --hmax H, or use --auto")
@@ -204,24 +250,31 @@ def detect(
 ) -> None:
     """Find every cube of every colour in vision.yaml: colour, top-face centre, area, yaw (and table x, y)."""
     from wsort.camera import read_image
+    from wsort.config import check_outputs, load_cell, sidecar_of
     from wsort.vision import detect as run_detect
     from wsort.vision import load_vision, save_detections, write_annotated
 
     if capture == (image is not None):
         raise InputError("give an IMAGE or --capture (one of them)")
     vision_path = vision if vision is not None else _vision_default()
+    check_outputs({"--out": out, "--annotate": annotate},
+                  {"IMAGE": image, "IMAGE (sidecar)": sidecar_of(image) if image is not None else None,
+                   "--vision": vision_path, "--calib": calib, "--cell": cell_file})
     cfg = load_vision(vision_path)
+    cell = load_cell(cell_file, robot) if capture or calib is not None else None
+    if capture:
+        assert cell is not None
+        k = parse_distortion(distortion)
+        check_cubes(cell, scenario, cubes)
     to_table = None
     if calib is not None:
-        from wsort.calibration import load_calibration
-
-        to_table = load_calibration(calib).pixel_to_table
+        assert cell is not None
+        to_table = _checked_calibration(calib, image, cell).pixel_to_table
     if capture:
-        from wsort.config import load_cell, parse_float_list
         from wsort.sim.capture import capture_sim
 
-        k = parse_float_list(distortion, "--distortion", 2)
-        frame = capture_sim(load_cell(cell_file, robot), scenario, seed, lighting, cubes, (k[0], k[1]), noise)
+        assert cell is not None
+        frame = capture_sim(cell, scenario, seed, lighting, cubes, k, noise)
         rgb, source = frame.image, f"capture: scenario {scenario}, seed {seed}, {lighting} light"
     else:
         assert image is not None
@@ -247,5 +300,5 @@ def detect(
         t.add_column(col, justify="right")
     for i, d in enumerate(dets, start=1):
         xy = ("-", "-") if d.table_xy is None else (f"{d.table_xy[0]:.4f}", f"{d.table_xy[1]:.4f}")
-        t.add_row(str(i), d.color, f"{d.u:.2f}", f"{d.v:.2f}", f"{d.area_px:.0f}", f"{d.yaw_deg:.1f}", *xy)
+        t.add_row(str(i), d.color, f"{d.u:.2f}", f"{d.v:.2f}", f"{d.area_px:.0f}", f"{yaw_mod_90(d.yaw_deg, 1):.1f}", *xy)
     console.print(t)

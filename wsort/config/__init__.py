@@ -11,11 +11,13 @@ from wsort.config.io import (
     dump_yaml,
     load_yaml,
     parse_float_list,
+    resolve_output,
     to_plain,
     write_yaml,
 )
 from wsort.config.lighting import Lighting, lighting_names, load_lighting
 from wsort.config.node import Node
+from wsort.config.outputs import check_outputs, check_sidecar_target, sidecar_of
 from wsort.config.scenario import SCENARIO_MODES, CubePlacement, Scenario, get_scenario, load_scenarios
 from wsort.config.validate import FileModel, load_model
 
@@ -34,6 +36,8 @@ __all__ = [
     "Scenario",
     "atomic_write_bytes",
     "atomic_write_text",
+    "check_outputs",
+    "check_sidecar_target",
     "dump_yaml",
     "get_scenario",
     "lighting_names",
@@ -43,6 +47,8 @@ __all__ = [
     "load_scenarios",
     "load_yaml",
     "parse_float_list",
+    "resolve_output",
+    "sidecar_of",
     "to_plain",
     "write_yaml",
 ]

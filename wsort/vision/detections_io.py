@@ -29,7 +29,7 @@ DETECTIONS_VERSION = 1
 def detection_to_dict(d: Detection) -> dict[str, Any]:
     """One detection as plain YAML/JSON values (pixels to 3 decimals, metres to 5, degrees to 2)."""
     return {"color": d.color, "u": round(d.u, 3), "v": round(d.v, 3), "area_px": round(d.area_px, 1),
-            "yaw_deg": round(d.yaw_deg, 2),
+            "yaw_deg": round(d.yaw_deg, 2) % 90.0,  # in [0, 90) also where 89.996 rounds up
             "table_xy": None if d.table_xy is None else [round(d.table_xy[0], 5), round(d.table_xy[1], 5)]}
 
 
