@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
-from wsort.config import atomic_write_text
+from wsort.config import Cell, atomic_write_text
 from wsort.errors import InputError
 
 
@@ -274,3 +274,29 @@ def test_readme_calibrate_demo_without_undistortion_writes_elsewhere() -> None:
     readme = (Path(__file__).parents[1] / "README.md").read_text()
     lines = [ln for ln in readme.splitlines() if "wsort calibrate" in ln and "--no-undistort" in ln]
     assert lines and all("--out" in ln for ln in lines), lines
+
+
+# ---------------------------------------------------------------------------------- the loop: what it reports
+def test_the_contact_audit_reports_cubes_pushed_by_the_held_cube(cell: Cell, monkeypatch: pytest.MonkeyPatch) -> None:
+    from wsort.config import get_scenario
+    from wsort.sim import SimWorld
+    from wsort.sim._pybullet import p
+    from wsort.sim.scoring import ContactAudit
+
+    with SimWorld(cell, "neutral", get_scenario(cell, "ABC")) as world:
+        audit = ContactAudit(world)
+        for _ in range(10):
+            world.step()
+            audit()
+        assert audit.summary == []
+        a = next(c for c in world.cubes if c.color == "blue")  # at A (0.17, 0.10); red is at B (0.27, 0.10)
+        finger = next(iter(world.tool.links))
+        real = world.robot_contacts
+        monkeypatch.setattr(world, "robot_contacts", lambda: [*real(), (finger, world.body_name(a.body), 1.0)])
+        world.move_cube(a, 0.24, 0.10)
+        p.resetBaseVelocity(a.body, [1.0, 0, 0], [0, 0, 0], physicsClientId=world.client)
+        for _ in range(240):
+            world.step()
+            audit()
+    text = " ".join(audit.summary)
+    assert "(held) touched cube:" in text and "pushed" in text, audit.summary

@@ -111,12 +111,21 @@ def _upright(R_cube_to_base: np.ndarray, tol_rad: float = math.radians(5)) -> bo
     return float(np.max(np.abs(R_cube_to_base[2, :]))) >= math.cos(tol_rad)
 
 
+PUSH_TOLERANCE = 0.003  # [m] a resting cube displaced further than this was pushed
+REST_SPEED = 0.002  # [m/s] a cube slower than this is at rest
+
+
 class ContactAudit:
     """Watches every physics step for contacts the arm must not make (scoring and tests only).
 
     Allowed: the tool's links (finger pads, or the suction cup) on one cube at a time (the one being
     held). Anything else — any arm link on the table, a pad, an obstacle or a cube, the tool on the table or
     on two cubes — is a violation, recorded as ``(time [s], robot link, other body)``.
+
+    Contacts between objects that the arm causes are violations too: the held cube touching another cube,
+    and a resting cube displaced by more than :data:`PUSH_TOLERANCE` after the arm, the held cube or a cube
+    set moving by them touched it (a cube pushed by another cube, knocked off a pad). A cube moved by
+    something else (a fault moving it, a cube settling after a release) is not.
     """
 
     def __init__(self, world: SimWorld) -> None:
@@ -124,19 +133,63 @@ class ContactAudit:
         self.fingers = set(world.tool.links)  # the tool's links: the finger pads, or the suction cup
         self.violations: list[tuple[float, str, str]] = []
         self.steps = 0
+        self._rest: dict[int, tuple[float, float, str | None]] = {}  # body -> resting (x, y, pad or None)
+        self._pushed_by: dict[int, str] = {}  # body -> what set it moving since it last rested
 
     def __call__(self, *_: object) -> None:
         self.steps += 1
         touched_cubes = set()
+        by_robot: dict[str, str] = {}
         for link, other, _force in self.world.robot_contacts():
             if other == "robot":
                 continue
             if link in self.fingers and other.startswith("cube:"):
                 touched_cubes.add(other)
                 continue
+            if other.startswith("cube:"):
+                by_robot.setdefault(other, f"the arm's {link}")
             self._add(link, other)
         if len(touched_cubes) > 1:
             self._add("fingers", "+".join(sorted(touched_cubes)))
+        self._objects(touched_cubes, by_robot)
+
+    def _objects(self, held: set[str], by_robot: dict[str, str]) -> None:
+        """Object-object contacts caused by the arm, and resting cubes it displaced."""
+        w = self.world
+        names = {w.body_name(c.body): c for c in w.cubes}
+        speed = {n: w.cube_speed(c) for n, c in names.items()}
+        touching: set[int] = set()  # cubes something the arm set moving touches in this step
+        for a, b in w.object_contacts():
+            for one, two in ((a, b), (b, a)):
+                if one in held:
+                    self._add(f"{one} (held)", two)
+                    self._pushed_by.setdefault(names[two].body, f"the held {one}")
+                    touching.add(names[two].body)
+                elif names[one].body in self._pushed_by and speed.get(one, 0.0) > REST_SPEED and two not in held:
+                    self._pushed_by.setdefault(names[two].body, f"{one}, itself pushed")
+                    touching.add(names[two].body)
+        for n, who in by_robot.items():
+            if n in names:
+                self._pushed_by.setdefault(names[n].body, who)
+                touching.add(names[n].body)
+        for n, cube in names.items():
+            if n in held:
+                self._rest.pop(cube.body, None)
+                self._pushed_by.pop(cube.body, None)
+                continue
+            if speed[n] >= REST_SPEED or cube.body in touching:
+                continue
+            x, y = (float(v) for v in w.body_pose(cube.body)[:2, 3])
+            rest = self._rest.get(cube.body)
+            pusher = self._pushed_by.pop(cube.body, None)
+            moved = math.inf if rest is None else math.hypot(x - rest[0], y - rest[1])
+            if moved <= PUSH_TOLERANCE:
+                continue
+            pad = cube_on_pad(w, cube)
+            if rest is not None and pusher is not None:
+                off = f", off the {rest[2]} pad" if rest[2] is not None and pad != rest[2] else ""
+                self._add(pusher, f"{n} (pushed {1000 * moved:.0f} mm{off})")
+            self._rest[cube.body] = (x, y, pad)
 
     def _add(self, link: str, other: str) -> None:
         if len(self.violations) < 1000:

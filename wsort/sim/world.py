@@ -145,6 +145,50 @@ class SimWorld:
         p.removeBody(cube.body, physicsClientId=self.client)
         self.cubes.remove(cube)
 
+    def set_cube_friction(self, cube: SimCube, lateral_friction: float | None = None) -> None:
+        """Change a cube's lateral friction (``None``: back to the cell's, with its friction anchor); fault
+        injection only. The anchor goes with a changed friction: anchored contact points would still hold."""
+        mu = self.cell.cube.lateral_friction if lateral_friction is None else lateral_friction
+        p.changeDynamics(cube.body, -1, lateralFriction=mu, frictionAnchor=1 if lateral_friction is None else 0,
+                         physicsClientId=self.client)
+
+    def set_tool_collision(self, cube: SimCube, enabled: bool) -> None:
+        """Let a cube pass through the tool's links (``enabled=False``) or collide with them again (fault
+        injection only: a cube slipping out of the fingers, whose contacts friction anchors would otherwise keep)."""
+        for link in self.tool.links:
+            p.setCollisionFilterPair(self.robot, cube.body, self.link_index[link], -1, int(enabled),
+                                     physicsClientId=self.client)
+
+    def tool_clearance(self, cube: SimCube, within: float = 0.01) -> float:
+        """Ground truth: the smallest distance [m] between a cube and the tool's links, capped at ``within``."""
+        d = within
+        for link in self.tool.links:
+            for cp in p.getClosestPoints(self.robot, cube.body, within, linkIndexA=self.link_index[link],
+                                         physicsClientId=self.client):
+                d = min(d, float(cp[8]))
+        return d
+
+    def move_cube(self, cube: SimCube, x: float, y: float) -> None:
+        """Put a cube elsewhere on the table, at rest, keeping its yaw (a push; fault injection only)."""
+        _, orn = p.getBasePositionAndOrientation(cube.body, physicsClientId=self.client)
+        p.resetBasePositionAndOrientation(cube.body, [x, y, self.cell.cube.edge / 2], orn, physicsClientId=self.client)
+        p.resetBaseVelocity(cube.body, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
+
+    def cube_speed(self, cube: SimCube) -> float:
+        """Ground truth: a cube's linear speed [m/s] (scoring, tests and fault injection only)."""
+        v, _ = p.getBaseVelocity(cube.body, physicsClientId=self.client)
+        return float(np.linalg.norm(v))
+
+    def object_contacts(self) -> list[tuple[str, str]]:
+        """Ground truth: pairs of cubes in contact after the last step, by :meth:`body_name` (scoring only)."""
+        out = []
+        for i, a in enumerate(self.cubes):
+            for cp in p.getContactPoints(bodyA=a.body, physicsClientId=self.client):
+                other = cp[2]
+                if any(other == b.body for b in self.cubes[i + 1:]):
+                    out.append((self.body_name(a.body), self.body_name(other)))
+        return sorted(set(out))
+
     def add_obstacle(self, center: Sequence[float], size: Sequence[float], rgba: Sequence[float] = (0.5, 0.5, 0.5, 1)) -> int:
         """A static box obstacle [m] (for tests of re-planning)."""
         c = self.client
