@@ -175,6 +175,7 @@ def test_seeds_are_0_to_2_31_minus_1_everywhere(run_cli, tmp_path: Path, args: l
     (["sort", "--cubes", "5", "--scenario", "ABC"], "--cubes"),
     (["sort", "--vmax", "100", "--amax", "1000"], "waist"),
     (["sort", "--amax", "1000"], "--amax"),
+    (["sort", "--fault", "gremlin"], "--fault"),
 ])
 def test_silently_accepted_inputs_are_refused(run_cli, tmp_path: Path, args: list[str], needle: str) -> None:
     out = tmp_path / ("o.png" if args[0] == "capture" else "o.yaml")
@@ -277,6 +278,50 @@ def test_readme_calibrate_demo_without_undistortion_writes_elsewhere() -> None:
 
 
 # ---------------------------------------------------------------------------------- the loop: what it reports
+def test_a_colour_without_a_pad_is_skipped_and_reported(run_cli, tmp_path: Path) -> None:
+    vision = tmp_path / "o.yaml"
+    shutil.copy(Path(__file__).parents[1] / "calib" / "vision.yaml", vision)
+    r = run_cli("tune-hsv", "--out", vision, "--color", "orange", "--hmin", "350", "--hmax", "20")
+    assert r.exit_code == 0, r.output
+    out = tmp_path / "r.yaml"
+    r = run_cli("sort", "--scenario", "random", "--cubes", "1", "--seed", "1", "--vision", vision, "--out", out)
+    assert r.exit_code == 0, r.output  # the red cube is still sorted
+    doc = yaml.safe_load(out.read_text())
+    assert any("no pad for the colour 'orange'" in s for s in doc["skipped"]), doc["skipped"]
+    assert doc["cubes"][0]["fate"] == "sorted"
+
+
+def test_cubes_mapped_outside_the_area_are_listed_as_skipped(run_cli, tmp_path: Path) -> None:
+    doc = _calibration_doc()
+    H = np.array(doc["params"])
+    H[0] += 0.5 * H[2]  # every detection lands 50 cm further in x: outside the recognition area
+    doc["params"] = H.tolist()
+    cal, out = tmp_path / "cal.yaml", tmp_path / "r.yaml"
+    cal.write_text(yaml.safe_dump(doc))
+    r = run_cli("sort", "--scenario", "random", "--cubes", "2", "--seed", "1", "--calib", cal, "--out", out)
+    assert r.exit_code == 1, r.output
+    res = yaml.safe_load(out.read_text())
+    assert len(res["skipped"]) == 2 and all("outside the recognition area" in s for s in res["skipped"])
+    assert [c["fate"] for c in res["cubes"]] == ["skipped", "skipped"], res["cubes"]
+    assert all("outside the recognition area" in c["detail"] for c in res["cubes"])
+    assert res["task_time_s"] == 0.0 and res["lower_bound_s"] == 0.0  # nothing moved: both over the same span
+
+
+def test_the_lower_bound_ends_at_the_last_release(cell: Cell) -> None:
+    """Stops after the last release (failed grasps on a cube then skipped) are outside task_time_s: not counted."""
+    from wsort.sort.controller import SortController, SortOutcome
+
+    q = [np.zeros(6), np.full(6, 0.5), np.full(6, 1.0), np.full(6, 2.0), np.full(6, 2.5)]
+    ctl = SortController.__new__(SortController)
+    ctl.cell = cell
+    ctl.outcome = SortOutcome(stops=q, actuations=4, last_release_t=5.0, span_stops=3, span_actuations=2)
+    from wsort.motion.limits import lower_bound
+
+    v, a = np.asarray(cell.limits.velocity), np.asarray(cell.limits.acceleration)
+    expected = lower_bound(q[0], q[1], v, a) + lower_bound(q[1], q[2], v, a) + 2 * cell.tool.actuation_time
+    assert ctl.lower_bound_s() == pytest.approx(expected)
+
+
 def test_the_contact_audit_reports_cubes_pushed_by_the_held_cube(cell: Cell, monkeypatch: pytest.MonkeyPatch) -> None:
     from wsort.config import get_scenario
     from wsort.sim import SimWorld

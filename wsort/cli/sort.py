@@ -39,6 +39,7 @@ def sort(
     log: Annotated[Path | None, typer.Option("--log", help="Joint log CSV: one row per simulation step.")] = None,
     video: Annotated[Path | None, typer.Option("--video", help="Record the run (scene camera + wrist inset, 30 fps).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON instead of tables.")] = False,
+    fault: Annotated[str | None, typer.Option("--fault", help="Inject faults NAME[,NAME]: slip, bump, light, noise, occlude, missing, hang (see README).")] = None,
     cell_file: CellFile = None,
     robot: Robot = None,
 ) -> None:
@@ -53,6 +54,9 @@ def sort(
     cell = load_cell(cell_file, robot).with_limits(parse_limit(vmax, "--vmax"), parse_limit(amax, "--amax"))
     if vmax is not None or amax is not None:
         check_limits(cell.robot, cell.limits.velocity, cell.limits.acceleration)
+    from wsort.sim.faults import parse_faults
+
+    faults = parse_faults(fault)
     names = list(COURSE_TASKS) if scenario == "all" else [scenario]
     for n in names:
         get_scenario(cell, n)  # fail early, before anything runs
@@ -79,7 +83,8 @@ def sort(
                     live.update(status.render())
 
             res = run_sort(cell, n, seed=seed, cubes=cubes, lighting=lighting, vision_path=vision, calibration_path=calib,
-                           planner=opts, log_path=log_path, video_path=video_path, on_event=on_event)
+                           planner=opts, log_path=log_path, video_path=video_path, on_event=on_event,
+                           faults=faults)
         results.append(res)
         written += [p for p in (log_path, video_path) if p is not None]
         if not as_json:
@@ -144,3 +149,7 @@ def _summary(res: Any, planner: str) -> None:
                   f"ratio {res.ratio:.3f}), {res.picks} picks, {res.retries} retries, wall time {res.wall_time_s:.2f} s")
     for s in res.skipped:
         console.print(f"[yellow]skipped:[/] {s}")
+    for r in res.faults:
+        console.print(f"[magenta]fault {r.name}[/] at t={r.t:.2f} s: {r.detail}", highlight=False)
+    if res.stopped:
+        console.print(f"[red]stopped:[/] {res.stopped}", highlight=False)

@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -12,7 +13,10 @@ from typing import Any
 import numpy as np
 
 from wsort.config import Cell, get_scenario, write_yaml
+from wsort.sim.fates import CubeFate
+from wsort.sim.faults import FaultRecord
 from wsort.sim.scoring import ContactAudit, CubeScore
+from wsort.sort.controller import DEFAULT_COMMAND_TIMEOUT_S
 
 
 @dataclass(frozen=True)
@@ -28,6 +32,8 @@ class SortResult:
         picks: Pick attempts, retries included.
         detection_error_mm: Per cube of the first capture: detected table position vs ground truth [mm].
         planning_ms: Planning time of every move [ms].
+        fates: What happened to each cube (:mod:`wsort.sim.fates`).
+        faults: The faults injected (``--fault``).
     """
 
     scenario: str
@@ -50,6 +56,9 @@ class SortResult:
     max_velocity_ratio: float = 0.0
     max_acceleration_ratio: float = 0.0
     events: tuple[Any, ...] = field(default_factory=tuple, repr=False)
+    fates: tuple[CubeFate, ...] = ()  # one per cube, in the order of ``cubes``
+    faults: tuple[FaultRecord, ...] = ()  # the faults injected, as injected (scoring's view)
+    stopped: str | None = None  # why the run ended early (the cell stopped or did not answer), else None
 
     @property
     def sorted_count(self) -> int:
@@ -78,8 +87,11 @@ class SortResult:
             "picks": self.picks,
             "retries": self.retries,
             "cubes": [{"color": c.color, "start": [round(v, 4) for v in c.start], "final": [round(v, 4) for v in c.final],
-                       "pad": c.pad, "sorted": c.sorted} for c in self.cubes],
+                       "pad": c.pad, "sorted": c.sorted, **_fate_yaml(f)}
+                      for c, f in itertools.zip_longest(self.cubes, self.fates[:len(self.cubes)])],
             "skipped": list(self.skipped),
+            "faults": [{"name": r.name, "t": r.t, "detail": r.detail} for r in self.faults],
+            "stopped": self.stopped,
             "collisions": list(self.collisions),
             # measured from the joint log (finite differences of measured positions), worst joint and sample
             "max_velocity_ratio": round(self.max_velocity_ratio, 4),
@@ -96,7 +108,9 @@ class SortResult:
 def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | None = None, lighting: str = "neutral",
              vision_path: str | Path | None = None, calibration_path: str | Path | None = None,
              planner: Any = None, log_path: str | Path | None = None, video_path: str | Path | None = None,
-             on_event: Callable[[Any], None] | None = None, after_capture: Callable[[Any], None] | None = None) -> SortResult:
+             on_event: Callable[[Any], None] | None = None, after_capture: Callable[[Any], None] | None = None,
+             faults: str | Sequence[str] | None = None,
+             command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S) -> SortResult:
     """Populate the cell with a scenario, run the sorting loop to the end and score it from physics.
 
     Args:
@@ -105,16 +119,24 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         video_path: Record an MP4 of the run there (scene camera with a wrist-camera inset).
         on_event: Called with every state-machine event.
         after_capture: Test hook, called with the world after the first capture (e.g. to move a cube).
+        faults: Faults to inject (``"slip,bump"`` or names, :data:`wsort.sim.faults.FAULTS`): the loop drives a
+            :class:`~wsort.sim.faults.FaultyCell` around the simulated cell.
+        command_timeout_s: Real time [s] a cell command may take before the loop stops the cell (``None``: none).
+
+    Raises:
+        InputError: An unknown fault name.
     """
     from wsort.calibration import check_valid_for, load_calibration
     from wsort.resources import calib_path
     from wsort.sim import SimWorld
     from wsort.sim.cell import SimCell
+    from wsort.sim.faults import FaultyCell, parse_faults
     from wsort.sim.scoring import score
     from wsort.sort.controller import SortController, SortOptions
     from wsort.vision import load_vision
 
     t0 = time.perf_counter()
+    fault_names = parse_faults(faults)
     scn = get_scenario(cell, scenario)
     vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
     cal_path = calibration_path if calibration_path is not None else calib_path(cell.calibration_name)
@@ -126,13 +148,18 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
 
             recorder = VideoRecorder(world, video_path)
         audit = ContactAudit(world)
+        faulty: FaultyCell | None = None
 
         def on_step(ev: Any) -> None:
+            if faulty is not None:
+                faulty.on_step(ev)
             audit(ev)
             if recorder is not None:
                 recorder.on_step(ev)
 
         sim = SimCell(world, on_step=on_step)
+        if fault_names:
+            faulty = FaultyCell(sim, world, fault_names, seed=seed)
         q_capture = world.capture_configuration()
         check_valid_for(cal, q_capture, cal_path, robot=cell.robot.name)  # a pixel -> table map holds only at its capture pose
         world.set_arm(q_capture)  # the run starts at the capture pose (set-up, not timed)
@@ -149,13 +176,19 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             if on_event is not None:
                 on_event(ev)
 
-        ctl = SortController(cell, sim, vision, cal, SortOptions(planner=planner), on_state=event_hook)
+        ctl = SortController(cell, faulty if faulty is not None else sim, vision, cal,
+                             SortOptions(planner=planner, command_timeout_s=command_timeout_s), on_state=event_hook)
         try:
             outcome = ctl.run()
         finally:
             if recorder is not None:
                 recorder.close()
         scores = score(world)
+        records = tuple(faulty.records) if faulty is not None else ()
+        removed = list(faulty.removed) if faulty is not None else []
+        scores += [CubeScore(c.color, (c.placement.x, c.placement.y, cell.cube.edge / 2), last, None, False, None)
+                   for c, last in removed]
+        fates = _fates(world, outcome, records, removed, starts, q_capture)
         sim_time = world.time - t_start
         # detection error of the first capture: each detection against the nearest cube of its colour at the start
         det_err: list[float] = []
@@ -177,7 +210,42 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         retries=sum(1 for r in outcome.picks if r.attempt > 1),
         cubes=tuple(scores), detection_error_mm=tuple(det_err), planning_ms=tuple(1000 * t for t in outcome.planning_s),
         skipped=tuple(outcome.skipped), collisions=tuple(audit.summary), max_velocity_ratio=v_ratio,
-        max_acceleration_ratio=a_ratio, events=tuple(outcome.events))
+        max_acceleration_ratio=a_ratio, events=tuple(outcome.events), fates=tuple(fates), faults=records,
+        stopped=outcome.stopped)
+
+
+def _fate_yaml(f: CubeFate | None) -> dict[str, Any]:
+    if f is None:
+        return {}
+    return {"fate": f.fate, "detail": f.detail, "picks": f.picks, "faults": list(f.faults)}
+
+
+def _fates(world: Any, outcome: Any, records: Sequence[FaultRecord], removed: Sequence[tuple[Any, Any]],
+           starts: dict[int, np.ndarray], q_capture: np.ndarray) -> list[CubeFate]:
+    """Each cube's fate (scoring: ground truth joined with the loop's records and the faults), in score order:
+    the world's cubes, the sequential scenario's cubes that never appeared, then the cubes that vanished."""
+    from wsort.sim.fates import cube_fate
+    from wsort.sim.scoring import cube_on_pad
+
+    picks = [(r.color, r.xy, r.held, r.placed) for r in outcome.picks]
+    T_camera_to_base = world.kin.T_camera_to_base(q_capture)
+    top = world.cell.cube.edge
+
+    def fate(cube: Any, pad: str | None, vanished: bool) -> CubeFate:
+        start = starts.get(id(cube))
+        xy0 = (cube.placement.x, cube.placement.y) if start is None else (float(start[0]), float(start[1]))
+        pixel = world.camera.project(np.array([[xy0[0], xy0[1], top]]), T_camera_to_base, distort=True)[0]
+        places = [(cube.placement.x, cube.placement.y)] + ([] if start is None else [(float(start[0]), float(start[1]))])
+        mine = [r for r in records if r.body == cube.body]
+        places += [r.xy for r in mine if r.xy is not None]
+        return cube_fate(cube.color, places, pad, vanished=vanished, picks=picks, skips=outcome.skips,
+                         losses=outcome.losses, faults=[(r.name, r.detail) for r in mine], stopped=outcome.stopped,
+                         pixel=(float(pixel[0]), float(pixel[1])))
+
+    out = [fate(c, cube_on_pad(world, c), False) for c in world.cubes]
+    out += [CubeFate("not_seen", "it never appeared (the run ended first)", 0) for _ in world.pending_placements]
+    out += [fate(c, None, True) for c, _ in removed]
+    return out
 
 
 def _limit_ratios(log: Any, cell: Cell) -> tuple[float, float]:

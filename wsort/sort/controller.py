@@ -21,7 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from wsort.calibration import Calibration
-from wsort.cell.interface import CellInterface
+from wsort.cell.interface import CellInterface, CellStopped
+from wsort.cell.watchdog import with_timeout
 from wsort.config import Cell
 from wsort.errors import PlanningError, UnreachableError
 from wsort.motion import constants as K
@@ -35,6 +36,7 @@ log = logging.getLogger(__name__)
 SAME_CUBE_TOL = 0.015  # [m] two detections of one colour closer than this are the same cube
 MAX_ORDER_SEARCH = 6  # cubes up to which every pick order is evaluated (beyond: greedy)
 REPLAN_MARGINS = (0.005, 0.003)  # [m] smaller inflations of neighbour cubes tried when no pick path is found
+DEFAULT_COMMAND_TIMEOUT_S = 120.0  # [s] real time: a loaded 2-core host runs physics at ~1/3 of real time at worst
 
 
 class State(enum.Enum):
@@ -58,6 +60,8 @@ class SortOptions:
         empty_wait_s: Simulated wait between empty captures [s].
         max_cycles: Bound on state transitions (a safety net against a loop that never ends).
         planner: Options of the motion planner.
+        command_timeout_s: Real time [s] a cell command may take beyond its own duration before the cell is
+            taken for hung: it is stopped and the run ends, reported (``None``: wait for ever).
     """
 
     max_attempts: int = 3
@@ -65,6 +69,7 @@ class SortOptions:
     empty_wait_s: float = 0.2
     max_cycles: int = 400
     planner: PlannerOptions | None = None
+    command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S
 
 
 @dataclass(frozen=True)
@@ -102,6 +107,12 @@ class SortOutcome:
     actuations: int = 0
     planning_s: list[float] = field(default_factory=list)
     detections: list[list[Detection]] = field(default_factory=list)
+    # what the loop learnt about each cube, for the per-cube fate (its own view: colour, table xy [m], note)
+    skips: list[tuple[str, tuple[float, float], str, tuple[float, float]]] = field(default_factory=list)  # + pixel
+    losses: list[tuple[str, tuple[float, float], str]] = field(default_factory=list)
+    stopped: str | None = None  # why the run ended early (the cell stopped or timed out), else None
+    span_stops: int | None = None  # len(stops) at the last release: the lower bound's span ends there
+    span_actuations: int | None = None  # actuations at the last release
 
     @property
     def task_time_s(self) -> float:
@@ -125,10 +136,10 @@ class SortController:
     def __init__(self, cell: Cell, iface: CellInterface, vision: VisionConfig, calibration: Calibration,
                  options: SortOptions | None = None, on_state: Callable[[Event], None] | None = None) -> None:
         self.cell = cell
-        self.iface = iface
+        self.options = options or SortOptions()
+        self.iface = with_timeout(iface, self.options.command_timeout_s)
         self.vision = vision
         self.calibration = calibration
-        self.options = options or SortOptions()
         self.planner = MotionPlanner(cell, self.options.planner)
         self.on_state = on_state
         self.q_capture = np.array(calibration.capture_q) if calibration.capture_q else None
@@ -154,6 +165,15 @@ class SortController:
     def _skipped(self, d: Detection) -> bool:
         assert d.table_xy is not None
         return any(c == d.color and np.linalg.norm(xy - d.table_xy) < 2 * SAME_CUBE_TOL for c, xy in self._skip)
+
+    def _give_up(self, state: State, d: Detection, reason: str) -> None:
+        """Skip a cube for the rest of the run and report it (once per cube)."""
+        if self._skipped(d):
+            return
+        self._event(state, f"{d.color} cube at {_fmt(d.table_xy)}: {reason}; skipped")
+        self.outcome.skipped.append(f"{d.color} at {_fmt(d.table_xy)}: {reason}")
+        self.outcome.skips.append((d.color, _xy(d), reason, (d.u, d.v)))
+        self._skip.append((d.color, np.asarray(d.table_xy)))
 
     def _obstacles(self, others: Sequence[Detection], margin: float | None = None) -> list[Obstacle]:
         """Table, pads, the other cubes seen (inflated by ``margin`` [m], default the planner's) and the cubes
@@ -254,6 +274,17 @@ class SortController:
 
     # ------------------------------------------------------------------ the loop
     def run(self) -> SortOutcome:
+        """Run the loop to the end; a cell that stops or stops answering ends it, reported (not raised)."""
+        try:
+            return self._run()
+        except CellStopped as exc:
+            self.outcome.stopped = str(exc)
+            self._event(State.DONE, f"the run stopped: {exc}")
+            o = self.outcome
+            self._event(State.DONE, f"{sum(r.placed for r in o.picks)} cubes placed, {len(o.skipped)} skipped")
+            return o
+
+    def _run(self) -> SortOutcome:
         o, opts, iface, area = self.outcome, self.options, self.iface, self.cell.recognition_area
         state = State.CAPTURE
         queue: list[Detection] = []
@@ -281,11 +312,14 @@ class SortController:
                 o.detections.append(dets)
                 inside = [d for d in dets if d.table_xy is not None and area.contains(*d.table_xy, margin=-0.01)]
                 for d in dets:
-                    if d not in inside:
-                        self._event(state, f"{d.color} cube at {_fmt(d.table_xy)} is outside the recognition area: skipped")
+                    if d.table_xy is not None and d not in inside:
+                        self._give_up(state, d, "outside the recognition area")
+                    elif d.table_xy is not None and d.color not in self.cell.pads:
+                        self._give_up(state, d, f"no pad for the colour {d.color!r} (pads: {', '.join(self.cell.pads)})")
                 for d in seen_last:
                     if not any(_same(e, d) for e in dets) and not any(_same(p, d) for p in self._picked):
                         self._event(state, f"{d.color} cube last seen at {_fmt(d.table_xy)} has disappeared")
+                        o.losses.append((d.color, _xy(d), "disappeared between captures"))
                 todo = [d for d in inside if not self._skipped(d)]
                 seen_last = inside
                 self._event(state, f"{len(dets)} cubes seen, {len(todo)} to sort: " +
@@ -316,9 +350,7 @@ class SortController:
                 try:
                     move = self._plan_pick(iface.arm_q(), target, queue)
                 except (UnreachableError, PlanningError) as exc:
-                    self._event(state, f"{target.color} cube at {_fmt(target.table_xy)}: {exc}; skipped")
-                    o.skipped.append(f"{target.color} at {_fmt(target.table_xy)}: {exc}")
-                    self._skip.append((target.color, np.asarray(target.table_xy)))
+                    self._give_up(state, target, str(exc))
                     continue
                 rec = PickRecord(target.color, (x, y), target.yaw_deg, self._attempts[key], False, False, pick_move=move)
                 o.picks.append(rec)
@@ -341,10 +373,9 @@ class SortController:
                 # the open fingers straddle where the cube was believed to be: leave it like a released cube
                 self._last_release = (*_xy(target), math.radians(target.yaw_deg))
                 seen_last = [d for d in seen_last if d is not target]
+                o.losses.append((target.color, _xy(target), "grasp failed: nothing between the fingers"))
                 if self._attempts[self._key(target)] >= opts.max_attempts:
-                    self._event(state, f"{target.color} cube: {opts.max_attempts} attempts failed; skipped")
-                    o.skipped.append(f"{target.color} at {_fmt(target.table_xy)}: grasp failed {opts.max_attempts} times")
-                    self._skip.append((target.color, np.asarray(target.table_xy)))
+                    self._give_up(state, target, f"grasp failed {opts.max_attempts} times")
                 queue = []
                 state = State.CAPTURE  # look again: the cube may have moved
             elif state is State.PLACE:
@@ -366,7 +397,10 @@ class SortController:
                 still = iface.holds()
                 self._gripper_stop(close=False)
                 o.last_release_t = iface.time
+                o.span_stops, o.span_actuations = len(o.stops), o.actuations
                 rec.placed = still
+                if not still:
+                    o.losses.append((rec.color, rec.xy, "lost on the way to the pad"))
                 if still:
                     name, tx, ty, tyaw = self._pending_release
                     self._released.append(self._pending_release)
@@ -383,10 +417,18 @@ class SortController:
         return o
 
     def lower_bound_s(self) -> float:
-        """Sum over moves between gripper stops of the slowest joint's bang-bang time, plus actuation times."""
+        """Sum over moves between gripper stops of the slowest joint's bang-bang time, plus actuation times [s],
+        from the first motion to the last release (0 when nothing was released, as task_time_s)."""
+        o = self.outcome
+        # over the span of task_time_s: from the first motion to the last release (failed grasps after it,
+        # on a cube then skipped, are not part of the task time and not of its bound either)
+        stops = o.stops if o.span_stops is None else o.stops[:o.span_stops]
+        actuations = o.actuations if o.span_actuations is None else o.span_actuations
+        if o.last_release_t is None:
+            return 0.0
         vmax, amax = np.asarray(self.cell.limits.velocity), np.asarray(self.cell.limits.acceleration)
-        moves = sum((lower_bound(a, b, vmax, amax) for a, b in itertools.pairwise(self.outcome.stops)), 0.0)
-        return moves + self.outcome.actuations * self.cell.tool.actuation_time
+        moves = sum((lower_bound(a, b, vmax, amax) for a, b in itertools.pairwise(stops)), 0.0)
+        return moves + actuations * self.cell.tool.actuation_time
 
 
 def _xy(d: Detection) -> tuple[float, float]:
