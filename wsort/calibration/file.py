@@ -85,8 +85,11 @@ def load_calibration(path: str | Path) -> Calibration:
     fit_uv = np.array([f.vec("pixel", 2) for f in fit]) if fit else np.zeros((0, 2))
     fit_xy = np.array([f.vec("table", 2) for f in fit]) if fit else np.zeros((0, 2))
     held = n.node("heldout") if n.has("heldout") else None
-    hx = np.array(held.raw("points", []), dtype=float).reshape(-1, 2) if held else np.zeros((0, 2))
-    he = np.array(held.raw("error_mm", []), dtype=float) if held else np.zeros(0)
+    hx = _points(held, "points") if held else np.zeros((0, 2))
+    he = np.array(held.vec("error_mm", default=()), dtype=float) if held and held.has("error_mm") else np.zeros(0)
+    comparison = n.raw("comparison_mm", {}) or {}
+    if not isinstance(comparison, dict):
+        raise n.error("comparison_mm", f"expected a mapping of method -> {{mean, max}} [mm], got {comparison!r}"[:120])
     _check_invertible(n, method, params)
     if K is not None and not (K[0, 0] > 0 and K[1, 1] > 0 and np.allclose(K[2], (0.0, 0.0, 1.0))):
         raise cam.error("K", "expected camera intrinsics [[fx, 0, cx], [0, fy, cy], [0, 0, 1]] with fx, fy > 0")
@@ -94,7 +97,7 @@ def load_calibration(path: str | Path) -> Calibration:
     _check_finite_over_image(n, model, fit_uv)
     tp = cap.vec("tool_position", 3)
     return Calibration(model, cap.vec("q"), (tp[0], tp[1], tp[2]), fit_uv, fit_xy, hx, he, n.str("date", ""),
-                       dict(n.raw("comparison_mm", {}) or {}), n.str("robot") if n.has("robot") else None)
+                       dict(comparison), n.str("robot") if n.has("robot") else None)
 
 
 CALIBRATION_KEYS = ("version", "robot", "method", "params", "camera", "capture_pose", "reg_x", "reg_y", "fit_points",
@@ -134,8 +137,22 @@ def _check_finite_over_image(n: Node, model: PixelToTable, fit_uv: np.ndarray) -
                       "image); run wsort calibrate")
 
 
+def _points(n: Node, key: str) -> np.ndarray:
+    """A list of [x, y] pairs of finite numbers, shape (N, 2)."""
+    value = n.raw(key, [])
+    ok = isinstance(value, list) and all(
+        isinstance(pt, list) and len(pt) == 2 and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) and np.isfinite(v) for v in pt) for pt in value)
+    if not ok:
+        raise n.error(key, "expected a list of [x, y] pairs of numbers [m]")
+    return np.array(value, dtype=float).reshape(-1, 2)
+
+
 def _matrix(n: Node, key: str, shape: tuple[int, int]) -> np.ndarray:
     value = n.raw(key)
+    if not (isinstance(value, list) and all(isinstance(row, list) and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) for v in row) for row in value)):
+        raise n.error(key, f"expected a {shape[0]}x{shape[1]} matrix of numbers")
     try:
         arr = np.array(value, dtype=float)
     except (TypeError, ValueError):
