@@ -133,7 +133,7 @@ OPTIONS = [
     ("capture", "--seed"), ("capture", "--distortion"), ("capture", "--noise"), ("capture", "--cubes"),
     ("capture", "--scenario"), ("capture", "--lighting"), ("capture", "--camera"), ("capture", "--robot"),
     ("sort", "--vmax"), ("sort", "--amax"), ("sort", "--fault"), ("sort", "--seed"), ("sort", "--planner"),
-    ("sort", "--scenario"), ("sort", "--cubes"), ("sort", "--calib"), ("sort", "--vision"),
+    ("sort", "--scenario"), ("sort", "--cubes"), ("sort", "--calib"), ("sort", "--vision"), ("sort", "--command-timeout"),
     ("detect", "--seed"), ("detect", "--distortion"), ("detect", "--noise"), ("detect", "--calib"),
     ("calibrate", "--points"), ("calibrate", "--method"), ("calibrate", "--distortion"), ("calibrate", "--holdout"),
     ("calibrate", "--color"), ("tune-hsv", "--roi"), ("tune-hsv", "--hmin"), ("tune-hsv", "--smax"),

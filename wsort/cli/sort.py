@@ -40,6 +40,7 @@ def sort(
     video: Annotated[Path | None, typer.Option("--video", help="Record the run (scene camera + wrist inset, 30 fps).")] = None,
     as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON instead of tables.")] = False,
     fault: Annotated[str | None, typer.Option("--fault", help="Inject faults NAME[,NAME]: slip, bump, light, noise, occlude, missing, hang (see README).")] = None,
+    command_timeout: Annotated[float, typer.Option("--command-timeout", min=0.1, max=86400.0, help="Real time [s] a cell command may take (plus 10x its own duration) before the cell is taken for hung.")] = 120.0,
     cell_file: CellFile = None,
     robot: Robot = None,
 ) -> None:
@@ -84,7 +85,7 @@ def sort(
 
             res = run_sort(cell, n, seed=seed, cubes=cubes, lighting=lighting, vision_path=vision, calibration_path=calib,
                            planner=opts, log_path=log_path, video_path=video_path, on_event=on_event,
-                           faults=faults)
+                           faults=faults, command_timeout_s=command_timeout)
         results.append(res)
         written += [p for p in (log_path, video_path) if p is not None]
         if not as_json:
