@@ -12,7 +12,7 @@ from rich.live import Live
 from rich.table import Table
 
 from wsort.cli.app import app, console
-from wsort.cli.options import CellFile, Cubes, Lighting, Robot, Seed
+from wsort.cli.options import CellFile, Cubes, Lighting, Robot, Seed, check_cubes
 
 COURSE_TASKS = ("ABC", "E", "BCD", "random")  # --scenario all, in the course's order
 def parse_limit(text: str | None, option: str) -> float | list[float] | None:
@@ -42,6 +42,8 @@ def sort(
     as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON instead of tables.")] = False,
     trajectory_out: Annotated[Path | None, typer.Option("--trajectory-out", help="Write the executed motion as ROS 2 messages (YAML, ros2 topic pub layout).")] = None,
     bag: Annotated[Path | None, typer.Option("--bag", help="Write the executed motion as a ROS 2 bag folder.")] = None,
+    fault: Annotated[str | None, typer.Option("--fault", help="Inject faults NAME[,NAME]: slip, bump, light, noise, occlude, missing, hang (see README).")] = None,
+    command_timeout: Annotated[float, typer.Option("--command-timeout", min=0.1, max=86400.0, help="Real time [s] a cell command may take (plus 10x its own duration) before the cell is taken for hung.")] = 120.0,
     cell_file: CellFile = None,
     robot: Robot = None,
 ) -> None:
@@ -50,12 +52,19 @@ def sort(
     Exit code 0 when every cube ended on its pad (measured in physics), 1 when any did not, 2 for bad input.
     """
     from wsort.config import atomic_write_text, dump_yaml, get_scenario, load_cell
+    from wsort.robots.limits import check_limits
     from wsort.sim.episode import run_sort
 
     cell = load_cell(cell_file, robot).with_limits(parse_limit(vmax, "--vmax"), parse_limit(amax, "--amax"))
+    if vmax is not None or amax is not None:
+        check_limits(cell.robot, cell.limits.velocity, cell.limits.acceleration)
+    from wsort.sim.faults import parse_faults
+
+    faults = parse_faults(fault)
     names = list(COURSE_TASKS) if scenario == "all" else [scenario]
     for n in names:
         get_scenario(cell, n)  # fail early, before anything runs
+    check_cubes(cell, scenario, cubes)
     from wsort.motion.baselines import planner_options
 
     if rerun is not None:
@@ -63,12 +72,17 @@ def sort(
 
         import_rerun()  # fail before anything runs
     opts = planner_options(planner)
+
+    def per_run(path: Path | None, n: str) -> Path | None:
+        suffix = f"-{n}" if len(names) > 1 else ""
+        return path.with_name(f"{path.stem}{suffix}{path.suffix}") if path else None
+
+    _check_paths(cell, names, out, log, video, vision, calib, cell_file, per_run)
     results = []
     written: list[Path] = []
     for n in names:
+        log_path, video_path = per_run(log, n), per_run(video, n)
         suffix = f"-{n}" if len(names) > 1 else ""
-        log_path = log.with_name(f"{log.stem}{suffix}{log.suffix}") if log else None
-        video_path = video.with_name(f"{video.stem}{suffix}{video.suffix}") if video else None
         ros_paths = (trajectory_out.with_name(f"{trajectory_out.stem}{suffix}{trajectory_out.suffix}") if trajectory_out else None,
                      bag.with_name(f"{bag.name}{suffix}") if bag else None)
         recorders: list[Any] = []
@@ -83,7 +97,8 @@ def sort(
 
             res = run_sort(cell, n, seed=seed, cubes=cubes, lighting=lighting, vision_path=vision, calibration_path=calib,
                            planner=opts, log_path=log_path, video_path=video_path, on_event=on_event,
-                           wrap_cell=_recording(recorders) if any(ros_paths) else None, rerun_path=rerun_path)
+                           wrap_cell=_recording(recorders) if any(ros_paths) else None, rerun_path=rerun_path,
+                           faults=faults, command_timeout_s=command_timeout)
         results.append(res)
         if recorders:
             from wsort.ros import export_program, run_metadata
@@ -115,6 +130,22 @@ def _recording(into: list[Any]) -> Any:
         return into[-1]
 
     return wrap
+
+
+def _check_paths(cell: Any, names: list[str], out: Path, log: Path | None, video: Path | None, vision: Path | None,
+                 calib: Path | None, cell_file: Path | None, per_run: Any) -> None:
+    """Every output writable, distinct and none an input, before any physics runs."""
+    from wsort.config import check_outputs
+    from wsort.resources import calib_path
+
+    outputs: dict[str, Path | None] = {"--out": out}
+    for n in names:
+        tag = f" ({n})" if len(names) > 1 else ""
+        outputs[f"--log{tag}"] = per_run(log, n)
+        outputs[f"--video{tag}"] = per_run(video, n)
+    inputs = {"--vision": vision if vision is not None else calib_path("vision.yaml"),
+              "--calib": calib if calib is not None else calib_path(cell.calibration_name), "--cell": cell_file}
+    check_outputs(outputs, inputs)
 
 
 class _Status:
@@ -151,3 +182,7 @@ def _summary(res: Any, planner: str) -> None:
                   f"stops), {res.picks} picks, {res.retries} retries, wall time {res.wall_time_s:.2f} s")
     for s in res.skipped:
         console.print(f"[yellow]skipped:[/] {s}")
+    for r in res.faults:
+        console.print(f"[magenta]fault {r.name}[/] at t={r.t:.2f} s: {r.detail}", highlight=False)
+    if res.stopped:
+        console.print(f"[red]stopped:[/] {res.stopped}", highlight=False)

@@ -15,11 +15,13 @@ from wsort.config.io import (
     dump_yaml,
     load_yaml,
     parse_float_list,
+    resolve_output,
     to_plain,
     write_yaml,
 )
 from wsort.config.lighting import Lighting, LightingFile, lighting_names, load_lighting
 from wsort.config.node import Node
+from wsort.config.outputs import check_outputs, check_sidecar_target, sidecar_of
 from wsort.config.scenario import (
     SCENARIO_MODES,
     CubePlacement,
@@ -50,6 +52,8 @@ __all__ = [
     "ScenariosFile",
     "atomic_write_bytes",
     "atomic_write_text",
+    "check_outputs",
+    "check_sidecar_target",
     "dump_yaml",
     "get_scenario",
     "lighting_names",
@@ -59,6 +63,8 @@ __all__ = [
     "load_scenarios",
     "load_yaml",
     "parse_float_list",
+    "resolve_output",
+    "sidecar_of",
     "to_plain",
     "write_yaml",
 ]
