@@ -279,16 +279,21 @@ def test_readme_calibrate_demo_without_undistortion_writes_elsewhere() -> None:
 
 # ---------------------------------------------------------------------------------- the loop: what it reports
 def test_a_colour_without_a_pad_is_skipped_and_reported(run_cli, tmp_path: Path) -> None:
+    # a vision file whose green is called orange (overlapping hue ranges are refused, so a hand-added colour
+    # that catches a cube is a renamed one): the green cube is seen as orange, which has no pad
+    doc = yaml.safe_load((Path(__file__).parents[1] / "calib" / "vision.yaml").read_text())
+    doc["colors"] = {("orange" if k == "green" else k): v for k, v in doc["colors"].items()}
     vision = tmp_path / "o.yaml"
-    shutil.copy(Path(__file__).parents[1] / "calib" / "vision.yaml", vision)
-    r = run_cli("tune-hsv", "--out", vision, "--color", "orange", "--hmin", "350", "--hmax", "20")
-    assert r.exit_code == 0, r.output
+    vision.write_text(yaml.safe_dump(doc, sort_keys=False))
     out = tmp_path / "r.yaml"
-    r = run_cli("sort", "--scenario", "random", "--cubes", "1", "--seed", "1", "--vision", vision, "--out", out)
-    assert r.exit_code == 0, r.output  # the red cube is still sorted
+    r = run_cli("sort", "--scenario", "ABC", "--vision", vision, "--out", out)
+    assert r.exit_code == 1, r.output  # not every cube sorted, no crash
+    assert "Traceback" not in r.output
     doc = yaml.safe_load(out.read_text())
     assert any("no pad for the colour 'orange'" in s for s in doc["skipped"]), doc["skipped"]
-    assert doc["cubes"][0]["fate"] == "sorted"
+    fates = {c["color"]: c["fate"] for c in doc["cubes"]}
+    # (the loop skipped an "orange" cube; scoring's green cube has no skip of its own colour to join)
+    assert fates["red"] == "sorted" and fates["blue"] == "sorted" and fates["green"] != "sorted"
 
 
 def test_cubes_mapped_outside_the_area_are_listed_as_skipped(run_cli, tmp_path: Path) -> None:

@@ -67,7 +67,7 @@ def test_cli_writes_the_results_contract_and_a_joint_log_within_limits(run_cli, 
     gripper = np.array([float(r[-1]) for r in rows[1:]])
     assert doc["max_velocity_ratio"] <= VEL_TOL and doc["max_acceleration_ratio"] <= ACC_TOL
     assert gripper.min() == pytest.approx(0.010) and gripper.max() == pytest.approx(cell.tool.open_gap)
-    assert "all sorted" in r.out and "lower bound" in r.out
+    assert "all sorted" in r.out and "best bound" in r.out
 
 
 def test_lower_limits_from_the_command_line_are_obeyed(run_cli, tmp_path: Path) -> None:

@@ -170,7 +170,7 @@ def test_api_state_analyze_pixel_sample_auto_save(scene, tmp_path: Path, tuned: 
         # a refused save is an answer with the command line's line, and writes nothing
         bad = config_out(load_cfg(cfg).with_color("green", ColorRange(0.0, 140.0)))
         status, r = call(srv.url + "api/save", {"config": bad})
-        assert status == 200 and not r["ok"] and r["error"].startswith(f"{out}: colors.green: overlaps red")
+        assert status == 200 and not r["ok"] and r["error"].startswith(f"{out}: colors.green: overlaps colors.red")
         assert not out.exists()
         status, r = call(srv.url + "api/save", {"config": cfg})
         assert status == 200 and r["ok"] and r["path"] == str(out)

@@ -72,7 +72,9 @@ class Aggregate:
         errors: Trials that crashed (raised).
         task_time_s: Task time of the successful trials [s].
         ratio: Task time / lower bound of the successful trials.
-        lower_bound_s: Lower bound of the successful trials [s].
+        lower_bound_s: Lower bound of the successful trials' own stops [s].
+        ratio_best: Task time / the task's best lower bound of the successful trials (the headline figure).
+        lower_bound_best_s: The tasks' best lower bound [s].
         detection_error_mean_mm: Mean detection error over every detected cube [mm].
         detection_error_max_mm: Largest detection error [mm].
         planning_ms_per_pick: Planning time per pick [ms] (wall clock).
@@ -88,6 +90,8 @@ class Aggregate:
     task_time_s: Stats
     ratio: Stats
     lower_bound_s: Stats
+    ratio_best: Stats
+    lower_bound_best_s: Stats
     detection_error_mean_mm: float
     detection_error_max_mm: float
     planning_ms_per_pick: Stats
@@ -107,6 +111,8 @@ class Aggregate:
             errors=sum(r.error is not None for r in results),
             task_time_s=Stats.of([r.task_time_s for r in ok]), ratio=Stats.of([r.ratio for r in ok]),
             lower_bound_s=Stats.of([r.lower_bound_s for r in ok]),
+            ratio_best=Stats.of([r.ratio_best for r in ok]),
+            lower_bound_best_s=Stats.of([r.lower_bound_best_s for r in ok]),
             detection_error_mean_mm=statistics.fmean(det) if det else math.nan,
             detection_error_max_mm=max(det) if det else math.nan,
             planning_ms_per_pick=Stats.of([r.planning_ms_per_pick for r in results if r.error is None]),
@@ -120,6 +126,8 @@ class Aggregate:
             "errors": self.errors, "success_rate": rounded(self.success_rate, 4),
             "task_time_s": self.task_time_s.to_yaml(), "ratio": self.ratio.to_yaml(),
             "lower_bound_s": {"mean": rounded(self.lower_bound_s.mean, 4)},
+            "ratio_best": self.ratio_best.to_yaml(),
+            "lower_bound_best_s": {"mean": rounded(self.lower_bound_best_s.mean, 4)},
             "detection_error_mm": {"mean": rounded(self.detection_error_mean_mm, 3), "max": rounded(self.detection_error_max_mm, 3)},
             "wall": {"planning_ms_per_pick": {"median": rounded(self.planning_ms_per_pick.median, 2),
                                               "p95": rounded(self.planning_ms_per_pick.p95, 2)},

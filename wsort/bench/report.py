@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -42,6 +42,8 @@ class HeadlineRow:
     lower_bound_s: float
     failures: int
     count: int
+    ratio_best: dict[str, float] = field(default_factory=dict)
+    lower_bound_best_s: float = math.nan
 
 
 def headline(aggregates: Sequence[Aggregate]) -> tuple[HeadlineRow, ...]:
@@ -53,7 +55,9 @@ def headline(aggregates: Sequence[Aggregate]) -> tuple[HeadlineRow, ...]:
         rows.append(HeadlineRow(scenario=scenario, time_s={p: a.task_time_s.mean for p, a in group.items()},
                                 ratio={p: a.ratio.mean for p, a in group.items()}, lower_bound_s=ref.lower_bound_s.mean,
                                 failures=sum(a.failures for a in group.values()),
-                                count=sum(a.count for a in group.values())))
+                                count=sum(a.count for a in group.values()),
+                                ratio_best={p: a.ratio_best.mean for p, a in group.items()},
+                                lower_bound_best_s=ref.lower_bound_best_s.mean))
     return tuple(rows)
 
 
@@ -131,12 +135,14 @@ def markdown_report(spec: BenchSpec, results: Sequence[TrialResult], aggregates:
                   f"physics steps of a run, so it ran on seed{'s' if len(spec.moveit_seeds) > 1 else ''} "
                   f"{format_seeds(spec.moveit_seeds)} only; its columns are means over that subset.", ""]
     lines += ["## Headline", ""]
-    head = ["scenario"] + [f"{PLANNER_TITLES[p]} [s]" for p in planners] + ["lower bound [s]"]
-    head += [f"{PLANNER_TITLES[p]} / bound" for p in planners] + ["failed"]
+    head = ["scenario"] + [f"{PLANNER_TITLES[p]} [s]" for p in planners] + ["best bound [s]"]
+    head += [f"{PLANNER_TITLES[p]} / best bound" for p in planners]
+    head += ["bound of its stops [s]"] + [f"{PLANNER_TITLES[p]} / its stops" for p in planners] + ["failed"]
     lines += [_row(head), _row(["---"] + ["---:"] * (len(head) - 1))]
     for h in headline(aggregates):
         cells = [f"**{h.scenario}**" if h.scenario == ALL_SCENARIOS else h.scenario]
-        cells += [_num(h.time_s.get(p, math.nan), 2) for p in planners] + [_num(h.lower_bound_s, 2)]
+        cells += [_num(h.time_s.get(p, math.nan), 2) for p in planners] + [_num(h.lower_bound_best_s, 2)]
+        cells += [_num(h.ratio_best.get(p, math.nan), 3) for p in planners] + [_num(h.lower_bound_s, 2)]
         cells += [_num(h.ratio.get(p, math.nan), 3) for p in planners] + [f"{h.failures}/{h.count}"]
         lines.append(_row(cells))
     lines += ["", "## Per scenario and planner", "",

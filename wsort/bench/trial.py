@@ -80,6 +80,7 @@ class TrialResult:
         cube_count: Cubes in the scene.
         task_time_s: Simulated time from the first motion to the last release [s] (``nan`` if crashed).
         lower_bound_s: Per-joint bang-bang time between the run's gripper stops, plus actuation [s].
+        lower_bound_best_s: The task's best lower bound, over every choice of stops (:mod:`wsort.motion.best_bound`) [s].
         picks: Pick attempts, retries included.
         retries: Pick attempts after the first at a cube.
         detection_error_mm: Per cube of the first capture: detected table position vs ground truth [mm].
@@ -102,6 +103,7 @@ class TrialResult:
     cube_count: int = 0
     task_time_s: float = math.nan
     lower_bound_s: float = math.nan
+    lower_bound_best_s: float = math.nan
     picks: int = 0
     retries: int = 0
     detection_error_mm: tuple[float, ...] = ()
@@ -127,6 +129,12 @@ class TrialResult:
         """Task time over lower bound (``nan`` if either is missing)."""
         ok = math.isfinite(self.task_time_s) and math.isfinite(self.lower_bound_s) and self.lower_bound_s > 0
         return self.task_time_s / self.lower_bound_s if ok else math.nan
+
+    @property
+    def ratio_best(self) -> float:
+        """Task time over the task's best lower bound (the headline figure; ``nan`` if either is missing)."""
+        ok = math.isfinite(self.task_time_s) and math.isfinite(self.lower_bound_best_s) and self.lower_bound_best_s > 0
+        return self.task_time_s / self.lower_bound_best_s if ok else math.nan
 
     @property
     def real_time_factor(self) -> float:
@@ -156,7 +164,8 @@ class TrialResult:
     def from_sort_result(cls, trial: Trial, res: SortResult) -> TrialResult:
         """The figures of a :class:`~wsort.sim.episode.SortResult`."""
         return cls(trial=trial, success=bool(res.success), sorted_count=res.sorted_count, cube_count=len(res.cubes),
-                   task_time_s=float(res.task_time_s), lower_bound_s=float(res.lower_bound_s), picks=res.picks,
+                   task_time_s=float(res.task_time_s), lower_bound_s=float(res.lower_bound_s),
+                   lower_bound_best_s=float(res.lower_bound_best_s), picks=res.picks,
                    retries=res.retries, detection_error_mm=tuple(float(e) for e in res.detection_error_mm),
                    sim_time_s=float(res.sim_time_s), skipped=tuple(res.skipped), collisions=tuple(res.collisions),
                    max_velocity_ratio=float(res.max_velocity_ratio),
@@ -169,7 +178,8 @@ class TrialResult:
             "scenario": self.trial.scenario, "seed": self.trial.seed, "lighting": self.trial.lighting,
             "planner": self.trial.planner, "robot": self.trial.robot, "success": self.success, "sorted": self.sorted_count,
             "cubes": self.cube_count, "task_time_s": rounded(self.task_time_s, 4), "lower_bound_s": rounded(self.lower_bound_s, 4),
-            "ratio": rounded(self.ratio, 4), "picks": self.picks, "retries": self.retries,
+            "ratio": rounded(self.ratio, 4), "lower_bound_best_s": rounded(self.lower_bound_best_s, 4),
+            "ratio_best": rounded(self.ratio_best, 4), "picks": self.picks, "retries": self.retries,
             "detection_error_mm": {"mean": rounded(self.detection_error_mean_mm, 3), "max": rounded(self.detection_error_max_mm, 3)},
             "sim_time_s": rounded(self.sim_time_s, 4), "skipped": list(self.skipped),
             "collisions": list(self.collisions), "max_velocity_ratio": rounded(self.max_velocity_ratio, 4),
@@ -228,7 +238,7 @@ def synthetic_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
     lb = 4.0 * cubes * (0.8 + 0.4 * unit(trial.scenario, trial.seed))
     task = lb * SYNTHETIC_SLOWDOWN.get(trial.planner, 1.0) * (1.0 + 0.1 * unit(*_key(trial)))
     return TrialResult(trial=trial, success=True, sorted_count=cubes, cube_count=cubes, task_time_s=task,
-                       lower_bound_s=lb, picks=cubes, retries=0,
+                       lower_bound_s=lb, lower_bound_best_s=0.95 * lb, picks=cubes, retries=0,
                        detection_error_mm=tuple(2.0 * unit("det", i, *_key(trial)) for i in range(cubes)),
                        sim_time_s=task + 0.5, wall_time_s=0.01, planning_ms=(1.0,) * (2 * cubes))
 

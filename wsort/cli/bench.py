@@ -262,15 +262,17 @@ def _summary(aggregates: tuple[Aggregate, ...], results: tuple[TrialResult, ...]
     t.add_column("scenario")
     for p in planners:
         t.add_column(f"{PLANNER_TITLES[p]} [s]", justify="right")
-    t.add_column("bound [s]", justify="right")
+    t.add_column("best bound [s]", justify="right")
     for p in planners:
-        t.add_column(f"{PLANNER_TITLES[p]} / bound", justify="right")
+        t.add_column(f"{PLANNER_TITLES[p]} / best", justify="right")
+    t.add_column("its stops' bound [s]", justify="right")
     t.add_column("failed", justify="right")
 
     def num(v: float, d: int) -> str:
         return f"{v:.{d}f}" if math.isfinite(v) else "-"
 
     for h in headline(aggregates):
-        t.add_row(h.scenario, *[num(h.time_s.get(p, math.nan), 2) for p in planners], num(h.lower_bound_s, 2),
-                  *[num(h.ratio.get(p, math.nan), 3) for p in planners], f"{h.failures}/{h.count}")
+        t.add_row(h.scenario, *[num(h.time_s.get(p, math.nan), 2) for p in planners], num(h.lower_bound_best_s, 2),
+                  *[num(h.ratio_best.get(p, math.nan), 3) for p in planners], num(h.lower_bound_s, 2),
+                  f"{h.failures}/{h.count}")
     console.print(t)

@@ -59,6 +59,7 @@ class SortResult:
     max_acceleration_ratio: float = 0.0
     events: tuple[Any, ...] = field(default_factory=tuple, repr=False)
     lower_bound_best_s: float = math.nan
+    deferrals: int = 0
     fates: tuple[CubeFate, ...] = ()  # one per cube, in the order of ``cubes``
     faults: tuple[FaultRecord, ...] = ()  # the faults injected, as injected (scoring's view)
     stopped: str | None = None  # why the run ended early (the cell stopped or did not answer), else None
@@ -97,6 +98,7 @@ class SortResult:
             "limits": {"velocity": list(self.velocity_limits), "acceleration": list(self.acceleration_limits)},
             "picks": self.picks,
             "retries": self.retries,
+            "deferrals": self.deferrals,
             "cubes": [{"color": c.color, "start": [round(v, 4) for v in c.start], "final": [round(v, 4) for v in c.final],
                        "pad": c.pad, "sorted": c.sorted, **_fate_yaml(f)}
                       for c, f in itertools.zip_longest(self.cubes, self.fates[:len(self.cubes)])],
@@ -238,6 +240,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         cubes=tuple(scores), detection_error_mm=tuple(det_err), planning_ms=tuple(1000 * t for t in outcome.planning_s),
         skipped=tuple(outcome.skipped), collisions=tuple(audit.summary), max_velocity_ratio=v_ratio,
         max_acceleration_ratio=a_ratio, events=tuple(outcome.events), lower_bound_best_s=best, fates=tuple(fates), faults=records,
+        deferrals=outcome.deferrals,
         stopped=outcome.stopped)
     observers.finish(result, None if keep_rerun is None else lambda o, r: o.kind != "rerun" or keep_rerun(r))
     return result

@@ -106,6 +106,7 @@ class SortOutcome:
     first_motion_t: float | None = None
     last_release_t: float | None = None
     actuations: int = 0
+    deferrals: int = 0  # picks put behind the others because no path cleared the neighbours then
     planning_s: list[float] = field(default_factory=list)
     detections: list[list[Detection]] = field(default_factory=list)
     # what the loop learnt about each cube, for the per-cube fate (its own view: colour, table xy [m], note)
@@ -152,6 +153,10 @@ class SortController:
         # and one lost max_attempts times is given up at its next sighting
         self._lost_attempts: dict[str, int] = {}
         self._lost_give_up: set[str] = set()
+        # cubes whose pick found no path since the last pick: put behind the others; given up only when every cube
+        # left is blocked too (nothing left to pick could change their way)
+        self._deferred: set[tuple[str, int, int]] = set()
+        self._still_there: list[Detection] = []  # cubes given up in this view: still on the table, still obstacles
         self._picked: list[Detection] = []  # cubes taken off the table (they leave the view, as expected)
         self._released: list[tuple[str, float, float, float]] = []  # cubes put on pads: (name, x, y, yaw)
         self._last_release: tuple[float, float, float] | None = None
@@ -188,6 +193,7 @@ class SortController:
         it as the move's released cube)."""
         edge = self.cell.cube.edge
         m = self.planner.options.inflation if margin is None else margin
+        others = [*others, *(d for d in self._still_there if not any(d is e for e in others))]
         cubes = [cube_obstacle(f"{d.color} cube at {_fmt(d.table_xy)}", d.table_xy[0], d.table_xy[1],
                                math.radians(d.yaw_deg), edge, m) for d in others if d.table_xy is not None]
         last = released if released is not None else self._last_release
@@ -336,6 +342,7 @@ class SortController:
                         self._give_up(state, seen[0], f"lost on the way {opts.max_attempts} times")
                     self._lost_give_up.discard(color)
                 todo = [d for d in inside if not self._skipped(d)]
+                self._still_there = [d for d in dets if d.table_xy is not None and self._skipped(d)]
                 seen_last = inside
                 self._event(state, f"{len(dets)} cubes seen, {len(todo)} to sort: " +
                             ", ".join(f"{d.color} {_fmt(d.table_xy)}" for d in todo))
@@ -364,9 +371,23 @@ class SortController:
                 x, y = _xy(target)
                 try:
                     move = self._plan_pick(iface.arm_q(), target, queue)
-                except (UnreachableError, PlanningError) as exc:
-                    self._give_up(state, target, str(exc))
+                except PlanningError as exc:
+                    self._deferred.add(key)
+                    if any(self._key(d) not in self._deferred for d in queue):  # blocked now: the others first
+                        self._attempts[key] -= 1  # (no pick was made)
+                        self.outcome.deferrals += 1
+                        queue.append(target)
+                        self._event(state, f"{target.color} cube at {_fmt(target.table_xy)}: no path now; deferred "
+                                    f"until the others are picked ({str(exc)[:80]}...)")
+                        continue
+                    self._give_up(state, target, str(exc))  # nothing left that could change its way
+                    self._still_there.append(target)
                     continue
+                except UnreachableError as exc:
+                    self._give_up(state, target, str(exc))
+                    self._still_there.append(target)
+                    continue
+                self._deferred.clear()  # a pick changes the neighbourhood of every deferred cube
                 rec = PickRecord(target.color, (x, y), target.yaw_deg, self._attempts[key], False, False, pick_move=move)
                 o.picks.append(rec)
                 self._event(state, f"{target.color} cube at {_fmt(target.table_xy)}, yaw {target.yaw_deg:.1f} deg "

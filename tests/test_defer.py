@@ -1,0 +1,25 @@
+"""Blocked cubes: a cube no path reaches now is deferred behind the others, not skipped at once; when every cube
+left is blocked, each is skipped with its reason and stays an obstacle (no contact with it)."""
+
+from __future__ import annotations
+
+import yaml
+
+
+def test_a_blocked_cube_is_deferred_and_a_deadlock_skipped_without_contact(run_cli, tmp_path) -> None:
+    # the Panda's wide fingers cannot pass between the blue cube at (0.271, -0.068) and the green one at
+    # (0.258, -0.017), at their yaws, from either side
+    out = tmp_path / "r.yaml"
+    r = run_cli("sort", "--robot", "panda", "--scenario", "random", "--seed", "10", "--out", out)
+    assert r.exit_code == 1, r.output  # not every cube sorted
+    doc = yaml.safe_load(out.read_text())
+    messages = [e["message"] for e in doc["events"]]
+    deferred = [m for m in messages if "deferred until the others are picked" in m]
+    assert doc["deferrals"] == len(deferred) >= 1
+    first_defer = messages.index(deferred[0])
+    skipped_at = [i for i, m in enumerate(messages) if m.endswith("; skipped") or "skipped" in m.split(":")[-1]]
+    assert all(i > first_defer for i in skipped_at)  # nothing given up before it was deferred
+    assert doc["collisions"] == []
+    fates = [c["fate"] for c in doc["cubes"]]
+    assert fates.count("sorted") == 1 and fates.count("skipped") == 2
+    assert all(c["detail"] for c in doc["cubes"] if c["fate"] == "skipped")
