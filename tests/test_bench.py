@@ -111,9 +111,10 @@ def test_percentile_matches_numpy() -> None:
 
 
 def _res(scenario: str, planner: str, seed: int, task: float, lb: float, *, ok: bool = True, error: str | None = None,
-         det: tuple[float, ...] = (1.0,)) -> TrialResult:
+         det: tuple[float, ...] = (1.0,), best: float = math.nan) -> TrialResult:
     return TrialResult(trial=Trial(scenario, seed, "neutral", planner), success=ok and error is None, sorted_count=3,
-                       cube_count=3, task_time_s=task, lower_bound_s=lb, picks=3, detection_error_mm=det, error=error,
+                       cube_count=3, task_time_s=task, lower_bound_s=lb, lower_bound_best_s=best, picks=3,
+                       detection_error_mm=det, error=error,
                        planning_ms=(3.0, 6.0, 9.0), sim_time_s=task, wall_time_s=2.0)
 
 
@@ -145,10 +146,12 @@ def test_aggregate_math() -> None:
 
 def test_report_lists_failures_and_subset() -> None:
     spec = _spec(scenarios="ABC", seeds="0-5", planners="wsort,moveit-defaults")
-    results = [_res("ABC", "wsort", 0, 12.0, 10.0), _res("ABC", "wsort", 1, math.nan, math.nan, error="KeyError: 'x'"),
-               _res("ABC", "moveit-defaults", 0, 140.0, 10.0)]
+    results = [_res("ABC", "wsort", 0, 12.0, 10.0, best=8.0),
+               _res("ABC", "wsort", 1, math.nan, math.nan, error="KeyError: 'x'"),
+               _res("ABC", "moveit-defaults", 0, 140.0, 10.0, best=8.0)]
     text = markdown_report(spec, results, aggregate(results), wall_time_s=3.0, jobs=2)
-    assert "| ABC | 12.00 | 140.00 | 10.00 | 1.200 | 14.000 | 1/3 |" in text
+    # times, the best bound and the ratios to it, then the bound of the trials' own stops and those ratios
+    assert "| ABC | 12.00 | 140.00 | 8.00 | 1.500 | 17.500 | 10.00 | 1.200 | 14.000 | 1/3 |" in text
     assert "ran on seed 0 only" in text
     assert "`KeyError: 'x'`" in text
 
