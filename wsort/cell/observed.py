@@ -8,11 +8,10 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-import numpy as np
-
 from wsort.camera import Frame
 from wsort.cell.interface import CellInterface
 from wsort.cell.results import ExecutionResult, ToolReading
+from wsort.cell.wrapper import CellWrapper
 from wsort.motion.trajectory import Trajectory
 
 
@@ -32,35 +31,12 @@ class CellObserver:
         """The tool finished ``action`` (``"grip"`` or ``"release"``) at ``t``, reading ``reading``."""
 
 
-class ObservedCell:
+class ObservedCell(CellWrapper):
     """``inner`` with every capture, motion and tool action also sent to ``observers``."""
 
     def __init__(self, inner: CellInterface, observers: Sequence[CellObserver]) -> None:
-        self.inner = inner
+        super().__init__(inner)
         self.observers = tuple(observers)
-
-    def open(self) -> None:
-        self.inner.open()
-
-    def close(self) -> None:
-        self.inner.close()
-
-    def stop(self) -> None:
-        self.inner.stop()
-
-    def __enter__(self) -> ObservedCell:
-        self.open()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    @property
-    def time(self) -> float:
-        return self.inner.time
-
-    def arm_q(self) -> np.ndarray:
-        return self.inner.arm_q()
 
     def capture(self) -> Frame:
         frame = self.inner.capture()
@@ -87,21 +63,6 @@ class ObservedCell:
         for o in self.observers:
             o.on_tool("release", reading, self.inner.time)
         return reading
-
-    def tool_reading(self) -> ToolReading:
-        return self.inner.tool_reading()
-
-    def holds(self) -> bool:
-        return self.inner.holds()
-
-    def wait(self, seconds: float) -> None:
-        self.inner.wait(seconds)
-
-    def request_placement(self, color: str, xy: tuple[float, float], message: str) -> None:
-        self.inner.request_placement(color, xy, message)
-
-    def request_removal(self, message: str) -> None:
-        self.inner.request_removal(message)
 
 
 __all__ = ["CellObserver", "ObservedCell"]

@@ -9,16 +9,14 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-import numpy as np
-
-from wsort.camera import Frame
 from wsort.cell.interface import CellInterface
 from wsort.cell.results import ExecutionResult, ToolReading
+from wsort.cell.wrapper import CellWrapper
 from wsort.motion.trajectory import Trajectory
 from wsort.ros.program import Command, RobotProgram, ToolCommand, TrajectoryCommand
 
 
-class RecordingCell:
+class RecordingCell(CellWrapper):
     """A cell that passes every call on to ``inner`` and records the motion and tool commands.
 
     Args:
@@ -30,7 +28,7 @@ class RecordingCell:
     """
 
     def __init__(self, inner: CellInterface) -> None:
-        self.inner = inner
+        super().__init__(inner)
         self.origin_s = inner.time
         self.commands: list[Command] = []
 
@@ -55,48 +53,6 @@ class RecordingCell:
     def release(self) -> ToolReading:
         self.commands.append(ToolCommand(self._now(), "release"))
         return self.inner.release()
-
-    # ------------------------------------------------------------------ passed on
-    def open(self) -> None:
-        self.inner.open()
-
-    def close(self) -> None:
-        self.inner.close()
-
-    def stop(self) -> None:
-        self.inner.stop()
-
-    def __enter__(self) -> RecordingCell:
-        self.inner.open()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.inner.close()
-
-    @property
-    def time(self) -> float:
-        return self.inner.time
-
-    def arm_q(self) -> np.ndarray:
-        return self.inner.arm_q()
-
-    def capture(self) -> Frame:
-        return self.inner.capture()
-
-    def tool_reading(self) -> ToolReading:
-        return self.inner.tool_reading()
-
-    def holds(self) -> bool:
-        return self.inner.holds()
-
-    def wait(self, seconds: float) -> None:
-        self.inner.wait(seconds)
-
-    def request_placement(self, color: str, xy: tuple[float, float], message: str) -> None:
-        self.inner.request_placement(color, xy, message)
-
-    def request_removal(self, message: str) -> None:
-        self.inner.request_removal(message)
 
 
 __all__ = ["RecordingCell"]
