@@ -9,7 +9,16 @@ from wsort.errors import InputError
 from wsort.motion.baselines import PLANNERS  # the order of every table
 
 MAX_SEED = 2**31 - 1
-DEFAULT_ROBOT = "wx250s"  # the robot of data/cell.yaml: today's only one
+def _cell_robot() -> str:
+    """The default robot of the shipped data/cell.yaml (``robot:``), the robot of a trial that names none."""
+    from wsort.config.io import load_yaml
+    from wsort.resources import data_path
+
+    doc = load_yaml(data_path("cell.yaml"))
+    return str(doc.get("robot", "")) if isinstance(doc, dict) else ""
+
+
+DEFAULT_ROBOT = _cell_robot()  # data/cell.yaml's robot: trials without a robot run it, tables name only the others
 
 
 @dataclass(frozen=True, order=True)

@@ -30,7 +30,7 @@ Cubes = Annotated[int | None, typer.Option("--cubes", min=1, help="Cube count of
 Distortion = Annotated[str, typer.Option("--distortion", help="Radial lens distortion k1,k2 of the simulated camera.")]
 Noise = Annotated[float, typer.Option("--noise", callback=_finite_noise, help="Gaussian pixel noise, standard deviation in grey levels (0-255).")]
 CellFile = Annotated[Path | None, typer.Option("--cell", help="Cell description (default: data/cell.yaml).")]
-Robot = Annotated[str | None, typer.Option("--robot", "-r", help="Robot: a folder name under data/robots (wsort robots lists them) or a path to one (default: the cell's, wx250s).")]
+Robot = Annotated[str | None, typer.Option("--robot", "-r", help="Robot: a folder name under data/robots (wsort robots lists them) or a path to one (default: the cell's).")]
 
 MAX_DISTORTION = 1.0  # |k1|, |k2| beyond this fold the image over itself inside the frame
 

@@ -114,7 +114,7 @@ class Cell:
     sim_rate_hz: float
     solver_iterations: int  # physics solver iterations per step, arm moving free
     solver_iterations_gripping: int  # ... while the fingers close on or hold a cube
-    default_robot: str = "wx250s"  # cell.yaml's ``robot``: the one ``--robot`` replaces
+    default_robot: str = ""  # cell.yaml's ``robot``: the one ``--robot`` replaces (load_cell sets it)
 
     @property
     def camera(self) -> CameraSpec:
