@@ -44,6 +44,8 @@ class TrialSettings:
     log_trial: Trial | None = None
     faults: tuple[Fault, ...] | None = None
     calibration_for_any_robot: bool = False  # --calib was given: use it whatever the trial's robot
+    rerun_dir: Path | None = None  # a Rerun recording of each trial into this folder (bench --rerun DIR)
+    rerun_failed: bool = False  # keep only the failed trials' recordings (bench --rerun-failed)
 
     @classmethod
     def from_files(cls, *, cell_path: Path | None = None, vision_path: Path | None = None,
@@ -216,9 +218,17 @@ def run_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
     res = run_sort(cell, trial.scenario, seed=trial.seed, cubes=settings.cubes, lighting=trial.lighting,
                    vision=inputs.vision, calibration=calibration, calibration_path=calibration_path,
                    planner=planner_options(trial.planner),
-                   on_log=(lambda log: logs.append(log.to_csv())) if settings.log_trial == trial else None)
+                   on_log=(lambda log: logs.append(log.to_csv())) if settings.log_trial == trial else None,
+                   rerun_path=None if settings.rerun_dir is None else settings.rerun_dir / rerun_name(trial),
+                   keep_rerun=(lambda r: not r.success) if settings.rerun_failed else None)
     result = TrialResult.from_sort_result(trial, res)
     return dataclasses.replace(result, joint_log_csv=logs[0]) if logs else result
+
+
+def rerun_name(trial: Trial) -> str:
+    """The file name of a trial's Rerun recording: ``ABC-s0-neutral-wsort[-robot].rrd``."""
+    tail = "" if trial.robot == DEFAULT_ROBOT else f"-{trial.robot}"
+    return f"{trial.scenario}-s{trial.seed}-{trial.lighting}-{trial.planner}{tail}.rrd"
 
 
 SYNTHETIC_SLOWDOWN = {"wsort": 1.25, "stop-and-go": 1.9, "moveit-defaults": 14.0}  # task time / lower bound

@@ -46,6 +46,8 @@ def bench(
     dry_run: Annotated[bool, typer.Option("--dry-run", help="Synthetic trials without physics, to check the outputs.")] = False,
     cell_file: CellFile = None,
     robot: Robot = None,
+    rerun: Annotated[Path | None, typer.Option("--rerun", help="A Rerun recording of every trial into this folder (created; needs wsort[viz]).")] = None,
+    rerun_failed: Annotated[bool, typer.Option("--rerun-failed", help="With --rerun: keep only the failed trials' recordings.")] = False,
     robots: Annotated[str | None, typer.Option("--robots", help="Comma list of robots to compare side by side, each on every trial (default: --robot, or the cell's).")] = None,
 ) -> None:
     """Run the competition: each planner on the same trials, task time against the lower bound, side by side.
@@ -118,6 +120,18 @@ def bench(
                                         calibration_path=calib if calib is not None else calib_path(cell.calibration_name))
     if calib is not None or len(names) == 1:  # one calibration file serves every trial (else: each robot's own)
         settings = dataclasses.replace(settings, calibration_for_any_robot=len(names) == 1 or calib is not None)
+    if rerun_failed and rerun is None:
+        raise InputError("--rerun-failed: needs --rerun DIR")
+    if rerun is not None:
+        if dry_run:
+            raise InputError("--rerun: a dry run has no physics to record")
+        if rerun.exists() and not rerun.is_dir():
+            raise InputError(f"--rerun: {rerun} is not a folder")
+        from wsort.sim.recording import import_rerun
+
+        import_rerun()  # fail before anything runs
+        rerun.mkdir(parents=True, exist_ok=True)
+        settings = dataclasses.replace(settings, rerun_dir=rerun.resolve(), rerun_failed=rerun_failed)
     load_vision(settings.vision.name if settings.vision else "")  # bad input: one line now, not in every trial
     load_calibration(settings.calibration.name if settings.calibration else "")
 
