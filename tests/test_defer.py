@@ -7,10 +7,9 @@ import yaml
 
 
 def test_a_blocked_cube_is_deferred_and_a_deadlock_skipped_without_contact(run_cli, tmp_path) -> None:
-    # the Panda's wide fingers cannot pass between the blue cube at (0.271, -0.068) and the green one at
-    # (0.258, -0.017), at their yaws, from either side
+    # random seed 19: the Panda's wide fingers reach neither of two close cubes at their yaws
     out = tmp_path / "r.yaml"
-    r = run_cli("sort", "--robot", "panda", "--scenario", "random", "--seed", "10", "--out", out)
+    r = run_cli("sort", "--robot", "panda", "--scenario", "random", "--seed", "19", "--out", out)
     assert r.exit_code == 1, r.output  # not every cube sorted
     doc = yaml.safe_load(out.read_text())
     messages = [e["message"] for e in doc["events"]]

@@ -88,7 +88,10 @@ def bench(
     names = [t.strip() for t in (robots or robot or cell.robot.name).split(",") if t.strip()]
     if not names:
         raise InputError(f"--robots: expected a comma list of robots, got {robots!r}")
-    names = [load_robot(n).name for n in dict.fromkeys(names)]  # an unknown one: one line, listing the installed
+    from wsort.robots import robot_names
+
+    installed = set(robot_names())  # a robot given as a folder stays a folder (its name may be an installed one's)
+    names = [load_robot(n).name if n in installed else str(load_robot(n).folder) for n in dict.fromkeys(names)]
     cell = cell.with_robot(names[0])
     scns = load_scenarios(cell)
     spec = make_spec(scenarios=scenarios, seeds=seeds, lighting=lighting, planners=planners, moveit_seeds=moveit_seeds,

@@ -27,7 +27,8 @@ tool:
   joints: [panda_finger_joint1, panda_finger_joint2]
   sign: [1.0, 1.0]                 # the two joints' axes are +y and -y: each opens with a positive value
   pad_offset: 0.0                  # m, the fingers' inner faces meet at joint value 0 (gap = 2 * joint)
-  open_gap: 0.040                  # m, pad to pad, while approaching (the hand opens to 80 mm)
+  open_gap: 0.032                  # m, pad to pad, while approaching (the hand opens to 80 mm): 6 mm each side of a
+                                   # 2 cm cube; with 40 mm its wide fingers could not pass between close cubes in 3 of 20 random scenes
   force: 1.0                       # N, as wx250s
   speed: 0.08                      # m/s per finger, as wx250s (for the physics)
   actuation_time: 0.25             # s
