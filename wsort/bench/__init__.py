@@ -7,7 +7,7 @@ from wsort.bench.executor import ExecutorError, TrialExecutor
 from wsort.bench.faults import FAULT_ENV, InjectedFault, parse_faults
 from wsort.bench.guard import TrialTimeout, call_with_timeout
 from wsort.bench.inputs import InputFile
-from wsort.bench.interrupt import BenchInterrupted, interrupts_raise
+from wsort.bench.interrupt import BenchInterrupted, interrupts_raise, raise_if_interrupted
 from wsort.bench.journal import Journal
 from wsort.bench.local_pool import LocalPoolExecutor, default_jobs
 from wsort.bench.report import bench_document, headline, markdown_report, strip_wall
@@ -57,6 +57,7 @@ __all__ = [
     "format_seeds",
     "headline",
     "interrupts_raise",
+    "raise_if_interrupted",
     "make_spec",
     "markdown_report",
     "parse_faults",

@@ -47,16 +47,31 @@ def interrupts_raise() -> Iterator[None]:
         yield
         return
     previous = {s: signal.getsignal(s) for s in SIGNALS}
+    _pending.clear()
 
     def handler(signum: int, frame: FrameType | None) -> None:
         for s in SIGNALS:
             signal.signal(s, signal.SIG_IGN)
+        _pending.append(signum)
         raise BenchInterrupted(signum)
 
     for s in SIGNALS:
         signal.signal(s, handler)
     try:
         yield
+        # the handler's exception can land where Python swallows it (a __del__ run by the garbage collector, an
+        # asyncio callback): the signal is honoured here all the same
+        raise_if_interrupted()
     finally:
         for s, h in previous.items():
             signal.signal(s, h)
+
+
+_pending: list[int] = []  # signals received inside interrupts_raise, in order
+
+
+def raise_if_interrupted() -> None:
+    """Raise :class:`BenchInterrupted` when a signal arrived inside :func:`interrupts_raise` but its exception
+    was swallowed where it was raised (call it where the bench takes stock, e.g. after each result)."""
+    if _pending:
+        raise BenchInterrupted(_pending[0])

@@ -250,7 +250,10 @@ def _run_with_progress(trials: Sequence[Trial], finished: Mapping[Trial, TrialRe
                                  **fields())
 
         def on_result(res: TrialResult) -> None:
+            from wsort.bench.interrupt import raise_if_interrupted
+
             nonlocal failed
+            raise_if_interrupted()  # a signal whose exception was swallowed where it landed
             if res.failed:
                 failed += 1
                 why = res.error or f"{res.sorted_count}/{res.cube_count} sorted"
