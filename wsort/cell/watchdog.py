@@ -19,6 +19,7 @@ import numpy as np
 from wsort.camera import Frame
 from wsort.cell.interface import CellInterface, CellStopped
 from wsort.cell.results import ExecutionResult, ToolReading
+from wsort.cell.wrapper import CellWrapper
 from wsort.motion.trajectory import Trajectory
 
 T = TypeVar("T")
@@ -31,7 +32,7 @@ class CellTimeout(CellStopped):
     """The cell did not answer a command in time; it was stopped."""
 
 
-class WatchdogCell:
+class WatchdogCell(CellWrapper):
     """``cell`` with a real-time limit on every command.
 
     Args:
@@ -42,6 +43,7 @@ class WatchdogCell:
     def __init__(self, cell: CellInterface, timeout_s: float) -> None:
         if not timeout_s > 0:
             raise ValueError(f"timeout_s must be > 0, got {timeout_s}")
+        super().__init__(cell)
         self.cell = cell
         self.timeout_s = float(timeout_s)
         self._dead: str | None = None
@@ -74,24 +76,7 @@ class WatchdogCell:
     def open(self) -> None:
         self._call("open", self.cell.open)
 
-    def close(self) -> None:
-        self.cell.close()
-
-    def stop(self) -> None:
-        self.cell.stop()
-
-    def __enter__(self) -> WatchdogCell:
-        self.open()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    # ------------------------------------------------------------------ readings
-    @property
-    def time(self) -> float:
-        return self.cell.time
-
+    # ------------------------------------------------------------------ readings (close, stop, time: passed on)
     def arm_q(self) -> np.ndarray:
         return self._call("arm_q", self.cell.arm_q)
 

@@ -32,6 +32,7 @@ import numpy as np
 from wsort.camera import Frame
 from wsort.cell.interface import CellStopped
 from wsort.cell.results import ExecutionResult, StepEvent, ToolReading
+from wsort.cell.wrapper import CellWrapper
 from wsort.errors import InputError
 from wsort.motion.trajectory import Trajectory
 from wsort.sim.cell import SimCell
@@ -87,7 +88,7 @@ class FaultRecord:
     xy: tuple[float, float] | None = None
 
 
-class FaultyCell:
+class FaultyCell(CellWrapper):
     """A :class:`SimCell` with faults.
 
     Args:
@@ -98,6 +99,7 @@ class FaultyCell:
     """
 
     def __init__(self, sim: SimCell, world: SimWorld, faults: Sequence[str], seed: int = 0) -> None:
+        super().__init__(sim)
         self.sim = sim
         self.world = world
         self.faults = parse_faults(faults)
@@ -146,26 +148,9 @@ class FaultyCell:
             raise CellStopped("the cell was stopped")
 
     # ------------------------------------------------------------------ the wrapped interface
-    def open(self) -> None:
-        self.sim.open()
-
-    def close(self) -> None:
-        self.sim.close()
-
     def stop(self) -> None:
         self._unblock.set()
         self.sim.stop()
-
-    def __enter__(self) -> FaultyCell:
-        self.open()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    @property
-    def time(self) -> float:
-        return self.sim.time
 
     def arm_q(self) -> np.ndarray:
         self._hang_if_due()
