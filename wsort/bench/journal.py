@@ -50,7 +50,8 @@ def result_from_record(rec: Mapping[str, Any]) -> TrialResult:
     if unknown:
         raise ValueError(f"unknown fields {sorted(unknown)}")
     kw: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in rec.items() if k != "trial"}
-    return TrialResult(trial=Trial(**rec["trial"]), **kw)
+    trial: dict[str, Any] = {k: tuple(v) if isinstance(v, list) else v for k, v in rec["trial"].items()}
+    return TrialResult(trial=Trial(**trial), **kw)
 
 
 class Journal:

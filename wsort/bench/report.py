@@ -166,12 +166,42 @@ def markdown_report(spec: BenchSpec, results: Sequence[TrialResult], aggregates:
             why = r.error or ("not every cube sorted" + (f"; skipped: {'; '.join(r.skipped)}" if r.skipped else ""))
             lines.append(_row([r.trial.scenario, str(r.trial.seed), r.trial.lighting, r.trial.planner,
                                f"{r.sorted_count}/{r.cube_count}", f"`{why}`"]))
+    if spec.faults:
+        lines += ["", "## Faults", "",
+                  "Faults injected into the simulated cell (`--fault " + ",".join(spec.faults) + "`): per fault, the "
+                  "trials accounted for (a fate for every cube, or the error), the cubes sorted, and every cube's fate.",
+                  "", _row(list(FAULT_COLUMNS)), _row(["---"] + ["---:"] * 3 + ["---"])]
+        lines += [_row(list(r)) for r in fault_rows(results)]
     if plots:
         lines += ["", "## Plots", ""]
         for p in plots:
             link = p.relative_to(relative_to) if relative_to is not None and p.is_relative_to(relative_to) else p
             lines.append(f"![{p.stem}]({link.as_posix()})")
     return "\n".join(lines) + "\n"
+
+
+FAULT_COLUMNS = ("fault", "trials", "accounted for", "cubes sorted", "fates")
+
+
+def fault_rows(results: Sequence[TrialResult]) -> list[tuple[str, ...]]:
+    """One row per fault (``none`` for trials without): trials, trials accounted for, cubes sorted, fate counts.
+
+    A trial is accounted for when it has a fate for every cube, or an error that says why it has none.
+    """
+    import collections
+
+    groups: dict[str, list[TrialResult]] = collections.defaultdict(list)
+    for r in results:
+        groups["+".join(r.trial.faults) or "none"].append(r)
+    rows: list[tuple[str, ...]] = []
+    for name, rs in sorted(groups.items()):
+        ok = sum(1 for r in rs if r.error is not None or len(r.fates) == r.cube_count)
+        fates = collections.Counter(f.split(":")[0] for r in rs for f in r.fates)
+        errors = sum(r.error is not None for r in rs)
+        text = ", ".join(f"{k} {v}" for k, v in sorted(fates.items())) + (f", errors {errors}" if errors else "")
+        rows.append((name, str(len(rs)), f"{ok}/{len(rs)}",
+                     f"{sum(r.sorted_count for r in rs)}/{sum(r.cube_count for r in rs)}", text))
+    return rows
 
 
 def _row(cells: Sequence[str]) -> str:

@@ -31,6 +31,7 @@ class Trial:
         lighting: Lighting preset from data/lighting.yaml.
         planner: ``"wsort"`` or a baseline, ``"stop-and-go"`` or ``"moveit-defaults"``.
         robot: Robot name (data/robots/).
+        faults: Faults injected into the simulated cell (:data:`wsort.sim.faults.FAULTS`; ``bench --fault``).
     """
 
     scenario: str
@@ -38,12 +39,28 @@ class Trial:
     lighting: str
     planner: str
     robot: str = DEFAULT_ROBOT
+    faults: tuple[str, ...] = ()
 
     @property
     def label(self) -> str:
-        """``"ABC seed 3 neutral wsort"`` (the robot named only when it is not :data:`DEFAULT_ROBOT`)."""
+        """``"ABC seed 3 neutral wsort"``, the robot named only when it is not :data:`DEFAULT_ROBOT`, the faults with ``+``."""
         text = f"{self.scenario} seed {self.seed} {self.lighting} {self.planner}"
-        return text if self.robot == DEFAULT_ROBOT else f"{text} {self.robot}"
+        text = text if self.robot == DEFAULT_ROBOT else f"{text} {self.robot}"
+        return text + "".join(f" +{f}" for f in self.faults)
+
+
+RANDOM_FAULT = "random"  # bench --fault random: one fault per trial, drawn from the trial
+
+
+def random_fault(scenario: str, seed: int, lighting: str, robot: str) -> str:
+    """The fault of ``bench --fault random`` for a trial: one of :data:`~wsort.sim.faults.FAULTS`, drawn from a
+    hash of the trial (not of the planner, so every planner meets the same fault; stable across processes)."""
+    import hashlib
+
+    from wsort.sim.faults import FAULTS
+
+    digest = hashlib.sha256(repr(("fault", scenario, seed, lighting, robot)).encode()).digest()
+    return FAULTS[int.from_bytes(digest[:8], "big") % len(FAULTS)]
 
 
 @dataclass(frozen=True)
@@ -59,6 +76,8 @@ class BenchSpec:
             a subset of ``seeds``.
         cubes: Cube count of the random scenario (``None``: the scenario's own).
         robots: The robots, each running every trial (robot folder names).
+        faults: Faults injected into every trial (``bench --fault``), or ``("random",)`` for one per trial
+            (:func:`random_fault`).
     """
 
     scenarios: tuple[str, ...]
@@ -69,6 +88,7 @@ class BenchSpec:
     cubes: int | None = None
     fixed_scenarios: tuple[str, ...] = ()
     robots: tuple[str, ...] = (DEFAULT_ROBOT,)
+    faults: tuple[str, ...] = ()
 
     def trials(self) -> tuple[Trial, ...]:
         """Every trial, in a fixed order: scenario, lighting, seed, planner (the order of every output).
@@ -85,13 +105,24 @@ class BenchSpec:
                         for planner in self.planners:
                             if planner == "moveit-defaults" and seed not in self.moveit_seeds:
                                 continue
-                            out.append(Trial(scenario, seed, lighting, planner, robot))
+                            out.append(Trial(scenario, seed, lighting, planner, robot, self.faults_of(
+                                scenario, seed, lighting, robot)))
         return tuple(out)
 
+    def faults_of(self, scenario: str, seed: int, lighting: str, robot: str) -> tuple[str, ...]:
+        """The faults of one trial: :attr:`faults`, or the trial's own draw for ``random``."""
+        if self.faults == (RANDOM_FAULT,):
+            return (random_fault(scenario, seed, lighting, robot),)
+        return self.faults
+
     def to_yaml(self) -> dict[str, object]:
-        return {"scenarios": list(self.scenarios), "seeds": format_seeds(self.seeds), "lighting": list(self.lighting),
-                "planners": list(self.planners), "moveit_seeds": format_seeds(self.moveit_seeds), "cubes": self.cubes,
-                "fixed_scenarios_run_once": list(self.fixed_scenarios)}
+        doc: dict[str, object] = {
+            "scenarios": list(self.scenarios), "seeds": format_seeds(self.seeds), "lighting": list(self.lighting),
+            "planners": list(self.planners), "moveit_seeds": format_seeds(self.moveit_seeds), "cubes": self.cubes,
+            "fixed_scenarios_run_once": list(self.fixed_scenarios)}
+        if self.faults:
+            doc["faults"] = list(self.faults)
+        return doc
 
 
 def parse_seeds(text: str, option: str = "--seeds") -> tuple[int, ...]:
@@ -157,7 +188,7 @@ def parse_names(text: str, option: str, known: Sequence[str]) -> tuple[str, ...]
 def make_spec(*, scenarios: str, seeds: str, lighting: str = "neutral", planners: str = ",".join(PLANNERS),
               moveit_seeds: str | None = None, cubes: int | None = None, known_scenarios: Sequence[str],
               known_lighting: Sequence[str], fixed_scenarios: Sequence[str] = (),
-              robots: Sequence[str] | None = None) -> BenchSpec:
+              robots: Sequence[str] | None = None, faults: str | None = None) -> BenchSpec:
     """Validate the command-line options of a bench into a :class:`BenchSpec`.
 
     Args:
@@ -171,6 +202,8 @@ def make_spec(*, scenarios: str, seeds: str, lighting: str = "neutral", planners
         known_scenarios: Valid scenario names.
         known_lighting: Valid lighting presets.
         fixed_scenarios: Scenarios whose placement does not depend on the seed (run with one seed).
+        faults: ``--fault``: a comma list of :data:`~wsort.sim.faults.FAULTS` injected into every trial, or
+            ``random`` (one fault per trial, drawn from it); ``None``: no faults.
 
     Raises:
         InputError: Any option is invalid; the message names it.
@@ -189,6 +222,15 @@ def make_spec(*, scenarios: str, seeds: str, lighting: str = "neutral", planners
     if cubes is not None and cubes < 1:
         raise InputError(f"--cubes: expected a count >= 1, got {cubes}")
     chosen_scenarios = parse_names(scenarios, "--scenarios", known_scenarios)
+    if faults is not None and faults.strip() == RANDOM_FAULT:
+        fault_names: tuple[str, ...] = (RANDOM_FAULT,)
+    else:
+        from wsort.sim.faults import parse_faults
+
+        try:
+            fault_names = parse_faults(faults)
+        except InputError as exc:
+            raise InputError(f"{exc}, or {RANDOM_FAULT} (one per trial)") from None
     return BenchSpec(
         scenarios=chosen_scenarios,
         seeds=seed_list,
@@ -198,4 +240,5 @@ def make_spec(*, scenarios: str, seeds: str, lighting: str = "neutral", planners
         cubes=cubes,
         fixed_scenarios=tuple(n for n in chosen_scenarios if n in fixed_scenarios),
         robots=tuple(robots) if robots else (DEFAULT_ROBOT,),
+        faults=fault_names,
     )

@@ -91,6 +91,8 @@ class TrialResult:
         max_velocity_ratio: Worst measured |qd| / vmax over the joint log.
         max_acceleration_ratio: Worst measured |qdd| / amax over the joint log.
         error: ``"ExceptionType: message"`` if the trial crashed, else ``None``.
+        fates: Each cube's fate (:mod:`wsort.sim.fates`): ``"sorted"``, or ``"skipped: <why>"`` etc., one per cube.
+        faults_injected: The faults the simulated cell injected (``bench --fault``), ``"name: what was done"``.
         wall_time_s: Real time of the trial [s] (wall clock).
         planning_ms: Planning time of every move [ms] (wall clock).
         worker_pid: Process that ran the trial.
@@ -115,6 +117,8 @@ class TrialResult:
     max_velocity_ratio: float = 0.0  # 0 when the trial kept no joint log (synthetic)
     max_acceleration_ratio: float = 0.0
     error: str | None = None
+    fates: tuple[str, ...] = ()
+    faults_injected: tuple[str, ...] = ()
     wall_time_s: float = field(default=0.0, compare=False)
     planning_ms: tuple[float, ...] = field(default=(), compare=False)
     worker_pid: int = field(default=0, compare=False)
@@ -171,7 +175,9 @@ class TrialResult:
                    retries=res.retries, detection_error_mm=tuple(float(e) for e in res.detection_error_mm),
                    sim_time_s=float(res.sim_time_s), skipped=tuple(res.skipped), collisions=tuple(res.collisions),
                    max_velocity_ratio=float(res.max_velocity_ratio),
-                   max_acceleration_ratio=float(res.max_acceleration_ratio), wall_time_s=float(res.wall_time_s),
+                   max_acceleration_ratio=float(res.max_acceleration_ratio),
+                   fates=tuple(f.fate if f.fate == "sorted" else f"{f.fate}: {f.detail}" for f in res.fates),
+                   faults_injected=tuple(f"{r.name}: {r.detail}" for r in res.faults), wall_time_s=float(res.wall_time_s),
                    planning_ms=tuple(float(t) for t in res.planning_ms))
 
     def to_yaml(self) -> dict[str, Any]:
@@ -186,6 +192,8 @@ class TrialResult:
             "sim_time_s": rounded(self.sim_time_s, 4), "skipped": list(self.skipped),
             "collisions": list(self.collisions), "max_velocity_ratio": rounded(self.max_velocity_ratio, 4),
             "max_acceleration_ratio": rounded(self.max_acceleration_ratio, 4), "error": self.error,
+            "fates": list(self.fates), **({"faults": list(self.trial.faults), "faults_injected": list(self.faults_injected)}
+                                          if self.trial.faults else {}),
             "wall": {"wall_time_s": rounded(self.wall_time_s, 3), "real_time_factor": rounded(self.real_time_factor, 3),
                      "planning_ms_per_pick": rounded(self.planning_ms_per_pick, 2),
                      "planning_ms_max": rounded(max(self.planning_ms), 2) if self.planning_ms else None},
@@ -217,7 +225,7 @@ def run_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
     logs: list[str] = []
     res = run_sort(cell, trial.scenario, seed=trial.seed, cubes=settings.cubes, lighting=trial.lighting,
                    vision=inputs.vision, calibration=calibration, calibration_path=calibration_path,
-                   planner=planner_options(trial.planner),
+                   planner=planner_options(trial.planner), faults=trial.faults or None,
                    on_log=(lambda log: logs.append(log.to_csv())) if settings.log_trial == trial else None,
                    rerun_path=None if settings.rerun_dir is None else settings.rerun_dir / rerun_name(trial),
                    keep_rerun=(lambda r: not r.success) if settings.rerun_failed else None)
@@ -250,7 +258,7 @@ def synthetic_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
     return TrialResult(trial=trial, success=True, sorted_count=cubes, cube_count=cubes, task_time_s=task,
                        lower_bound_s=lb, lower_bound_best_s=0.95 * lb, picks=cubes, retries=0,
                        detection_error_mm=tuple(2.0 * unit("det", i, *_key(trial)) for i in range(cubes)),
-                       sim_time_s=task + 0.5, wall_time_s=0.01, planning_ms=(1.0,) * (2 * cubes))
+                       sim_time_s=task + 0.5, fates=("sorted",) * cubes, wall_time_s=0.01, planning_ms=(1.0,) * (2 * cubes))
 
 
 def _key(trial: Trial) -> tuple[object, ...]:

@@ -20,6 +20,7 @@ if TYPE_CHECKING:
     from collections.abc import Callable, Mapping, Sequence
 
     from wsort.bench import Aggregate, Journal, Trial, TrialExecutor, TrialFn, TrialResult, TrialSettings
+    from wsort.bench.memory import MemoryTrace
 
 DEFAULT_SCENARIOS = "ABC,BCD,E,random"
 
@@ -49,6 +50,7 @@ def bench(
     rerun: Annotated[Path | None, typer.Option("--rerun", help="A Rerun recording of every trial into this folder (created; needs wsort[viz]).")] = None,
     rerun_failed: Annotated[bool, typer.Option("--rerun-failed", help="With --rerun: keep only the failed trials' recordings.")] = False,
     robots: Annotated[str | None, typer.Option("--robots", help="Comma list of robots to compare side by side, each on every trial (default: --robot, or the cell's).")] = None,
+    fault: Annotated[str | None, typer.Option("--fault", help="Inject faults into every trial's simulated cell: NAME[,NAME] of slip, bump, light, noise, occlude, missing, hang; or 'random' for one per trial (drawn from the trial).")] = None,
 ) -> None:
     """Run the competition: each planner on the same trials, task time against the lower bound, side by side.
 
@@ -96,7 +98,7 @@ def bench(
     scns = load_scenarios(cell)
     spec = make_spec(scenarios=scenarios, seeds=seeds, lighting=lighting, planners=planners, moveit_seeds=moveit_seeds,
                      cubes=cubes, known_scenarios=list(scns), known_lighting=lighting_names(),
-                     fixed_scenarios=[n for n, sc in scns.items() if sc.mode != "random"], robots=names)
+                     fixed_scenarios=[n for n, sc in scns.items() if sc.mode != "random"], robots=names, faults=fault)
     if cluster is not None and scheduler_file is not None:
         raise InputError("--cluster and --scheduler-file: give one of the two")
     if scheduler_file is not None and not scheduler_file.is_file():
@@ -125,6 +127,8 @@ def bench(
         settings = dataclasses.replace(settings, calibration_for_any_robot=len(names) == 1 or calib is not None)
     if rerun_failed and rerun is None:
         raise InputError("--rerun-failed: needs --rerun DIR")
+    if fault is not None and dry_run:
+        raise InputError("--fault: a dry run has no physics to inject faults into")
     if rerun is not None:
         if dry_run:
             raise InputError("--rerun: a dry run has no physics to record")
@@ -150,6 +154,10 @@ def bench(
     trial_fn = synthetic_trial if dry_run else run_trial
     expected = statistics.median(expected_trial_s(t, cubes=cubes, dry_run=dry_run) for t in trials)
 
+    from wsort.bench.memory import MemoryTrace
+
+    memory = MemoryTrace()
+    memory.sample()
     with tempfile.TemporaryDirectory(prefix="wsort-bench-") as tmp:
         t0 = time.perf_counter()
         try:
@@ -158,7 +166,7 @@ def bench(
                     executor = _executor(cluster, scheduler_file, n_jobs)
                     with executor:
                         results = _run_with_progress(trials, finished, settings, trial_fn, executor, timeout_of,
-                                                     expected, book, spec.planners[0])
+                                                     expected, book, spec.planners[0], memory)
                         workers = executor.workers()
                 finally:
                     book.close()
@@ -177,7 +185,7 @@ def bench(
 
     wall = {"date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"), "jobs": n_jobs,
             "executor": executor.describe(), "workers": workers, "resumed_trials": len(finished),
-            "wall_time_s": round(wall_time_s, 2),
+            "wall_time_s": round(wall_time_s, 2), "parent_memory_mib": memory.summary(),
             "outputs": {"out": str(out), "report": str(report) if report else None,
                         "plots": [str(p) for p in pngs]}}
     doc = bench_document(spec, results, aggregates, wall, dry_run=dry_run, trial_timeout_s=trial_timeout)
@@ -189,7 +197,12 @@ def bench(
                                                   plots=[p.resolve() for p in pngs], relative_to=folder,
                                                   dry_run=dry_run, executor=executor.describe()))
     book.remove()  # its trials are in the outputs now
-    _summary(aggregates, results)
+    _summary(aggregates, results, dry_run=dry_run)
+    if spec.faults:
+        _fault_summary(results)
+    mem = memory.summary()
+    console.print(f"bench process memory: {mem['start']} MiB at the start, {mem['after_10pct']} after the first tenth "
+                  f"of the trials, {mem['end']} at the end (peak {mem['peak']})", highlight=False, soft_wrap=True)
     console.print(f"wrote [bold]{out}[/]" + (f", {report}" if report else "")
                   + (f", {len(pngs)} plots in {plots}" if plots is not None else "")
                   + f" ({wall_time_s:.0f} s wall, {workers} workers, {executor.describe()})")
@@ -222,7 +235,8 @@ def _interrupted(exc: BaseException, journal: Path, total: int) -> typer.Exit:
 
 def _run_with_progress(trials: Sequence[Trial], finished: Mapping[Trial, TrialResult], settings: TrialSettings,
                        trial_fn: TrialFn, executor: TrialExecutor, timeout_of: Callable[[Trial], float],
-                       expected_s: float, journal: Journal, ratio_planner: str) -> tuple[TrialResult, ...]:
+                       expected_s: float, journal: Journal, ratio_planner: str,
+                       memory: MemoryTrace | None = None) -> tuple[TrialResult, ...]:
     """Run the trials under a progress bar; print each failure as it arrives.
 
     The bar shows trials done, failed and remaining, the ETA, the median ratio (task time / lower bound) of
@@ -261,6 +275,8 @@ def _run_with_progress(trials: Sequence[Trial], finished: Mapping[Trial, TrialRe
             elif res.trial.planner == ratio_planner and math.isfinite(res.ratio):
                 bisect.insort(ratios, res.ratio)
             done = int(progress.tasks[0].completed) + 1
+            if memory is not None:
+                memory.sample()
             progress.update(task, advance=1, description=res.trial.label, left=len(trials) - done, **fields())
 
         def on_tick() -> None:
@@ -271,14 +287,15 @@ def _run_with_progress(trials: Sequence[Trial], finished: Mapping[Trial, TrialRe
                           on_tick=on_tick)
 
 
-def _summary(aggregates: tuple[Aggregate, ...], results: tuple[TrialResult, ...]) -> None:
+def _summary(aggregates: tuple[Aggregate, ...], results: tuple[TrialResult, ...], *, dry_run: bool = False) -> None:
     from wsort.bench.report import PLANNER_TITLES, headline
     from wsort.bench.spec import PLANNERS
 
     planners = [p for p in PLANNERS if any(a.planner == p for a in aggregates)]
     failed = sum(r.failed for r in results)
     t = Table(title=f"wsort bench: {len(results)} trials, "
-                    + (f"[red]{failed} failed[/]" if failed else "[green]0 failed[/]"))
+                    + (f"[red]{failed} failed[/]" if failed else "[green]0 failed[/]")
+                    + (" -- [bold]dry run: synthetic figures, not measurements[/]" if dry_run else ""))
     t.add_column("scenario")
     for p in planners:
         t.add_column(f"{PLANNER_TITLES[p]} [s]", justify="right")
@@ -295,4 +312,16 @@ def _summary(aggregates: tuple[Aggregate, ...], results: tuple[TrialResult, ...]
         t.add_row(h.scenario, *[num(h.time_s.get(p, math.nan), 2) for p in planners], num(h.lower_bound_best_s, 2),
                   *[num(h.ratio_best.get(p, math.nan), 3) for p in planners], num(h.lower_bound_s, 2),
                   f"{h.failures}/{h.count}")
+    console.print(t)
+
+
+def _fault_summary(results: tuple[TrialResult, ...]) -> None:
+    """The faults table (:func:`wsort.bench.report.fault_rows`) on the terminal."""
+    from wsort.bench.report import FAULT_COLUMNS, fault_rows
+
+    t = Table(title="faults injected")
+    for name in FAULT_COLUMNS:
+        t.add_column(name, justify="left" if name in ("fault", "fates") else "right")
+    for row in fault_rows(results):
+        t.add_row(*row)
     console.print(t)
