@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from wsort.config import load_cell
-from wsort.motion import collision
+from wsort.motion import collision, distance_core
 from wsort.motion.collision import (
     CollisionScene,
     Obstacle,
@@ -26,8 +26,8 @@ from wsort.motion.path import BlendedPath
 def core(request, monkeypatch) -> str:
     """The distance core every scene of a test uses (test_motion_distance_cores.py fails when the compiled one
     is missing)."""
-    if request.param == "compiled" and collision.compiled_core_unavailable() is not None:
-        pytest.skip(f"compiled distance core: {collision.compiled_core_unavailable()}")
+    if request.param == "compiled" and distance_core.compiled_core_unavailable() is not None:
+        pytest.skip(f"compiled distance core: {distance_core.compiled_core_unavailable()}")
     monkeypatch.setattr(collision, "DEFAULT_CORE", request.param)
     return request.param
 

@@ -14,9 +14,9 @@ from wsort.motion.collision import (
     arm_collision_model,
     carried_cube,
     cell_obstacles,
-    compiled_core_unavailable,
     cube_obstacle,
 )
+from wsort.motion.distance_core import compiled_core_unavailable
 from wsort.motion.kinematics import arm_kinematics, top_down_pose
 from wsort.motion.path import BlendedPath
 

@@ -1,7 +1,7 @@
 // Compiled core of wsort.motion.collision: the remembered-distance queries and the path walk of a
 // CollisionScene, on coal's distance queries, with no Python call per configuration.
 //
-// It is the same algorithm as the Python core (collision._PyDistances), which stays the reference and the
+// It is the same algorithm as the Python core (distance_core.PyDistances), which stays the reference and the
 // fallback: per pair group a remembered configuration and step clearance, lower bounds from per-group
 // lever bounds, groups computed in order of their bounds until none can be closer. The arm's forward
 // kinematics is a chain of revolute joints (oMi = oMparent * placement * R(axis, q), as pinocchio composes

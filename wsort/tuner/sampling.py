@@ -23,6 +23,7 @@ import numpy as np
 
 from wsort.errors import InputError
 from wsort.vision import ColorRange, VisionConfig
+from wsort.vision.hues import circ_diff
 from wsort.vision.masks import DEG_PER_HUE_STEP, clip_roi, to_hsv
 
 __all__ = ["PixelSample", "SampledColor", "read_pixel", "sample_color"]
@@ -89,12 +90,6 @@ def read_pixel(image: np.ndarray, x: int, y: int) -> PixelSample:
     return PixelSample(x, y, (r, g, b), round(float(hsv[0]) * DEG_PER_HUE_STEP, 2), int(hsv[1]), int(hsv[2]))
 
 
-def _circ_diff(a: float, b: float) -> float:
-    """Signed smallest angle a - b [deg], in (-180, 180]."""
-    d = (a - b) % 360.0
-    return d - 360.0 if d > 180.0 else d
-
-
 def _gap_deg(hue: float, rng: ColorRange, upward: bool) -> float:
     """Angle from ``hue`` to the nearer edge of ``rng`` going up (or down) the hue circle [deg]."""
     return (rng.hmin_deg - hue) % 360.0 if upward else (hue - rng.hmax_deg) % 360.0
@@ -132,7 +127,7 @@ def sample_color(image: np.ndarray, cfg: VisionConfig, x: int, y: int, canonical
     sats = win[..., 1].ravel()
     a = np.radians(hues)
     mean = math.degrees(math.atan2(float(np.sin(a).mean()), float(np.cos(a).mean()))) % 360.0
-    spread = max(abs(_circ_diff(float(h), mean)) for h in hues) + DEG_PER_HUE_STEP / 2
+    spread = max(abs(circ_diff(float(h), mean)) for h in hues) + DEG_PER_HUE_STEP / 2
 
     rx, ry, rw, rh = clip_roi(cfg.roi, image.shape)
     roi_hsv = to_hsv(np.ascontiguousarray(image[ry:ry + rh, rx:rx + rw]))
@@ -153,7 +148,7 @@ def sample_color(image: np.ndarray, cfg: VisionConfig, x: int, y: int, canonical
         if owner is not None:
             name = owner
         else:
-            nearest = min(canonical_hues, key=lambda n: abs(_circ_diff(mean, canonical_hues[n])))
+            nearest = min(canonical_hues, key=lambda n: abs(circ_diff(mean, canonical_hues[n])))
             name = _unique(nearest, set(cfg.colors))
     others = {n: rng for n, rng in cfg.colors.items() if n != name}
     lo_edge, hi_edge = (mean - spread) % 360.0, (mean + spread) % 360.0

@@ -34,16 +34,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from wsort.vision.detect import SIDE_TOLERANCE, Rejection, _faces_in_blob, shape_problem
+from wsort.vision.hues import (
+    HUE_WHEEL_DEG,
+    HueCluster,
+    circ_diff,
+    circ_mean,
+    hue_clusters,
+    name_clusters,
+)
 from wsort.vision.masks import DEG_PER_HUE_STEP, HUE_STEPS, check_image, color_mask, crop, to_hsv
 from wsort.vision.split import split_squares
 from wsort.vision.thresholds import DEFAULT_CUBE_AREA_PX, DEFAULT_ROI_PX, ColorRange, CubeShape, VisionConfig
 
 log = logging.getLogger(__name__)
 
-# canonical hues [deg] used to name clusters (a cell's own colours take precedence, see auto_tune)
-HUE_WHEEL_DEG: dict[str, float] = {"red": 0.0, "orange": 30.0, "yellow": 60.0, "green": 120.0, "cyan": 180.0,
-                                   "blue": 240.0, "magenta": 300.0}
-CLUSTER_EPS_DEG = 6.0  # hue steps closer than this chain into one cluster [deg]
 CHROMA_NOISE_FACTOR = 4.0  # candidates lie this many times the background's chroma spread from it
 MIN_CHROMA_DISTANCE = 30.0  # ... and at least this far [S units, 0-255]: a grey table's noise is ~5
 DARK_FRACTION_OF_BACKGROUND = 0.15  # pixels darker than this x the background's median V: hue is noise
@@ -126,59 +130,6 @@ class AutoTuneReport:
     background_chroma: float = 0.0
     area_source: str = "default"
     left_out: tuple[str, ...] = ()
-
-
-def _circ_diff(a: float, b: float) -> float:
-    """Signed smallest angle a - b [deg], in (-180, 180]."""
-    d = (a - b) % 360.0
-    return d - 360.0 if d > 180.0 else d
-
-
-def _circ_mean(hues_deg: np.ndarray, weights: np.ndarray | None = None) -> float:
-    a = np.radians(hues_deg)
-    w = np.ones_like(a) if weights is None else weights
-    return math.degrees(math.atan2(float(np.sum(w * np.sin(a))), float(np.sum(w * np.cos(a))))) % 360.0
-
-
-def _name_clusters(means: list[float], canonical: Mapping[str, float]) -> tuple[list[str], list[float], list[str]]:
-    names, dists, warnings = [], [], []
-    for m in means:
-        name, d = min(((n, abs(_circ_diff(m, h))) for n, h in canonical.items()), key=lambda t: t[1])
-        names.append(name)
-        dists.append(d)
-    for name in set(names):
-        idx = [i for i, n in enumerate(names) if n == name]
-        if len(idx) > 1:
-            idx.sort(key=lambda i: dists[i])
-            for extra, i in enumerate(idx[1:], start=2):
-                names[i] = f"{name}_{extra}"
-            warnings.append(f"{len(idx)} hue clusters are nearest to {name!r}; named {', '.join(names[i] for i in idx)}")
-    return names, dists, warnings
-
-
-@dataclass(frozen=True)
-class _Cluster:
-    steps: np.ndarray  # hue steps (0-255) of the cluster
-    mean_deg: float
-    pixels: int
-
-
-def _hue_clusters(hue_steps: np.ndarray, min_px: int) -> list[_Cluster]:
-    from sklearn.cluster import DBSCAN
-
-    counts = np.bincount(hue_steps, minlength=HUE_STEPS)
-    steps = np.nonzero(counts)[0]
-    if steps.size == 0:
-        return []
-    ang = np.radians(steps * DEG_PER_HUE_STEP)
-    pts = np.stack([np.cos(ang), np.sin(ang)], axis=1)
-    eps = 2 * math.sin(math.radians(CLUSTER_EPS_DEG) / 2)  # chord length of CLUSTER_EPS_DEG
-    labels = DBSCAN(eps=eps, min_samples=min_px).fit(pts, sample_weight=counts[steps]).labels_
-    out = []
-    for k in sorted(set(labels.tolist()) - {-1}):
-        c = steps[labels == k]
-        out.append(_Cluster(c, _circ_mean(c * DEG_PER_HUE_STEP, counts[c].astype(float)), int(counts[c].sum())))
-    return out
 
 
 def _top_faces(mask: np.ndarray, value: np.ndarray, min_px: int) -> list[np.ndarray]:
@@ -341,7 +292,7 @@ def auto_tune(image: np.ndarray, roi: tuple[int, int, int, int] | None = None, *
     base = shape if shape is not None else CubeShape()
     min_px = int(min_pixels) if min_pixels is not None else (
         int(MIN_PIXELS_FRACTION * cube_area_px) if cube_area_px is not None else DEFAULT_MIN_PIXELS)
-    clusters = _hue_clusters(hue[cand], max(min_px, 1))
+    clusters = hue_clusters(hue[cand], max(min_px, 1))
     if not clusters:
         raise DetectionError(f"auto-tune: no colour stands out of the background in ROI {used_roi} "
                              f"(no hue cluster of {min_px} px farther than {cut:.0f} from the table's chroma)")
@@ -384,7 +335,7 @@ def auto_tune(image: np.ndarray, roi: tuple[int, int, int, int] | None = None, *
                      base.corner_fraction)
 
     # the cubes of each cluster, and the clusters that hold none
-    kept: list[tuple[_Cluster, np.ndarray, int]] = []  # cluster, its cubes' top-face pixels (N, 2), cubes
+    kept: list[tuple[HueCluster, np.ndarray, int]] = []  # cluster, its cubes' top-face pixels (N, 2), cubes
     left_out: list[str] = []
     blob_mask: np.ndarray = np.zeros(hue.shape, np.uint8)
     loose = dataclasses.replace(cube, min_solidity=min(cube.min_solidity, FIRST_PASS_SOLIDITY),
@@ -425,7 +376,7 @@ def auto_tune(image: np.ndarray, roi: tuple[int, int, int, int] | None = None, *
     else:
         raise DetectionError(f"auto-tune: no cube-shaped blob of any colour in ROI {used_roi} "
                              f"(expected top face {area:.0f} px, {area_source}); " + "; ".join(left_out[:3]))
-    name_warnings = _name_clusters([sp[0] for sp in spans], canonical)[2]
+    name_warnings = name_clusters([sp[0] for sp in spans], canonical)[2]
     warnings += name_warnings
     warnings += problems
     for name in expected:
@@ -464,15 +415,15 @@ def _fit_ranges(hsv: np.ndarray, faces: list[tuple[np.ndarray, int]], bg: np.nda
     spans = []
     for pts, _n in faces:
         hs = hue[pts[:, 1].astype(int), pts[:, 0].astype(int)].astype(float) * DEG_PER_HUE_STEP
-        mean = _circ_mean(hs)
-        offs = np.array([_circ_diff(h, mean) for h in hs])
+        mean = circ_mean(hs)
+        offs = np.array([circ_diff(h, mean) for h in hs])
         lo_off, hi_off = np.percentile(offs, [FACE_PERCENTILE, 100 - FACE_PERCENTILE])
         half = DEG_PER_HUE_STEP / 2
         spans.append((mean, (mean + lo_off - half) % 360.0, (mean + hi_off + half) % 360.0))
     order = sorted(range(len(faces)), key=lambda i: spans[i][0])
     faces = [faces[i] for i in order]
     spans = [spans[i] for i in order]
-    names, canon_d, _ = _name_clusters([sp[0] for sp in spans], canonical)
+    names, canon_d, _ = name_clusters([sp[0] for sp in spans], canonical)
     bg_h = hue[bg].astype(float) * DEG_PER_HUE_STEP
     bg_s, bg_vals = sat[bg], val[bg]
     table_s = float(np.median(sat[bg])) if bg.any() else float(np.median(sat))
@@ -483,7 +434,7 @@ def _fit_ranges(hsv: np.ndarray, faces: list[tuple[np.ndarray, int]], bg: np.nda
     others = [(sp[1], sp[2]) for sp in spans]
     if bg.any() and float(np.hypot(np.mean(bg_s * np.cos(np.radians(bg_h))),
                                    np.mean(bg_s * np.sin(np.radians(bg_h))))) > MIN_CHROMA_DISTANCE:
-        bmean = _circ_mean(bg_h)
+        bmean = circ_mean(bg_h)
         boffs = (bg_h - bmean + 180.0) % 360.0 - 180.0
         b_lo, b_hi = np.percentile(boffs, [2, 98])
         others.append(((bmean + b_lo) % 360.0, (bmean + b_hi) % 360.0))
@@ -514,19 +465,3 @@ def _fit_ranges(hsv: np.ndarray, faces: list[tuple[np.ndarray, int]], bg: np.nda
         reports.append(ColorReport(names[i], rng, round(mean, 2), (round(lo, 2), round(hi, 2)), pixels, margin,
                                    nearest, round(canon_d[i], 2), ncubes))
     return reports, names, spans, problems
-
-
-def hue_of_rgb(rgb: tuple[float, ...]) -> float:
-    """Hue [deg] of an RGB colour with components in [0, 1] (e.g. a cell colour's ``rgba``)."""
-    import colorsys
-
-    h, _, _ = colorsys.rgb_to_hsv(float(rgb[0]), float(rgb[1]), float(rgb[2]))
-    return h * 360.0
-
-
-def canonical_hues(colors: Mapping[str, tuple[float, ...]] | None = None) -> dict[str, float]:
-    """Names for hue clusters: :data:`HUE_WHEEL_DEG`, overridden and extended by a cell's ``colors`` (RGBA)."""
-    out = dict(HUE_WHEEL_DEG)
-    for name, rgba in (colors or {}).items():
-        out[name] = hue_of_rgb(rgba)
-    return out
