@@ -94,3 +94,19 @@ def test_cli_bench_with_a_fault_records_it_and_every_fate(run_cli: Callable[...,
     assert doc["wall"]["parent_memory_mib"]["samples"] == 2
     assert "## Faults" in (tmp_path / "b.md").read_text()
     assert "faults injected" in r.output  # type: ignore[attr-defined]
+
+
+@pytest.mark.slow
+def test_cli_bench_hang_is_found_by_the_loop_not_the_trial_timeout(run_cli: Callable[..., object], tmp_path: Path) -> None:
+    """A hung cell is the loop's to notice (its command timeout, a quarter of the trial's by default): the trial
+    ends with every cube's fate, not as a timed-out trial without any."""
+    out = tmp_path / "b.yaml"
+    r = run_cli("bench", "--scenarios", "ABC", "--seeds", "0", "--planners", "wsort", "--fault", "hang",
+                "--trial-timeout", "200", "--command-timeout", "3", "--jobs", "1", "--out", out, "--report", tmp_path / "b.md")
+    assert r.exit_code == 1, r.output  # type: ignore[attr-defined]
+    doc = yaml.safe_load(out.read_text())
+    (trial,) = doc["trials"]
+    assert trial["error"] is None, trial["error"]
+    assert doc["options"]["command_timeout_s"] == 3.0
+    fates = [f.split(":")[0] for f in trial["fates"]]
+    assert fates.count("sorted") >= 1 and "stopped" in fates and len(fates) == 3

@@ -62,7 +62,8 @@ def headline(aggregates: Sequence[Aggregate]) -> tuple[HeadlineRow, ...]:
 
 
 def bench_document(spec: BenchSpec, results: Sequence[TrialResult], aggregates: Sequence[Aggregate],
-                   wall: dict[str, Any], *, dry_run: bool = False, trial_timeout_s: float | None = None) -> dict[str, Any]:
+                   wall: dict[str, Any], *, dry_run: bool = False, trial_timeout_s: float | None = None,
+                   command_timeout_s: float | None = None) -> dict[str, Any]:
     """bench.yaml as plain data.
 
     Args:
@@ -76,7 +77,8 @@ def bench_document(spec: BenchSpec, results: Sequence[TrialResult], aggregates: 
     """
     return {
         "version": BENCH_VERSION,
-        "options": bench_options(spec, dry_run=dry_run, trial_timeout_s=trial_timeout_s),
+        "options": bench_options(spec, dry_run=dry_run, trial_timeout_s=trial_timeout_s,
+                                 command_timeout_s=command_timeout_s),
         "summary": {"trials": len(results), "failed": sum(r.failed for r in results),
                     "errors": sum(r.error is not None for r in results),
                     "timed_out": sum(r.error is not None and r.error.startswith(TIMEOUT_PREFIX) for r in results)},
@@ -86,9 +88,13 @@ def bench_document(spec: BenchSpec, results: Sequence[TrialResult], aggregates: 
     }
 
 
-def bench_options(spec: BenchSpec, *, dry_run: bool = False, trial_timeout_s: float | None = None) -> dict[str, Any]:
+def bench_options(spec: BenchSpec, *, dry_run: bool = False, trial_timeout_s: float | None = None,
+                  command_timeout_s: float | None = None) -> dict[str, Any]:
     """The ``options`` of bench.yaml: what decides the results (the journal's fingerprint holds them too)."""
-    return {**spec.to_yaml(), "dry_run": dry_run, "trial_timeout_s": trial_timeout_s}
+    doc = {**spec.to_yaml(), "dry_run": dry_run, "trial_timeout_s": trial_timeout_s}
+    if command_timeout_s is not None:
+        doc["command_timeout_s"] = command_timeout_s
+    return doc
 
 
 def strip_wall(doc: Any) -> Any:

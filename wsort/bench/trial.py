@@ -46,6 +46,7 @@ class TrialSettings:
     calibration_for_any_robot: bool = False  # --calib was given: use it whatever the trial's robot
     rerun_dir: Path | None = None  # a Rerun recording of each trial into this folder (bench --rerun DIR)
     rerun_failed: bool = False  # keep only the failed trials' recordings (bench --rerun-failed)
+    command_timeout_s: float | None = None  # [s] real time a cell command may take (bench --command-timeout); None: the loop's
 
     @classmethod
     def from_files(cls, *, cell_path: Path | None = None, vision_path: Path | None = None,
@@ -223,12 +224,16 @@ def run_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
         if not settings.calibration_for_any_robot:
             calibration, calibration_path = None, None
     logs: list[str] = []
+    from wsort.cell.watchdog import DEFAULT_COMMAND_TIMEOUT_S
+
+    command_timeout_s = DEFAULT_COMMAND_TIMEOUT_S if settings.command_timeout_s is None else settings.command_timeout_s
     res = run_sort(cell, trial.scenario, seed=trial.seed, cubes=settings.cubes, lighting=trial.lighting,
                    vision=inputs.vision, calibration=calibration, calibration_path=calibration_path,
                    planner=planner_options(trial.planner), faults=trial.faults or None,
                    on_log=(lambda log: logs.append(log.to_csv())) if settings.log_trial == trial else None,
                    rerun_path=None if settings.rerun_dir is None else settings.rerun_dir / rerun_name(trial),
-                   keep_rerun=(lambda r: not r.success) if settings.rerun_failed else None)
+                   keep_rerun=(lambda r: not r.success) if settings.rerun_failed else None,
+                   command_timeout_s=command_timeout_s)
     result = TrialResult.from_sort_result(trial, res)
     return dataclasses.replace(result, joint_log_csv=logs[0]) if logs else result
 

@@ -24,6 +24,7 @@ from wsort.motion.trajectory import Trajectory
 
 T = TypeVar("T")
 
+DEFAULT_COMMAND_TIMEOUT_S = 120.0  # [s] real time: a loaded 2-core host runs physics at ~1/3 of real time at worst
 DURATION_FACTOR = 10.0  # a motion or wait of d [s] (cell time) may take up to timeout + 10 d of real time
 STOP_GRACE_S = 5.0  # [s] real time the hung command is given to notice the stop
 

@@ -50,6 +50,7 @@ def bench(
     rerun: Annotated[Path | None, typer.Option("--rerun", help="A Rerun recording of every trial into this folder (created; needs wsort[viz]).")] = None,
     rerun_failed: Annotated[bool, typer.Option("--rerun-failed", help="With --rerun: keep only the failed trials' recordings.")] = False,
     robots: Annotated[str | None, typer.Option("--robots", help="Comma list of robots to compare side by side, each on every trial (default: --robot, or the cell's).")] = None,
+    command_timeout: Annotated[float | None, typer.Option("--command-timeout", min=0.1, max=86400.0, help="Real time [s] a cell command may take (plus 10x its own duration) before the trial's cell is taken for hung (default: a quarter of the least trial timeout, at most 120 s).")] = None,
     fault: Annotated[str | None, typer.Option("--fault", help="Inject faults into every trial's simulated cell: NAME[,NAME] of slip, bump, light, noise, occlude, missing, hang; or 'random' for one per trial (drawn from the trial).")] = None,
 ) -> None:
     """Run the competition: each planner on the same trials, task time against the lower bound, side by side.
@@ -145,7 +146,12 @@ def bench(
     def timeout_of(trial: Trial) -> float:
         return trial_timeout if trial_timeout is not None else default_timeout_s(trial, cubes=cubes, dry_run=dry_run)
 
-    fingerprint = {**bench_options(spec, dry_run=dry_run, trial_timeout_s=trial_timeout),
+    from wsort.cell.watchdog import DEFAULT_COMMAND_TIMEOUT_S
+
+    if command_timeout is None:  # a hung cell is found by the loop, well inside the trial's own timeout
+        command_timeout = min(DEFAULT_COMMAND_TIMEOUT_S, min(timeout_of(t) for t in trials) / 4)
+    settings = dataclasses.replace(settings, command_timeout_s=command_timeout)
+    fingerprint = {**bench_options(spec, dry_run=dry_run, trial_timeout_s=trial_timeout, command_timeout_s=command_timeout),
                    **{f"{name} file": digest for name, digest in settings.digests().items()}}
     book, finished = Journal.open(journal_path, fingerprint, resume=resume)
     if resume:
@@ -188,7 +194,8 @@ def bench(
             "wall_time_s": round(wall_time_s, 2), "parent_memory_mib": memory.summary(),
             "outputs": {"out": str(out), "report": str(report) if report else None,
                         "plots": [str(p) for p in pngs]}}
-    doc = bench_document(spec, results, aggregates, wall, dry_run=dry_run, trial_timeout_s=trial_timeout)
+    doc = bench_document(spec, results, aggregates, wall, dry_run=dry_run, trial_timeout_s=trial_timeout,
+                         command_timeout_s=command_timeout)
     write_yaml(out, doc, header="wsort bench: every trial and the aggregates (physics-scored)\n"
                                 "keys named 'wall' hold what varies between identical runs (wall clock, jobs, date)")
     if report is not None:

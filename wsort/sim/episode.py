@@ -13,12 +13,12 @@ from typing import Any
 import numpy as np
 
 from wsort.cell.observed import ObservedCell
+from wsort.cell.watchdog import DEFAULT_COMMAND_TIMEOUT_S
 from wsort.config import Cell, get_scenario, write_yaml
 from wsort.sim.fates import CubeFate
 from wsort.sim.faults import FaultRecord
 from wsort.sim.observer import RunObservers
 from wsort.sim.scoring import ContactAudit, CubeScore
-from wsort.sort.controller import DEFAULT_COMMAND_TIMEOUT_S
 
 
 @dataclass(frozen=True)

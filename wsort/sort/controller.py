@@ -22,7 +22,7 @@ import numpy as np
 
 from wsort.calibration import Calibration
 from wsort.cell.interface import CellInterface, CellStopped
-from wsort.cell.watchdog import with_timeout
+from wsort.cell.watchdog import DEFAULT_COMMAND_TIMEOUT_S, with_timeout
 from wsort.config import Cell
 from wsort.errors import PlanningError, UnreachableError
 from wsort.motion import constants as K
@@ -37,7 +37,6 @@ log = logging.getLogger(__name__)
 SAME_CUBE_TOL = 0.015  # [m] two detections of one colour closer than this are the same cube
 CAREFUL_ACCEL_SCALE = 0.5  # share of the acceleration limits planned after a held object was lost on the way
 REPLAN_MARGINS = (0.005, 0.003)  # [m] smaller inflations of neighbour cubes tried when no pick path is found
-DEFAULT_COMMAND_TIMEOUT_S = 120.0  # [s] real time: a loaded 2-core host runs physics at ~1/3 of real time at worst
 
 
 class State(enum.Enum):
