@@ -10,8 +10,8 @@ every IK branch and turn of the yaw joint), every place on the pad and every yaw
 
 from the first stop (the capture configuration) to the last release, the span of ``task_time_s``. Collisions
 are ignored: it is a bound, not a plan. A sequential task (the next cube appears once the previous one has
-left, seen from the capture pose) has a viewing stop at the capture configuration between a release and the
-next grasp.
+left) has a viewing stop between a release and the next grasp: at the capture configuration, or at the best
+of the viewing poses the loop may use (:mod:`wsort.motion.viewing`).
 
 How it is minimised:
 
@@ -175,7 +175,8 @@ def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Ta
         targets: The objects, as they lie at the start (sequential: as each appears).
         sequential: The targets appear one at a time, in their order, seen from ``q_view``: a viewing stop
             there between each release and the next grasp.
-        q_view: The viewing configuration (default ``q_start``).
+        q_view: The viewing configuration, shape (n,), or every one the task may use, shape (k, n): the bound
+            takes the best of them between each release and the next grasp (default ``q_start``).
         solver: Remembers the pads' release candidates between calls (default: none).
 
     Raises:
@@ -194,10 +195,11 @@ def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Ta
     start = [stops.move(q_start[None, :], g)[0] for g in G]  # (|G_i|,)
     last = [stops.last_release(g, R[t.pad]) for g, t in zip(G, targets, strict=True)]
     if sequential:
-        view = q_view[None, :]
-        to_view = [stops.via_release(g, R[t.pad], view)[:, 0] for g, t in zip(G, targets, strict=True)]
-        from_view = [stops.move(view, g)[0] for g in G]
-        pair = {(i, j): to_view[i][:, None] + from_view[j][None, :] for i in range(n) for j in range(n) if i != j}
+        view = np.atleast_2d(q_view)  # (k, n)
+        to_view = [stops.via_release(g, R[t.pad], view) for g, t in zip(G, targets, strict=True)]  # (|G_i|, k)
+        from_view = [stops.move(view, g) for g in G]  # (k, |G_j|)
+        pair = {(i, j): np.min(to_view[i][:, :, None] + from_view[j][None, :, :], axis=1)
+                for i in range(n) for j in range(n) if i != j}
     else:
         pair = {(i, j): stops.via_release(G[i], R[targets[i].pad], G[j]) for i in range(n) for j in range(n) if i != j}
 

@@ -206,8 +206,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             iface = ObservedCell(iface, observers)
         if wrap_cell is not None:
             iface = wrap_cell(iface)
-        ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner, command_timeout_s=command_timeout_s),
-                             on_state=event_hook)
+        ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner, command_timeout_s=command_timeout_s,
+                                                                   watch_xy=watch_point(scn)), on_state=event_hook)
         outcome = ctl.run()  # on an exception, the observers end (fail or abort) as the with block exits
         scores = score(world)
         records = tuple(faulty.records) if faulty is not None else ()
@@ -230,7 +230,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             on_log(sim.robot.log)
         v_ratio, a_ratio = _limit_ratios(sim.robot.log, cell)
     lb = ctl.lower_bound_s()
-    best = task_best_bound(cell, scn, seed, cubes, q_capture)
+    best = task_best_bound(cell, scn, seed, cubes, q_capture, ctl.viewing_configurations())
     picks = len(outcome.picks)
     result = SortResult(
         scenario=scenario, seed=seed, lighting=lighting, success=bool(scores) and all(c.sorted for c in scores),
@@ -266,10 +266,21 @@ def _observers(world: Any, video_path: str | Path | None, rerun_path: str | Path
     return out
 
 
-def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_capture: np.ndarray) -> float:
+def watch_point(scenario: Any) -> tuple[float, float] | None:
+    """Where a sequential scenario's cubes appear, when they all appear at one point (the course's E): part of
+    the task's definition, as the course states it, not the simulator's state."""
+    if scenario.mode != "sequential" or not scenario.cubes:
+        return None
+    points = {(round(c.x, 9), round(c.y, 9)) for c in scenario.cubes}
+    return next(iter(points)) if len(points) == 1 else None
+
+
+def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_capture: np.ndarray,
+                    q_views: np.ndarray | None = None) -> float:
     """The best lower bound [s] of a scenario's task (:mod:`wsort.motion.best_bound`) at the cell's competition
     limits, from the cubes where the scenario puts them (ground truth: scoring only); ``nan`` when some cube
-    or pad cannot be reached at all."""
+    or pad cannot be reached at all. A sequential task's viewing stops are the best of ``q_views`` (k, n)
+    (default: the capture configuration)."""
     from wsort.errors import UnreachableError
     from wsort.motion.best_bound import Target, best_bound
     from wsort.motion.planner import MotionPlanner
@@ -278,7 +289,8 @@ def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_c
     targets = [Target(pl.x, pl.y, pl.yaw, pl.color) for pl in placements(cell, scenario, seed, cubes)
                if pl.color in cell.pads]
     try:
-        return best_bound(MotionPlanner(cell), q_capture, targets, sequential=scenario.mode == "sequential").seconds
+        return best_bound(MotionPlanner(cell), q_capture, targets, sequential=scenario.mode == "sequential",
+                          q_view=q_views).seconds
     except UnreachableError:
         return math.nan
 

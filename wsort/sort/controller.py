@@ -30,6 +30,7 @@ from wsort.motion.best_bound import BoundSolver
 from wsort.motion.collision import Obstacle, cube_obstacle
 from wsort.motion.limits import lower_bound
 from wsort.motion.planner import MotionPlanner, Move, PlannerOptions
+from wsort.motion.viewing import ViewPose, best_view, describe_view, view_candidates
 from wsort.vision import Detection, VisionConfig, detect
 
 log = logging.getLogger(__name__)
@@ -62,6 +63,9 @@ class SortOptions:
         planner: Options of the motion planner.
         command_timeout_s: Real time [s] a cell command may take beyond its own duration before the cell is
             taken for hung: it is stopped and the run ends, reported (``None``: wait for ever).
+        watch_xy: Where the next cube appears in a sequential task (the course's point E) [m], or ``None``.
+            After a release the arm looks at it from the viewing pose of least time on its way
+            (:mod:`wsort.motion.viewing`) instead of the capture pose, when the calibration can be carried there.
     """
 
     max_attempts: int = 3
@@ -70,6 +74,7 @@ class SortOptions:
     max_cycles: int = 400
     planner: PlannerOptions | None = None
     command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S
+    watch_xy: tuple[float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -101,7 +106,7 @@ class SortOutcome:
     picks: list[PickRecord] = field(default_factory=list)
     moves: list[Move] = field(default_factory=list)
     skipped: list[str] = field(default_factory=list)
-    stops: list[np.ndarray] = field(default_factory=list)  # arm q at every gripper stop, from the first motion
+    stops: list[np.ndarray] = field(default_factory=list)  # arm q at every stop (tool actuation, image), from the first motion
     first_motion_t: float | None = None
     last_release_t: float | None = None
     actuations: int = 0
@@ -159,6 +164,9 @@ class SortController:
         self._picked: list[Detection] = []  # cubes taken off the table (they leave the view, as expected)
         self._released: list[tuple[str, float, float, float]] = []  # cubes put on pads: (name, x, y, yaw)
         self._last_release: tuple[float, float, float] | None = None
+        self._views: tuple[ViewPose, ...] | None = None  # viewing poses of options.watch_xy, found when first needed
+        self._view: ViewPose | None = None  # where the last image was taken (None: the capture pose)
+        self._placed_since_capture = False  # a release since the last image: only the watched point can have changed
 
     # ------------------------------------------------------------------ helpers
     def _event(self, state: State, message: str) -> None:
@@ -312,18 +320,26 @@ class SortController:
                 q = iface.arm_q()
                 if self.q_capture is None:
                     self.q_capture = self.planner.capture_configuration(q)
-                if np.max(np.abs(q - self.q_capture)) > 1e-3:
+                self._view = self._viewing_pose(q)
+                q_view = self.q_capture if self._view is None else self._view.q
+                if np.max(np.abs(q - q_view)) > 1e-3:
                     released = self._take_release()
                     move = self._with_margins(state, seen_last, functools.partial(
-                        self.planner.plan_to, q, self.q_capture, name="to capture", released=released), released)
-                    self._event(state, f"to the capture pose ({move.duration_s:.2f} s)")
+                        self.planner.plan_to, q, q_view, name="to capture", released=released), released)
+                    where = "the capture pose" if self._view is None else describe_view(self._view)
+                    self._event(state, f"to {where} ({move.duration_s:.2f} s)")
                     self._run_move(move)
+                self._placed_since_capture = False
+                if o.first_motion_t is not None:  # the arm stands still for an image: a stop of the bound too
+                    o.stops.append(iface.arm_q())
                 frame = iface.capture()
                 self._event(state, "image taken")
                 state = State.DETECT
             elif state is State.DETECT:
                 assert frame is not None
-                dets = detect(frame.image, self.vision, to_table=self.calibration.pixel_to_table)
+                vision, to_table = ((self.vision, self.calibration.pixel_to_table) if self._view is None
+                                    else (self._view.vision, self._view.model.pixel_to_table))
+                dets = detect(frame.image, vision, to_table=to_table)
                 o.detections.append(dets)
                 inside = [d for d in dets if d.table_xy is not None and area.contains(*d.table_xy, margin=-0.01)]
                 for d in dets:
@@ -331,7 +347,7 @@ class SortController:
                         self._give_up(state, d, "outside the recognition area")
                     elif d.table_xy is not None and d.color not in self.cell.pads:
                         self._give_up(state, d, f"no pad for the colour {d.color!r} (pads: {', '.join(self.cell.pads)})")
-                for d in seen_last:
+                for d in seen_last if self._view is None else ():  # a view sees only part of the area
                     if not any(_same(e, d) for e in dets) and not any(_same(p, d) for p in self._picked):
                         self._event(state, f"{d.color} cube last seen at {_fmt(d.table_xy)} has disappeared")
                         o.losses.append((d.color, _xy(d), "disappeared between captures"))
@@ -341,10 +357,15 @@ class SortController:
                         self._give_up(state, seen[0], f"lost on the way {opts.max_attempts} times")
                     self._lost_give_up.discard(color)
                 todo = [d for d in inside if not self._skipped(d)]
-                self._still_there = [d for d in dets if d.table_xy is not None and self._skipped(d)]
+                given_up = [d for d in dets if d.table_xy is not None and self._skipped(d)]
+                self._still_there = given_up if self._view is None else self._still_there + [
+                    d for d in given_up if not any(_same(d, e) for e in self._still_there)]
                 seen_last = inside
                 self._event(state, f"{len(dets)} cubes seen, {len(todo)} to sort: " +
                             ", ".join(f"{d.color} {_fmt(d.table_xy)}" for d in todo))
+                if not todo and self._view is not None:  # only the capture pose sees the whole area: look there
+                    state = State.CAPTURE
+                    continue
                 if not todo:
                     empty += 1
                     if empty >= opts.empty_captures:
@@ -436,6 +457,7 @@ class SortController:
                 rec.placed = still
                 if not still:
                     o.losses.append((rec.color, rec.xy, "lost on the way to the pad"))
+                self._placed_since_capture = still
                 if still:
                     name, tx, ty, tyaw = self._pending_release
                     self._released.append(self._pending_release)
@@ -458,9 +480,28 @@ class SortController:
         self._event(State.DONE, f"{sum(r.placed for r in o.picks)} cubes placed, {len(o.skipped)} skipped")
         return o
 
+    def viewing_configurations(self) -> np.ndarray:
+        """Every configuration [rad] the loop may take an image from between a release and the next grasp,
+        shape (k, n): the capture configuration, then the watched point's viewing poses (for the task's bound)."""
+        q_capture = self.q_capture if self.q_capture is not None else self.planner.capture_configuration()
+        if self.options.watch_xy is not None and self._views is None:
+            self._views = view_candidates(self.planner, self.calibration, self.vision, self.options.watch_xy, q_capture)
+        return np.array([q_capture, *(v.q for v in self._views or ())])
+
+    def _viewing_pose(self, q: np.ndarray) -> ViewPose | None:
+        """Where to take the next image from: a viewing pose of the watched point right after a release (the
+        only change then is a cube appearing there), else the capture pose (``None``)."""
+        watch = self.options.watch_xy
+        if watch is None or not self._placed_since_capture or self.q_capture is None:
+            return None
+        if self._views is None:
+            self._views = view_candidates(self.planner, self.calibration, self.vision, watch, self.q_capture)
+        return best_view(self.planner, self._views, q, watch) if self._views else None
+
     def lower_bound_s(self) -> float:
-        """Sum over moves between gripper stops of the slowest joint's bang-bang time, plus actuation times [s],
-        from the first motion to the last release (0 when nothing was released, as task_time_s)."""
+        """Sum over moves between stops (tool actuations, and images taken after the first motion) of the slowest
+        joint's bang-bang time, plus actuation times [s], from the first motion to the last release (0 when
+        nothing was released, as task_time_s)."""
         o = self.outcome
         # over the span of task_time_s: from the first motion to the last release (failed grasps after it,
         # on a cube then skipped, are not part of the task time and not of its bound either)
