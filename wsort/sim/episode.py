@@ -63,6 +63,9 @@ class SortResult:
     fates: tuple[CubeFate, ...] = ()  # one per cube, in the order of ``cubes``
     faults: tuple[FaultRecord, ...] = ()  # the faults injected, as injected (scoring's view)
     stopped: str | None = None  # why the run ended early (the cell stopped or did not answer), else None
+    rules: str | None = None  # the rules.yaml sorted by (None: the cell's pads)
+    on_unknown: str = "skip"  # what the loop did with an object no rule covers
+    unknown: tuple[str, ...] = ()  # the objects no rule covers, as the loop saw them (colour, shape, table xy)
 
     @property
     def sorted_count(self) -> int:
@@ -103,6 +106,9 @@ class SortResult:
                        "pad": c.pad, "sorted": c.sorted, **_fate_yaml(f)}
                       for c, f in itertools.zip_longest(self.cubes, self.fates[:len(self.cubes)])],
             "skipped": list(self.skipped),
+            "rules": self.rules,
+            "on_unknown": self.on_unknown,
+            "unknown": list(self.unknown),
             "faults": [{"name": r.name, "t": r.t, "detail": r.detail} for r in self.faults],
             "stopped": self.stopped,
             "collisions": list(self.collisions),
@@ -125,7 +131,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
              vision: Any = None, calibration: Any = None, on_log: Callable[[Any], None] | None = None,
              wrap_cell: Callable[[Any], Any] | None = None, rerun_path: str | Path | None = None,
              keep_rerun: Callable[[SortResult], bool] | None = None, faults: str | Sequence[str] | None = None,
-             command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S) -> SortResult:
+             command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S, rules: Any = None,
+             rules_path: str | Path | None = None, on_unknown: str = "skip") -> SortResult:
     """Populate the cell with a scenario, run the sorting loop to the end and score it from physics.
 
     Args:
@@ -147,6 +154,10 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         faults: Faults to inject (``"slip,bump"`` or names, :data:`wsort.sim.faults.FAULTS`): the loop drives a
             :class:`~wsort.sim.faults.FaultyCell` around the simulated cell.
         command_timeout_s: Real time [s] a cell command may take before the loop stops the cell (``None``: none).
+        rules: A loaded :class:`~wsort.config.rules.Rules`: sort by it instead of the cell's pads (each object
+            into its rule's box; success: every object a rule covers rests inside its box).
+        rules_path: Where ``rules`` was read from (named in results.yaml).
+        on_unknown: ``skip`` (reported) or ``stop`` at an object no rule covers.
 
     Raises:
         InputError: An unknown fault name.
@@ -158,9 +169,11 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
     from wsort.sim.faults import FaultyCell, parse_faults
     from wsort.sim.scoring import score
     from wsort.sort.controller import SortController, SortOptions
+    from wsort.sort.placing import Placing
     from wsort.vision import load_vision
 
     t0 = time.perf_counter()
+    placing = Placing.of(cell, rules, on_unknown)  # type: ignore[arg-type]
     fault_names = parse_faults(faults)
     scn = get_scenario(cell, scenario)
     if vision is None:
@@ -207,9 +220,9 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         if wrap_cell is not None:
             iface = wrap_cell(iface)
         ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner, command_timeout_s=command_timeout_s),
-                             on_state=event_hook)
+                             on_state=event_hook, placing=placing)
         outcome = ctl.run()  # on an exception, the observers end (fail or abort) as the with block exits
-        scores = score(world)
+        scores = score(world, placing)
         records = tuple(faulty.records) if faulty is not None else ()
         removed = list(faulty.removed) if faulty is not None else []
         scores += [CubeScore(c.color, (c.placement.x, c.placement.y, cell.cube.edge / 2), last, None, False, None)
@@ -230,10 +243,12 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             on_log(sim.robot.log)
         v_ratio, a_ratio = _limit_ratios(sim.robot.log, cell)
     lb = ctl.lower_bound_s()
-    best = task_best_bound(cell, scn, seed, cubes, q_capture)
+    best = task_best_bound(cell, scn, seed, cubes, q_capture, placing)
     picks = len(outcome.picks)
+    # by rules: every object a rule covers sorted (the others are skipped and reported, or stopped the run)
+    scored = scores if placing.from_pads else [c for c in scores if placing.target(c.color) is not None]
     result = SortResult(
-        scenario=scenario, seed=seed, lighting=lighting, success=bool(scores) and all(c.sorted for c in scores),
+        scenario=scenario, seed=seed, lighting=lighting, success=bool(scored) and all(c.sorted for c in scored),
         task_time_s=outcome.task_time_s, lower_bound_s=lb, wall_time_s=time.perf_counter() - t0, sim_time_s=sim_time,
         velocity_limits=cell.limits.velocity, acceleration_limits=cell.limits.acceleration, picks=picks,
         retries=sum(1 for r in outcome.picks if r.attempt > 1),
@@ -241,7 +256,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         skipped=tuple(outcome.skipped), collisions=tuple(audit.summary), max_velocity_ratio=v_ratio,
         max_acceleration_ratio=a_ratio, events=tuple(outcome.events), lower_bound_best_s=best, fates=tuple(fates), faults=records,
         deferrals=outcome.deferrals,
-        stopped=outcome.stopped)
+        stopped=outcome.stopped, rules=None if placing.from_pads else str(rules_path or "rules"),
+        on_unknown=on_unknown, unknown=tuple(outcome.unknown))
     observers.finish(result, None if keep_rerun is None else lambda o, r: o.kind != "rerun" or keep_rerun(r))
     return result
 
@@ -266,7 +282,8 @@ def _observers(world: Any, video_path: str | Path | None, rerun_path: str | Path
     return out
 
 
-def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_capture: np.ndarray) -> float:
+def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_capture: np.ndarray,
+                    placing: Any = None) -> float:
     """The best lower bound [s] of a scenario's task (:mod:`wsort.motion.best_bound`) at the cell's competition
     limits, from the cubes where the scenario puts them (ground truth: scoring only); ``nan`` when some cube
     or pad cannot be reached at all."""
@@ -274,11 +291,14 @@ def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_c
     from wsort.motion.best_bound import Target, best_bound
     from wsort.motion.planner import MotionPlanner
     from wsort.sim.scenarios import placements
+    from wsort.sort.placing import Placing
 
-    targets = [Target(pl.x, pl.y, pl.yaw, pl.color) for pl in placements(cell, scenario, seed, cubes)
-               if pl.color in cell.pads]
+    placing = placing if placing is not None else Placing.of(cell)
+    targets = [Target(pl.x, pl.y, pl.yaw, place) for pl in placements(cell, scenario, seed, cubes)
+               if (place := placing.target(pl.color)) is not None]
     try:
-        return best_bound(MotionPlanner(cell), q_capture, targets, sequential=scenario.mode == "sequential").seconds
+        return best_bound(MotionPlanner(cell, places=placing.places), q_capture, targets,
+                          sequential=scenario.mode == "sequential").seconds
     except UnreachableError:
         return math.nan
 

@@ -16,7 +16,7 @@ import itertools
 import logging
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -30,6 +30,8 @@ from wsort.motion.best_bound import BoundSolver
 from wsort.motion.collision import Obstacle, cube_obstacle
 from wsort.motion.limits import lower_bound
 from wsort.motion.planner import MotionPlanner, Move, PlannerOptions
+from wsort.sort.outcome import Event, PickRecord, SortOutcome
+from wsort.sort.placing import Placing, shape_of
 from wsort.vision import Detection, VisionConfig, detect
 
 log = logging.getLogger(__name__)
@@ -73,56 +75,6 @@ class SortOptions:
     command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S
 
 
-@dataclass(frozen=True)
-class Event:
-    """One state-machine step, as logged."""
-
-    t: float  # cell time [s]
-    state: str
-    message: str
-
-
-@dataclass
-class PickRecord:
-    color: str
-    xy: tuple[float, float]  # detected table position [m]
-    yaw_deg: float
-    attempt: int
-    held: bool
-    placed: bool
-    pick_move: Move | None = None
-    place_move: Move | None = None
-
-
-@dataclass
-class SortOutcome:
-    """What the controller did (its own view; scoring adds what physics says)."""
-
-    events: list[Event] = field(default_factory=list)
-    picks: list[PickRecord] = field(default_factory=list)
-    moves: list[Move] = field(default_factory=list)
-    skipped: list[str] = field(default_factory=list)
-    stops: list[np.ndarray] = field(default_factory=list)  # arm q at every gripper stop, from the first motion
-    first_motion_t: float | None = None
-    last_release_t: float | None = None
-    actuations: int = 0
-    deferrals: int = 0  # picks put behind the others because no path cleared the neighbours then
-    planning_s: list[float] = field(default_factory=list)
-    detections: list[list[Detection]] = field(default_factory=list)
-    # what the loop learnt about each cube, for the per-cube fate (its own view: colour, table xy [m], note)
-    skips: list[tuple[str, tuple[float, float], str, tuple[float, float]]] = field(default_factory=list)  # + pixel
-    losses: list[tuple[str, tuple[float, float], str]] = field(default_factory=list)
-    stopped: str | None = None  # why the run ended early (the cell stopped or timed out), else None
-    span_stops: int | None = None  # len(stops) at the last release: the lower bound's span ends there
-    span_actuations: int | None = None  # actuations at the last release
-
-    @property
-    def task_time_s(self) -> float:
-        if self.first_motion_t is None or self.last_release_t is None:
-            return 0.0
-        return self.last_release_t - self.first_motion_t
-
-
 class SortController:
     """Runs the loop on a cell.
 
@@ -133,16 +85,20 @@ class SortController:
         calibration: Pixel -> table map valid at the capture pose.
         options: Loop options.
         on_state: Called with every event (for a progress display).
+        placing: Where each object goes (default: the pad of its colour) and what to do with one that has no
+            place (:mod:`wsort.sort.placing`).
     """
 
     def __init__(self, cell: Cell, iface: CellInterface, vision: VisionConfig, calibration: Calibration,
-                 options: SortOptions | None = None, on_state: Callable[[Event], None] | None = None) -> None:
+                 options: SortOptions | None = None, on_state: Callable[[Event], None] | None = None,
+                 placing: Placing | None = None) -> None:
         self.cell = cell
         self.options = options or SortOptions()
         self.iface = with_timeout(iface, self.options.command_timeout_s)
         self.vision = vision
         self.calibration = calibration
-        self.planner = MotionPlanner(cell, self.options.planner)
+        self.placing = placing if placing is not None else Placing.of(cell)
+        self.planner = MotionPlanner(cell, self.options.planner, self.placing.places)
         self._bounds = BoundSolver(self.planner)
         self.on_state = on_state
         self.q_capture = np.array(calibration.capture_q) if calibration.capture_q else None
@@ -186,6 +142,20 @@ class SortController:
         self.outcome.skips.append((d.color, _xy(d), reason, (d.u, d.v)))
         self._skip.append((d.color, np.asarray(d.table_xy)))
 
+    def _unknown(self, state: State, d: Detection) -> None:
+        """An object no rule covers: skipped and reported, or (``--on-unknown stop``) the run ends, reported."""
+        if self._skipped(d) or self.outcome.stopped is not None:
+            return
+        shape = shape_of(d)
+        reason = self.placing.unknown_reason(d.color, shape)
+        if not self.placing.from_pads:
+            self.outcome.unknown.append(f"{d.color} {shape} at {_fmt(d.table_xy)}")
+        if self.placing.on_unknown == "stop":
+            self._event(state, f"{d.color} {shape} at {_fmt(d.table_xy)}: {reason}; stopping (--on-unknown stop)")
+            self.outcome.stopped = f"an unknown object: {d.color} {shape} at {_fmt(d.table_xy)}"
+            return
+        self._give_up(state, d, reason)
+
     def _obstacles(self, others: Sequence[Detection], margin: float | None = None,
                    released: tuple[float, float, float] | None = None) -> list[Obstacle]:
         """Table, pads, the other cubes seen (inflated by ``margin`` [m], default the planner's) and the cubes
@@ -226,7 +196,8 @@ class SortController:
 
         idx, targets = [], []
         for i, d in enumerate(dets):
-            if d.color not in self.cell.pads:
+            place = self.placing.target(d.color, shape_of(d))
+            if place is None:
                 continue
             x, y = _xy(d)
             try:
@@ -234,7 +205,7 @@ class SortController:
             except UnreachableError:
                 continue
             idx.append(i)
-            targets.append(Target(x, y, math.radians(d.yaw_deg), d.color))
+            targets.append(Target(x, y, math.radians(d.yaw_deg), place))
         order: tuple[int, ...] = ()
         if targets:
             try:
@@ -281,7 +252,7 @@ class SortController:
         if o.acceleration_scale <= CAREFUL_ACCEL_SCALE + 1e-12:
             return
         self.planner = MotionPlanner(self.cell, dataclasses.replace(o, acceleration_scale=o.acceleration_scale
-                                                                    * CAREFUL_ACCEL_SCALE))
+                                                                    * CAREFUL_ACCEL_SCALE), self.placing.places)
         self._event(State.VERIFY_PLACE, f"planning at {CAREFUL_ACCEL_SCALE:.0%} of the acceleration limits from now "
                     "on (a held object was lost)")
 
@@ -330,8 +301,8 @@ class SortController:
                 for d in dets:
                     if d.table_xy is not None and d not in inside:
                         self._give_up(state, d, "outside the recognition area")
-                    elif d.table_xy is not None and d.color not in self.cell.pads:
-                        self._give_up(state, d, f"no pad for the colour {d.color!r} (pads: {', '.join(self.cell.pads)})")
+                    elif d.table_xy is not None and self.placing.target(d.color, shape_of(d)) is None:
+                        self._unknown(state, d)
                 for d in seen_last:
                     if not any(_same(e, d) for e in dets) and not any(_same(p, d) for p in self._picked):
                         self._event(state, f"{d.color} cube last seen at {_fmt(d.table_xy)} has disappeared")
@@ -341,6 +312,9 @@ class SortController:
                     if seen:
                         self._give_up(state, seen[0], f"lost on the way {opts.max_attempts} times")
                     self._lost_give_up.discard(color)
+                if o.stopped is not None:  # an unknown object, --on-unknown stop
+                    state = State.DONE
+                    continue
                 todo = [d for d in inside if not self._skipped(d)]
                 self._still_there = [d for d in dets if d.table_xy is not None and self._skipped(d)]
                 seen_last = inside
@@ -416,16 +390,19 @@ class SortController:
                 state = State.CAPTURE  # look again: the cube may have moved
             elif state is State.PLACE:
                 rec = o.picks[-1]
+                assert target is not None  # the object held, picked in PICK
+                place = self.placing.target(target.color, shape_of(target)) or rec.color
                 try:
                     move = self._with_margins(state, queue, functools.partial(
-                        self.planner.plan_place, iface.arm_q(), rec.color))
+                        self.planner.plan_place, iface.arm_q(), place))
                 except (UnreachableError, PlanningError) as exc:
-                    self._event(state, f"cannot reach the {rec.color} pad: {exc}")
+                    self._event(state, f"cannot reach {self.placing.describe(place)}: {exc}")
                     raise
                 rec.place_move = move
                 tx, ty, _, tyaw = move.tool_target
                 self._pending_release = (f"{rec.color} cube released at ({tx:.3f}, {ty:.3f})", tx, ty, tyaw)
-                self._event(state, f"to the {rec.color} pad ({move.duration_s:.2f} s, bound {move.lower_bound_s:.2f} s)")
+                self._event(state, f"to {self.placing.describe(place)} ({move.duration_s:.2f} s, bound "
+                            f"{move.lower_bound_s:.2f} s)")
                 self._run_move(move)
                 state = State.VERIFY_PLACE
             elif state is State.VERIFY_PLACE:
@@ -441,7 +418,8 @@ class SortController:
                     name, tx, ty, tyaw = self._pending_release
                     self._released.append(self._pending_release)
                     self._last_release = (tx, ty, tyaw)
-                self._event(state, "released over the pad" if still else "the cube was lost on the way")
+                self._event(state, f"released over {'the pad' if self.placing.from_pads else 'its box'}" if still
+                            else "the cube was lost on the way")
                 if not still:
                     self._carry_carefully()
                     tries = self._attempts.get(self._key(target), 1) if target is not None else 1
