@@ -33,6 +33,15 @@ points:                            # named points of the course task (x, y)
   C: [0.17, -0.10]
   D: [0.27, -0.10]
   E: [0.22, 0.00]
+scene_camera:                      # fixed, eye-to-hand: watches the whole table (wsort teach, calibrate --camera scene)
+  eye: [0.62, 0.0, 0.88]           # m, optical centre in the cell frame: above the front edge, facing the robot
+  target: [0.13, 0.0, 0.0]         # m, the point on the table it looks at
+  up: [-1.0, 0.0, 0.0]             # the far side (towards the robot) is up in the image
+  width: 640                       # px
+  height: 480                      # px
+  hfov_deg: 52.0                   # deg, horizontal field of view
+  near: 0.05                       # m
+  far: 3.0                         # m
 simulation:
   rate_hz: 240
   # Constraint-solver iterations per step (the residual threshold is ~0, so all of them run). The arm

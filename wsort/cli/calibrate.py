@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 from rich.table import Table
@@ -27,6 +27,7 @@ def calibrate(
     interactive: Annotated[bool, typer.Option("--interactive", help="Prompt a person to place the cube at each point (real rig).")] = False,
     out: Annotated[Path | None, typer.Option("--out", "-o", help="Calibration file to write (default: calib/calibration.yaml; calib/calibration-<robot>.yaml for another robot than the cell's).")] = None,
     rerun: Annotated[Path | None, typer.Option("--rerun", help="A Rerun recording of the session (.rrd; wsort view opens it; needs wsort[viz]).")] = None,
+    camera: Annotated[str, typer.Option("--camera", help="wrist (the camera on the arm, default) or scene (the cell's fixed camera: the arm carries a marker to known points, solvePnP).")] = "wrist",
     cell_file: CellFile = None,
     robot: Robot = None,
 ) -> None:
@@ -35,9 +36,14 @@ def calibrate(
     from wsort.config import load_cell
     from wsort.errors import InputError
 
+    if camera not in ("wrist", "scene"):
+        raise InputError(f"--camera: {camera!r} is not one of: wrist, scene")
     if method not in METHODS:
         raise InputError(f"--method: {method!r} is not one of: {', '.join(METHODS)}")
     cell = load_cell(cell_file, robot)
+    if camera == "scene":
+        _calibrate_scene(cell, out, lighting, seed, noise, cell_file)
+        return
     if rerun is not None:
         from wsort.sim.recording import import_rerun
 
@@ -79,3 +85,36 @@ def calibrate(
         s.add_row(f"published: {name}", f"{mean:.1f}", f"{mx:.1f}")
     console.print(s)
     console.print(f"wrote [bold]{path}[/]" + (f", {rerun}" if rerun is not None else ""))
+
+
+def _calibrate_scene(cell: Any, out: Path | None, lighting: str, seed: int, noise: float, cell_file: Path | None) -> None:
+    """``wsort calibrate --camera scene``: the arm carries the marker to known points; solvePnP; held-out errors."""
+    from wsort.calibration import PUBLISHED_MM
+    from wsort.calibration.scene import save_scene_calibration
+    from wsort.calibration.scene_procedure import run_scene_calibration
+    from wsort.config import check_outputs
+    from wsort.errors import ConfigError
+
+    if cell.scene_camera is None:
+        raise ConfigError(cell.source, "scene_camera", "missing: the cell has no fixed scene camera to calibrate")
+    if out is None:
+        out = Path("calib") / cell.scene_calibration_name
+        out.parent.mkdir(exist_ok=True)
+    check_outputs({"--out": out}, {"--cell": cell_file})
+    with console.status("calibrating the scene camera…") as status:
+        run = run_scene_calibration(cell, lighting=lighting, seed=seed, noise=noise,
+                                    progress=lambda s: status.update(s))
+    cal = run.calibration
+    path = save_scene_calibration(cal, out)
+    err = cal.heldout_error_mm
+    s = Table(title=f"scene camera, {len(cal.fit_points)} marker points fitted (solvePnP), {len(err)} held out "
+                    f"at z = {cal.heldout_points[0][2] if len(err) else 0:.3f} m ({lighting} light, noise {noise:g})")
+    for col in ("", "mean \\[mm]", "max \\[mm]"):
+        s.add_column(col, justify="right")
+    s.add_row("wsort scene camera, held out", f"{err.mean():.3f}", f"{err.max():.3f}")
+    for name, (mean, mx) in PUBLISHED_MM.items():
+        s.add_row(f"published: {name}", f"{mean:.1f}", f"{mx:.1f}")
+    console.print(s)
+    for line in run.skipped:
+        console.print(f"[yellow]skipped:[/] {line[:160]}", highlight=False)
+    console.print(f"wrote [bold]{path}[/]")

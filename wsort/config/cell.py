@@ -15,10 +15,12 @@ from wsort.config.fields import (
     Interval,
     Name,
     NonNegative,
+    Positive,
     PositiveInteger,
     Rgba,
     Size2,
     Vector2,
+    Vector3,
     Version1,
 )
 from wsort.config.validate import FileModel, KeyProblem, load_model
@@ -73,6 +75,40 @@ class CameraSpec:
 
 
 @dataclass(frozen=True)
+class SceneCameraSpec:
+    """The fixed scene camera (eye-to-hand): where it is, where it looks and its image.
+
+    Attributes:
+        eye: Optical centre in the cell frame [m].
+        target: The point of the cell it looks at [m] (the optical axis passes through it).
+        up: A cell-frame direction that points up in the image (towards v = 0).
+        camera: Image size [px], horizontal field of view [deg], clipping planes [m].
+        name: The frame's name in files and recordings.
+    """
+
+    eye: tuple[float, float, float]
+    target: tuple[float, float, float]
+    up: tuple[float, float, float]
+    camera: CameraSpec
+    name: str = "scene"
+
+    def T_camera_to_cell(self) -> Any:
+        """The optical frame (z forward, x right, y down) in the cell frame, shape (4, 4) (the design pose; the
+        decision path uses the pose ``wsort calibrate --camera scene`` measured)."""
+        import numpy as np
+
+        eye, target, up = (np.asarray(v, dtype=float) for v in (self.eye, self.target, self.up))
+        z = target - eye
+        z /= np.linalg.norm(z)
+        x = np.cross(z, up)
+        x /= np.linalg.norm(x)
+        y = np.cross(z, x)
+        T = np.eye(4)
+        T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = x, y, z, eye
+        return T
+
+
+@dataclass(frozen=True)
 class CubeSpec:
     edge: float  # [m]
     mass: float  # [kg]
@@ -115,6 +151,14 @@ class Cell:
     solver_iterations: int  # physics solver iterations per step, arm moving free
     solver_iterations_gripping: int  # ... while the fingers close on or hold a cube
     default_robot: str = ""  # cell.yaml's ``robot``: the one ``--robot`` replaces (load_cell sets it)
+    scene_camera: SceneCameraSpec | None = None  # the fixed camera that watches the table (None: the cell has none)
+
+    @property
+    def scene_calibration_name(self) -> str:
+        """The file name of the scene camera's calibration to this cell's robot (made by the robot's arm):
+        ``scene-calibration.yaml`` for the cell's default robot, ``scene-calibration-<robot>.yaml`` for another."""
+        return ("scene-calibration.yaml" if self.robot.name == self.default_robot
+                else f"scene-calibration-{self.robot.name}.yaml")
 
     @property
     def camera(self) -> CameraSpec:
@@ -200,6 +244,33 @@ class _Pad(FileModel):
     size: Size2
 
 
+class _SceneCamera(FileModel):
+    """The fixed scene camera: ``eye``, ``target`` [m] and ``up`` in the cell frame; the image ``width`` and
+    ``height`` [px], ``hfov_deg`` [deg] and the clipping planes ``near``, ``far`` [m]."""
+
+    eye: Vector3
+    target: Vector3
+    up: Vector3
+    width: PositiveInteger
+    height: PositiveInteger
+    hfov_deg: float = Field(gt=1.0, lt=179.0, allow_inf_nan=False, strict=True)
+    near: Positive
+    far: Positive
+
+    @model_validator(mode="after")
+    def _a_pose(self) -> _SceneCamera:
+        import numpy as np
+
+        axis = np.subtract(self.target, self.eye)
+        if float(np.linalg.norm(axis)) < 1e-3:
+            raise KeyProblem("target", "must differ from eye (the camera looks from eye to target)")
+        if float(np.linalg.norm(np.cross(axis / np.linalg.norm(axis), self.up))) < 1e-3:
+            raise KeyProblem("up", "must not be parallel to the viewing direction (target - eye)")
+        if not self.far > self.near:
+            raise KeyProblem("far", f"must be beyond near ({self.near} m)")
+        return self
+
+
 class _Cube(FileModel):
     """The cubes: ``edge`` [m], ``mass`` [kg] and PyBullet's friction coefficients."""
 
@@ -232,6 +303,7 @@ class CellFile(FileModel):
     cube: _Cube
     points: dict[Name, Vector2]
     simulation: _Simulation
+    scene_camera: _SceneCamera | None = None
 
     @model_validator(mode="after")
     def _pads_have_colors(self) -> CellFile:
@@ -263,7 +335,10 @@ def load_cell(path: str | Path | None = None, robot: str | Path | None = None) -
     pads = {name: Pad(name, Box2D((p.center[0] - p.size[0] / 2, p.center[0] + p.size[0] / 2),
                                   (p.center[1] - p.size[1] / 2, p.center[1] + p.size[1] / 2)))
             for name, p in f.pads.items()}
-    c, sim = f.cube, f.simulation
+    c, sim, sc = f.cube, f.simulation, f.scene_camera
+    scene = None if sc is None else SceneCameraSpec(
+        (sc.eye[0], sc.eye[1], sc.eye[2]), (sc.target[0], sc.target[1], sc.target[2]), (sc.up[0], sc.up[1], sc.up[2]),
+        CameraSpec(sc.width, sc.height, sc.hfov_deg, sc.near, sc.far))
     return Cell(
         source=path, robot=spec, table=f.table.box(), table_thickness=f.table.thickness, table_rgba=f.table.rgba,
         recognition_area=f.recognition_area.box(), colors={name: col.rgba for name, col in f.colors.items()},
@@ -272,8 +347,8 @@ def load_cell(path: str | Path | None = None, robot: str | Path | None = None) -
         points={name: (xy[0], xy[1]) for name, xy in f.points.items()},
         limits=Limits(spec.velocity_limits(), spec.acceleration_limits()),
         sim_rate_hz=sim.rate_hz, solver_iterations=sim.solver_iterations,
-        solver_iterations_gripping=sim.solver_iterations_gripping, default_robot=f.robot,
+        solver_iterations_gripping=sim.solver_iterations_gripping, default_robot=f.robot, scene_camera=scene,
     )
 
 
-__all__ = ["CELL_FILE_VERSION", "Box2D", "CameraSpec", "Cell", "CellFile", "CubeSpec", "Limits", "Pad", "load_cell"]
+__all__ = ["CELL_FILE_VERSION", "Box2D", "CameraSpec", "Cell", "CellFile", "CubeSpec", "Limits", "Pad", "SceneCameraSpec", "load_cell"]

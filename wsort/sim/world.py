@@ -104,6 +104,7 @@ class SimWorld:
         self.tool: SimTool = make_tool(self)
         self.set_arm(np.array(robot.home))
         self.obstacles: list[int] = []  # bodies added by add_obstacle
+        self.containers: list[int] = []  # flat mats added by add_container (a teaching scene's)
         self._queue: list[CubePlacement] = []
         self.scenario = scenario
         if scenario is not None:
@@ -342,6 +343,8 @@ class SimWorld:
                 return f"cube:{i}"
         if body in self.obstacles:
             return f"obstacle:{self.obstacles.index(body)}"
+        if body in self.containers:
+            return f"container:{self.containers.index(body)}"
         return f"body:{body}"
 
     def robot_contacts(self) -> list[tuple[str, str, float]]:
@@ -369,13 +372,15 @@ class SimWorld:
         """The arm configuration of the capture pose (IK, closest to home)."""
         return capture_configuration(self.cell, self.kin)
 
-    def render(self, T_camera_to_base: np.ndarray, camera: PinholeCamera) -> np.ndarray:
-        """Render an RGB image (H, W, 3) uint8 with the TinyRenderer from an optical-frame pose."""
+    def render(self, T_camera_to_base: np.ndarray, camera: PinholeCamera,
+               clip: tuple[float, float] | None = None) -> np.ndarray:
+        """Render an RGB image (H, W, 3) uint8 with the TinyRenderer from an optical-frame pose (``clip``: the
+        near and far planes [m], default the wrist camera's)."""
         # OpenGL's camera looks along its -z with +y up: the optical frame turned half a turn about x
         T_gl_to_base = T_camera_to_base @ np.diag([1.0, -1.0, -1.0, 1.0])
         view = np.linalg.inv(T_gl_to_base).flatten(order="F").tolist()
-        spec = self.cell.camera
-        proj = p.computeProjectionMatrixFOV(camera.vfov_deg, camera.width / camera.height, spec.near, spec.far)
+        near, far = clip if clip is not None else (self.cell.camera.near, self.cell.camera.far)
+        proj = p.computeProjectionMatrixFOV(camera.vfov_deg, camera.width / camera.height, near, far)
         L = self.lighting
         d = np.array(L.direction) / np.linalg.norm(L.direction)
         _, _, rgba, _, _ = p.getCameraImage(
@@ -397,6 +402,39 @@ class SimWorld:
         return Frame(image=image, camera=self.camera, T_camera_to_base=T_cam, T_tool_to_base=self.kin.T_tool_to_base(q),
                      q=q, lighting=self.lighting.name, scenario=self.scenario.name if self.scenario else None,
                      seed=self.seed, truth=self.ground_truth(), source="simulation")
+
+    @property
+    def scene_camera(self) -> PinholeCamera:
+        """The intrinsics of the cell's fixed scene camera.
+
+        Raises:
+            ConfigError: The cell has no ``scene_camera``.
+        """
+        from wsort.errors import ConfigError
+
+        if self.cell.scene_camera is None:
+            raise ConfigError(self.cell.source, "scene_camera", "missing: the cell has no fixed scene camera")
+        return PinholeCamera.from_spec(self.cell.scene_camera.camera)
+
+    def capture_scene(self) -> Frame:
+        """What the fixed scene camera sees now (its design pose; with this world's pixel noise)."""
+        cam = self.scene_camera
+        spec = self.cell.scene_camera
+        assert spec is not None  # scene_camera raised otherwise
+        T_cam = spec.T_camera_to_cell()
+        image = self.render(T_cam, cam, (spec.camera.near, spec.camera.far))
+        if self.noise > 0:
+            noisy = image.astype(np.float64) + self._rng.normal(0.0, self.noise, image.shape)
+            image = np.clip(np.rint(noisy), 0, 255).astype(np.uint8)
+        return Frame(image=image, camera=cam, T_camera_to_base=T_cam, q=self.arm_q(), lighting=self.lighting.name,
+                     scenario=self.scenario.name if self.scenario else None, seed=self.seed,
+                     truth=self.ground_truth(), source="simulation scene camera")
+
+    def add_container(self, area: Any, rgba: Sequence[float]) -> int:
+        """A flat container mat [m] (a :class:`~wsort.config.Box2D`, as thick as a pad) on the table."""
+        body = self._static_box(area.center, area.size, self.cell.pad_thickness, 0.0, rgba)
+        self.containers.append(body)
+        return body
 
     def render_scene(self, width: int = 640, height: int = 480) -> np.ndarray:
         """A fixed scene camera's view of the whole cell (for videos)."""
