@@ -38,3 +38,11 @@ scenarios:
       - {color: red, at: B}
       - {color: green, at: C}
       - {color: yellow, at: D}
+  teach:
+    description: a teaching scene (wsort teach) - one container (a flat mat) per colour, of random size and place outside the recognition area and within reach, a random colour -> container assignment; the demonstrator shows one object per colour; sorting it then sees one cube per colour and a yellow one, never taught
+    mode: teach
+    colors: [red, green, blue]   # taught, one container each
+    unknown: [yellow]            # never taught: wsort sort --rules skips it and reports it
+    container_size: [0.07, 0.12] # m, each side of a container drawn from this range
+    min_gap: 0.015
+    border: 0.02

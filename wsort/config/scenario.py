@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Literal
 
 from pydantic import ValidationInfo, field_validator, model_validator
 
-from wsort.config.fields import Name, NonNegative, Number, PositiveInteger, Text, Vector2, Version1
+from wsort.config.fields import Interval, Name, NonNegative, Number, PositiveInteger, Text, Vector2, Version1
 from wsort.config.validate import FileModel, KeyProblem, load_model
 from wsort.errors import UnknownNameError
 from wsort.resources import data_path
@@ -28,11 +28,12 @@ class CubePlacement:
     yaw: float = 0.0
 
 
-SCENARIO_MODES = ("all", "sequential", "random")
+SCENARIO_MODES = ("all", "sequential", "random", "teach")
 SCENARIOS_FILE_VERSION = 1
 DEFAULT_COUNT = 3  # cubes of a random scenario
 DEFAULT_MIN_GAP = 0.015  # [m] between the bounding circles of random cubes
 DEFAULT_BORDER = 0.02  # [m] kept clear inside the recognition area's edge
+DEFAULT_CONTAINER_SIZE = (0.07, 0.12)  # [m] a teaching scene's containers: each side drawn from this range
 
 
 @dataclass(frozen=True)
@@ -47,6 +48,8 @@ class Scenario:
     colors: tuple[str, ...] = ()
     min_gap: float = DEFAULT_MIN_GAP  # [m]
     border: float = DEFAULT_BORDER  # [m]
+    unknown: tuple[str, ...] = ()  # teach: colours never taught, one cube each in the sorting scene after teaching
+    container_size: tuple[float, float] = DEFAULT_CONTAINER_SIZE  # teach: [m] range of each container side
 
 
 def _known(info: ValidationInfo, what: str) -> tuple[str, ...] | None:
@@ -91,17 +94,20 @@ class _Cube(FileModel):
 
 class _Scenario(FileModel):
     """One scenario: ``mode`` all or sequential with ``cubes``; random with ``count``, ``colors``, ``min_gap``
-    [m] and ``border`` [m]."""
+    [m] and ``border`` [m]; teach with ``colors`` (taught, one container each), ``unknown`` (never taught),
+    ``container_size`` [m], ``min_gap`` and ``border``."""
 
     description: Text = ""
-    mode: Literal["all", "sequential", "random"]
+    mode: Literal["all", "sequential", "random", "teach"]
     cubes: tuple[_Cube, ...] | None = None
     count: PositiveInteger = DEFAULT_COUNT
     colors: tuple[Name, ...] | None = None
     min_gap: NonNegative = DEFAULT_MIN_GAP
     border: NonNegative = DEFAULT_BORDER
+    unknown: tuple[Name, ...] = ()
+    container_size: Interval = DEFAULT_CONTAINER_SIZE
 
-    @field_validator("colors")
+    @field_validator("colors", "unknown")
     @classmethod
     def _colors_known(cls, v: tuple[str, ...] | None, info: ValidationInfo) -> tuple[str, ...] | None:
         colors = _known(info, "colors")
@@ -113,7 +119,16 @@ class _Scenario(FileModel):
     @model_validator(mode="after")
     def _keys_of_mode(self) -> _Scenario:
         random_only = ("count", "colors", "min_gap", "border")
-        if self.mode == "random":
+        teach_only = ("unknown", "container_size")
+        if self.mode != "teach":
+            for key in teach_only:
+                if key in self.model_fields_set:
+                    raise KeyProblem(key, f"only for mode teach (not mode {self.mode})")
+        if self.mode == "teach":
+            if "cubes" in self.model_fields_set or "count" in self.model_fields_set:
+                key = "cubes" if "cubes" in self.model_fields_set else "count"
+                raise KeyProblem(key, "not for mode teach (one object per colour is demonstrated, then sorted)")
+        elif self.mode == "random":
             if "cubes" in self.model_fields_set:
                 raise KeyProblem("cubes", "only for mode all or sequential (a random scenario has count and colors)")
         else:
@@ -146,9 +161,10 @@ def load_scenarios(cell: Cell, path: str | Path | None = None) -> dict[str, Scen
         for c in s.cubes or ():
             x, y = cell.points[c.at] if c.at is not None else (c.xy or (0.0, 0.0))[:2]
             cubes.append(CubePlacement(c.color, x, y, math.radians(c.yaw_deg)))
-        colors = (s.colors if s.colors is not None else tuple(cell.colors)) if s.mode == "random" else ()
+        colors = (s.colors if s.colors is not None else tuple(cell.colors)) if s.mode in ("random", "teach") else ()
         out[name] = Scenario(name=name, description=s.description, mode=s.mode, cubes=tuple(cubes), count=s.count,
-                             colors=colors, min_gap=s.min_gap, border=s.border)
+                             colors=colors, min_gap=s.min_gap, border=s.border, unknown=tuple(s.unknown),
+                             container_size=(s.container_size[0], s.container_size[1]))
     return out
 
 

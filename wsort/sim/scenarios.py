@@ -19,6 +19,10 @@ def placements(cell: Cell, scenario: Scenario, seed: int = 0, count: int | None 
     yaw inside the recognition area, at least ``scenario.border`` from its edge and ``scenario.min_gap``
     apart (between bounding circles), deterministically from ``seed``.
     """
+    if scenario.mode == "teach":  # the sorting scene after teaching
+        from wsort.sim.teach_scene import scene_cell, teach_layout
+
+        return list(teach_layout(scene_cell(cell, scenario), scenario, seed).sort)
     if scenario.mode != "random":
         return list(scenario.cubes)
     n = scenario.count if count is None else count

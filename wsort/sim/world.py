@@ -62,6 +62,12 @@ class SimWorld:
     def __init__(self, cell: Cell, lighting: str | Lighting = "neutral", scenario: Scenario | None = None,
                  seed: int = 0, cubes: int | None = None, distortion: tuple[float, float] = (0.0, 0.0),
                  noise: float = 0.0) -> None:
+        layout = None
+        if scenario is not None and scenario.mode == "teach":  # containers instead of the pads
+            from wsort.sim.teach_scene import scene_cell, teach_layout
+
+            cell = scene_cell(cell, scenario)
+            layout = teach_layout(cell, scenario, seed)
         self.cell = cell
         self.lighting = load_lighting(lighting) if isinstance(lighting, str) else lighting
         self.seed = seed
@@ -107,8 +113,14 @@ class SimWorld:
         self.containers: list[int] = []  # flat mats added by add_container (a teaching scene's)
         self._queue: list[CubePlacement] = []
         self.scenario = scenario
+        self.layout = layout  # a teaching scene's containers and assignment (ground truth: scoring only)
+        if layout is not None:
+            from wsort.sim.teach_scene import CONTAINER_RGBA
+
+            for box in layout.containers:
+                self.add_container(box, CONTAINER_RGBA)
         if scenario is not None:
-            todo = placements(cell, scenario, seed, cubes)
+            todo = list(layout.sort) if layout is not None else placements(cell, scenario, seed, cubes)
             if scenario.mode == "sequential":
                 self._queue = todo[1:]
                 todo = todo[:1]
