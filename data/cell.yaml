@@ -37,8 +37,8 @@ scene_camera:                      # fixed, eye-to-hand: watches the whole table
   eye: [0.62, 0.0, 0.88]           # m, optical centre in the cell frame: above the front edge, facing the robot
   target: [0.13, 0.0, 0.0]         # m, the point on the table it looks at
   up: [-1.0, 0.0, 0.0]             # the far side (towards the robot) is up in the image
-  width: 640                       # px
-  height: 480                      # px
+  width: 960                       # px
+  height: 720                      # px
   hfov_deg: 52.0                   # deg, horizontal field of view
   near: 0.05                       # m
   far: 3.0                         # m

@@ -18,7 +18,8 @@ scene-calibration.yaml (version 1)::
     camera: {K: [[...], [...], [0, 0, 1]], distortion: [0, 0], size: [640, 480]}
     T_camera_to_cell: [[...4 x 4...]]
     fit_points: [{point: [x, y, z], pixel: [u, v]}, ...]
-    heldout: {points: [[x, y, z], ...], error_mm: [...], mean_mm: 0.4, max_mm: 0.9}
+    heldout: {points: [[x, y, z], ...], error_mm: [...], mean_mm: 0.4, max_mm: 0.9}   # the marker, held out
+    heldout_cubes: {points: [[x, y], ...], error_mm: [...], mean_mm: 0.3, max_mm: 0.6}  # cubes, detected
     date: "2026-12-19T19:30:00+00:00"
 """
 
@@ -26,7 +27,7 @@ from __future__ import annotations
 
 import datetime as _dt
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -59,6 +60,7 @@ class SceneCalibration:
         T_camera_to_cell: Optical frame (z forward, x right, y down) in the cell frame [m], shape (4, 4).
         fit_points: Marker centres [m], shape (N, 3), and their pixels ``fit_uv`` [px], shape (N, 2).
         heldout_points: Held-out marker centres [m], shape (M, 3), and their errors [mm], shape (M,).
+        cube_points: Cubes put at held-out table points [m], (K, 2), and their detected positions' errors [mm].
         robot: The robot whose arm made it.
     """
 
@@ -72,6 +74,8 @@ class SceneCalibration:
     heldout_error_mm: np.ndarray
     robot: str
     date: str = ""
+    cube_points: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # [m] (M, 2) held-out cubes
+    cube_error_mm: np.ndarray = field(default_factory=lambda: np.zeros(0))  # (M,) their detected positions' errors
 
     def pixel_to_plane(self, uv: np.ndarray, z: float) -> np.ndarray:
         """Cell positions (x, y) [m], shape (N, 2), where the rays of pixels ``uv`` (N, 2) meet the plane ``z`` [m]."""
@@ -102,6 +106,10 @@ class SceneCalibration:
                         "error_mm": [round(float(e), 4) for e in err],
                         "mean_mm": round(float(err.mean()), 4) if len(err) else None,
                         "max_mm": round(float(err.max()), 4) if len(err) else None},
+            "heldout_cubes": {"points": [[round(float(v), 6) for v in pt] for pt in self.cube_points],
+                              "error_mm": [round(float(e), 4) for e in self.cube_error_mm],
+                              "mean_mm": round(float(self.cube_error_mm.mean()), 4) if len(self.cube_error_mm) else None,
+                              "max_mm": round(float(self.cube_error_mm.max()), 4) if len(self.cube_error_mm) else None},
             "date": self.date,
         }
 
@@ -115,6 +123,13 @@ class _Camera(FileModel):
 class _FitPoint(FileModel):
     point: Vector3
     pixel: Vector2
+
+
+class _HeldoutCubes(FileModel):
+    points: list[Vector2] = Field(default_factory=list)
+    error_mm: Vector = ()
+    mean_mm: float | None = None
+    max_mm: float | None = None
 
 
 class _Heldout(FileModel):
@@ -133,6 +148,7 @@ class SceneCalibrationFile(FileModel):
     T_camera_to_cell: Matrix4x4
     fit_points: list[_FitPoint] = Field(default_factory=list)
     heldout: _Heldout = Field(default_factory=_Heldout)
+    heldout_cubes: _HeldoutCubes = Field(default_factory=_HeldoutCubes)
     date: Text = ""
 
 
@@ -162,7 +178,9 @@ def load_scene_calibration(path: str | Path, robot: str | None = None) -> SceneC
     return SceneCalibration(K, (f.camera.distortion[0], f.camera.distortion[1]), (f.camera.size[0], f.camera.size[1]),
                             T, np.array([x.point for x in fit]).reshape(-1, 3), np.array([x.pixel for x in fit]).reshape(-1, 2),
                             np.array(f.heldout.points, dtype=float).reshape(-1, 3),
-                            np.array(f.heldout.error_mm, dtype=float), f.robot, f.date)
+                            np.array(f.heldout.error_mm, dtype=float), f.robot, f.date,
+                            np.array(f.heldout_cubes.points, dtype=float).reshape(-1, 2),
+                            np.array(f.heldout_cubes.error_mm, dtype=float))
 
 
 def find_marker(image: np.ndarray) -> tuple[float, float] | None:

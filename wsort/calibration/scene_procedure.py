@@ -56,7 +56,8 @@ def fit_grid() -> list[tuple[float, float, float]]:
 def run_scene_calibration(cell: Cell, *, lighting: str = "neutral", seed: int = 0, noise: float = 0.0,
                           progress: Callable[[str], None] | None = None,
                           fit: list[tuple[float, float, float]] | None = None,
-                          heldout: list[tuple[float, float, float]] | None = None) -> SceneCalibrationRun:
+                          heldout: list[tuple[float, float, float]] | None = None, vision_path: object = None,
+                          color: str = "red") -> SceneCalibrationRun:
     """Calibrate the cell's scene camera to its robot in simulation (see the module docstring).
 
     Args:
@@ -71,6 +72,10 @@ def run_scene_calibration(cell: Cell, *, lighting: str = "neutral", seed: int = 
     from wsort.sim.cell import SimCell
     from wsort.sim.marker import MARKER_AHEAD, MARKER_BELOW, ToolMarker
 
+    from wsort.resources import calib_path
+    from wsort.vision import load_vision
+
+    vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))  # type: ignore[arg-type]
     fit = fit_grid() if fit is None else fit
     heldout = heldout_grid() if heldout is None else heldout
     skipped: list[str] = []
@@ -113,17 +118,45 @@ def run_scene_calibration(cell: Cell, *, lighting: str = "neutral", seed: int = 
 
             seen = [v for i, pt in enumerate(fit) if (v := visit(pt, f"point {i + 1}/{len(fit)}")) is not None]
             held = [v for i, pt in enumerate(heldout) if (v := visit(pt, f"test point {i + 1}/{len(heldout)}")) is not None]
-        marker.remove()
-    pts, uv = np.array([a for a, _ in seen]).reshape(-1, 3), np.array([b for _, b in seen]).reshape(-1, 2)
-    T = fit_camera_pose(pts, uv, camera.K, camera.dist)
-    cal = SceneCalibration(camera.K, camera.dist, (camera.width, camera.height), T, pts, uv, np.zeros((0, 3)),
-                           np.zeros(0), cell.robot.name, now_iso())
+            marker.remove()
+            pts, uv = np.array([a for a, _ in seen]).reshape(-1, 3), np.array([b for _, b in seen]).reshape(-1, 2)
+            T = fit_camera_pose(pts, uv, camera.K, camera.dist)
+            cal = SceneCalibration(camera.K, camera.dist, (camera.width, camera.height), T, pts, uv, np.zeros((0, 3)),
+                                   np.zeros(0), cell.robot.name, now_iso())
+            # objects, as the learner sees them: a cube put at each held-out point (a person does it on a real
+            # rig), the arm parked out of the way; the shared detection, the fitted pose, the top-face plane
+            q = sim.arm_q()
+            sim.execute(planner.plan_to(q, np.array(cell.robot.home), planner.obstacles(), name="park").trajectory)
+            cube_xy, cube_err = _cube_errors(cell, sim, world, cal, [(x, y) for x, y, _ in heldout], vision, color,
+                                             skipped)
     h_pts = np.array([a for a, _ in held]).reshape(-1, 3)
     errors = np.array([1000 * float(np.linalg.norm(cal.pixel_to_plane(b, float(a[2]))[0] - a[:2])) for a, b in held])
     import dataclasses
 
-    cal = dataclasses.replace(cal, heldout_points=h_pts, heldout_error_mm=errors)
+    cal = dataclasses.replace(cal, heldout_points=h_pts, heldout_error_mm=errors, cube_points=cube_xy,
+                              cube_error_mm=cube_err)
     return SceneCalibrationRun(cal, tuple(skipped))
+
+
+def _cube_errors(cell: Cell, sim: object, world: object, cal: SceneCalibration, points: list[tuple[float, float]],
+                 vision: object, color: str, skipped: list[str]) -> tuple[np.ndarray, np.ndarray]:
+    """Held-out table-position errors [mm] of cubes put at ``points`` [m] and found by the shared detection."""
+    from wsort.teach.vision import detect_scene, scene_visions
+
+    visions = scene_visions(vision, cal, cell)  # type: ignore[arg-type]
+    got, errs = [], []
+    for x, y in points:
+        sim.request_placement(color, (x, y), f"put a {color} cube at ({x:.3f}, {y:.3f}) m")  # type: ignore[attr-defined]
+        sim.wait(SETTLE_S)  # type: ignore[attr-defined]
+        dets = [d for d in detect_scene(world.capture_scene().image, visions, cal.to_table(cell.cube.edge))  # type: ignore[attr-defined]
+                if d.color == color and d.table_xy is not None]
+        sim.request_removal(f"take the {color} cube away")  # type: ignore[attr-defined]
+        if len(dets) != 1:
+            skipped.append(f"cube at ({x:.3f}, {y:.3f}) m: {len(dets)} {color} cubes seen")
+            continue
+        got.append((x, y))
+        errs.append(1000 * float(np.hypot(dets[0].table_xy[0] - x, dets[0].table_xy[1] - y)))  # type: ignore[index]
+    return np.array(got).reshape(-1, 2), np.array(errs)
 
 
 __all__ = ["SceneCalibrationRun", "fit_grid", "heldout_grid", "run_scene_calibration"]

@@ -9,6 +9,7 @@ from wsort.cli import capture as _capture  # noqa: F401
 from wsort.cli import robots as _robots  # noqa: F401
 from wsort.cli import ros as _ros  # noqa: F401
 from wsort.cli import sort as _sort  # noqa: F401
+from wsort.cli import teach as _teach  # noqa: F401
 from wsort.cli import view as _view  # noqa: F401
 from wsort.cli import vision as _vision  # noqa: F401
 from wsort.cli.app import app, main

@@ -42,7 +42,7 @@ def calibrate(
         raise InputError(f"--method: {method!r} is not one of: {', '.join(METHODS)}")
     cell = load_cell(cell_file, robot)
     if camera == "scene":
-        _calibrate_scene(cell, out, lighting, seed, noise, cell_file)
+        _calibrate_scene(cell, out, lighting, seed, noise, cell_file, vision, color)
         return
     if rerun is not None:
         from wsort.sim.recording import import_rerun
@@ -87,7 +87,8 @@ def calibrate(
     console.print(f"wrote [bold]{path}[/]" + (f", {rerun}" if rerun is not None else ""))
 
 
-def _calibrate_scene(cell: Any, out: Path | None, lighting: str, seed: int, noise: float, cell_file: Path | None) -> None:
+def _calibrate_scene(cell: Any, out: Path | None, lighting: str, seed: int, noise: float, cell_file: Path | None,
+                     vision: Path | None, color: str) -> None:
     """``wsort calibrate --camera scene``: the arm carries the marker to known points; solvePnP; held-out errors."""
     from wsort.calibration import PUBLISHED_MM
     from wsort.calibration.scene import save_scene_calibration
@@ -102,7 +103,7 @@ def _calibrate_scene(cell: Any, out: Path | None, lighting: str, seed: int, nois
         out.parent.mkdir(exist_ok=True)
     check_outputs({"--out": out}, {"--cell": cell_file})
     with console.status("calibrating the scene camera…") as status:
-        run = run_scene_calibration(cell, lighting=lighting, seed=seed, noise=noise,
+        run = run_scene_calibration(cell, lighting=lighting, seed=seed, noise=noise, vision_path=vision, color=color,
                                     progress=lambda s: status.update(s))
     cal = run.calibration
     path = save_scene_calibration(cal, out)
@@ -111,7 +112,10 @@ def _calibrate_scene(cell: Any, out: Path | None, lighting: str, seed: int, nois
                     f"at z = {cal.heldout_points[0][2] if len(err) else 0:.3f} m ({lighting} light, noise {noise:g})")
     for col in ("", "mean \\[mm]", "max \\[mm]"):
         s.add_column(col, justify="right")
-    s.add_row("wsort scene camera, held out", f"{err.mean():.3f}", f"{err.max():.3f}")
+    s.add_row("wsort scene camera, held-out marker points", f"{err.mean():.3f}", f"{err.max():.3f}")
+    ce = cal.cube_error_mm
+    if len(ce):
+        s.add_row(f"wsort scene camera, {len(ce)} held-out cubes (detected)", f"{ce.mean():.3f}", f"{ce.max():.3f}")
     for name, (mean, mx) in PUBLISHED_MM.items():
         s.add_row(f"published: {name}", f"{mean:.1f}", f"{mx:.1f}")
     console.print(s)

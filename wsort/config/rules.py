@@ -93,7 +93,7 @@ class Rules:
         for r in self.rules:
             entry: dict[str, Any] = {
                 "color": r.color, "shape": r.shape,
-                "place": {"center": list(r.place.center), "size": list(r.place.size)},
+                "place": {"center": [round(v, 6) for v in r.place.center], "size": [round(v, 6) for v in r.place.size]},
             }
             if r.learned is not None:
                 learned: dict[str, Any] = {"how": r.learned.how}

@@ -173,9 +173,17 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
     from wsort.vision import load_vision
 
     t0 = time.perf_counter()
-    placing = Placing.of(cell, rules, on_unknown)  # type: ignore[arg-type]
     fault_names = parse_faults(faults)
     scn = get_scenario(cell, scenario)
+    if scn.mode == "teach":  # a teaching scene: its containers instead of the pads, sorted by the taught rules
+        from wsort.errors import InputError
+        from wsort.sim.teach_scene import scene_cell
+
+        if rules is None:
+            raise InputError(f"--scenario {scenario}: a teaching scene has no pads; sort it by its rules (--rules, "
+                             "which wsort teach writes)")
+        cell = scene_cell(cell, scn)
+    placing = Placing.of(cell, rules, on_unknown)  # type: ignore[arg-type]
     if vision is None:
         vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
     cal_path = calibration_path if calibration_path is not None else calib_path(cell.calibration_name)
@@ -223,6 +231,10 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
                              on_state=event_hook, placing=placing)
         outcome = ctl.run()  # on an exception, the observers end (fail or abort) as the with block exits
         scores = score(world, placing)
+        if world.layout is not None:  # in the container the demonstrator used for its colour, too
+            from wsort.sim.scoring import in_taught_containers
+
+            scores = in_taught_containers(world, scores)
         records = tuple(faulty.records) if faulty is not None else ()
         removed = list(faulty.removed) if faulty is not None else []
         scores += [CubeScore(c.color, (c.placement.x, c.placement.y, cell.cube.edge / 2), last, None, False, None)

@@ -87,6 +87,22 @@ def score(world: SimWorld, placing: Placing | None = None) -> list[CubeScore]:
 
 
 
+def in_taught_containers(world: SimWorld, scores: list[CubeScore]) -> list[CubeScore]:
+    """A teaching scene's scores: a cube counts as sorted only if it also rests inside the real container the
+    demonstrator used for its colour (ground truth: the learned box might lie partly off it)."""
+    import dataclasses
+
+    layout = world.layout
+    if layout is None:
+        return scores
+    out = []
+    for s in scores:
+        box = layout.container_of(s.color)
+        ok = box is not None and box.contains(s.final[0], s.final[1])
+        out.append(dataclasses.replace(s, sorted=s.sorted and ok))
+    return out
+
+
 def contacts(world: SimWorld) -> list[tuple[str, str]]:
     """Ground truth: distinct (robot link name, other body name) pairs in contact after the last step.
 

@@ -232,6 +232,8 @@ class Learner:
         if box is None:
             h = UNSEEN_BOX / 2
             box = Box2D((drop[0] - h, drop[0] + h), (drop[1] - h, drop[1] + h))
+        box = Box2D((round(box.x[0], 4), round(box.x[1], 4)), (round(box.y[0], 4), round(box.y[1], 4)))  # 0.1 mm
+        drop = (round(drop[0], 4), round(drop[1], 4))
         rule = Rule(tr.color, tr.shape, box, Learned("demonstration", self.when, drop, max(1, tr.frames), self.source))
         self.learned = [x for x in self.learned if (x.rule.color, x.rule.shape) != (tr.color, tr.shape)]
         self.learned.append(LearnedDrop(rule, drop, seen, t))

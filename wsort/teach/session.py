@@ -55,6 +55,21 @@ class TeachResult:
     sim_time_s: float
     wall_time_s: float
 
+    def to_yaml(self) -> dict[str, Any]:
+        """The session's record: success, frames, every event (state, message) and each learned drop's score."""
+        def xy(v: tuple[float, float] | None) -> list[float] | None:
+            return None if v is None else [round(v[0], 5), round(v[1], 5)]
+
+        return {
+            "version": 1, "success": self.success, "frames": self.frames, "fps": round(self.fps, 3),
+            "sim_time_s": round(self.sim_time_s, 3), "wall_time_s": round(self.wall_time_s, 3),
+            "drops": [{"color": d.color, "shape": d.shape, "learned": xy(d.learned_xy), "true_release": xy(d.true_xy),
+                       "error_mm": None if math.isnan(d.error_mm) else round(d.error_mm, 3),
+                       "box_in_its_container": d.in_container} for d in self.drops],
+            "rules": self.rules.to_yaml()["rules"],
+            "events": [{"t": round(e.t, 3), "state": e.state, "message": e.message} for e in self.events],
+        }
+
     @property
     def success(self) -> bool:
         """Every colour demonstrated was learned within 1 cm of the true release, its box inside its container."""
