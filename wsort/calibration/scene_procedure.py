@@ -68,11 +68,10 @@ def run_scene_calibration(cell: Cell, *, lighting: str = "neutral", seed: int = 
         DetectionError: Too few points were reached and seen to fit.
     """
     from wsort.motion.planner import MotionPlanner
+    from wsort.resources import calib_path
     from wsort.sim import SimWorld
     from wsort.sim.cell import SimCell
     from wsort.sim.marker import MARKER_AHEAD, MARKER_BELOW, ToolMarker
-
-    from wsort.resources import calib_path
     from wsort.vision import load_vision
 
     vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))  # type: ignore[arg-type]
