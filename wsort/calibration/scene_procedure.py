@@ -140,14 +140,15 @@ def run_scene_calibration(cell: Cell, *, lighting: str = "neutral", seed: int = 
 def _cube_errors(cell: Cell, sim: object, world: object, cal: SceneCalibration, points: list[tuple[float, float]],
                  vision: object, color: str, skipped: list[str]) -> tuple[np.ndarray, np.ndarray]:
     """Held-out table-position errors [mm] of cubes put at ``points`` [m] and found by the shared detection."""
-    from wsort.teach.vision import detect_scene, scene_visions
+    from wsort.teach.vision import TableView, detect_scene, scene_vision
 
-    visions = scene_visions(vision, cal, cell)  # type: ignore[arg-type]
+    view = TableView.of(cal, cell, cell.cube.edge)
+    cfg = scene_vision(vision, view, cell)  # type: ignore[arg-type]
     got, errs = [], []
     for x, y in points:
         sim.request_placement(color, (x, y), f"put a {color} cube at ({x:.3f}, {y:.3f}) m")  # type: ignore[attr-defined]
         sim.wait(SETTLE_S)  # type: ignore[attr-defined]
-        dets = [d for d in detect_scene(world.capture_scene().image, visions, cal.to_table(cell.cube.edge))  # type: ignore[attr-defined]
+        dets = [d for d in detect_scene(world.capture_scene().image, view, cfg)  # type: ignore[attr-defined]
                 if d.color == color and d.table_xy is not None]
         sim.request_removal(f"take the {color} cube away")  # type: ignore[attr-defined]
         if len(dets) != 1:

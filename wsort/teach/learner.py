@@ -32,7 +32,7 @@ from wsort.config import Box2D, Cell
 from wsort.config.rules import Learned, Rule, Rules
 from wsort.sort.outcome import Event
 from wsort.sort.placing import shape_of
-from wsort.teach.vision import HAND_NEAR_PX, container_extent, detect_scene, hand_distance, scene_visions
+from wsort.teach.vision import HAND_NEAR_PX, TableView, container_extent, detect_scene, hand_distance, scene_vision
 from wsort.vision import Detection, VisionConfig
 
 log = logging.getLogger(__name__)
@@ -97,7 +97,8 @@ class Learner:
     def __init__(self, cell: Cell, vision: VisionConfig, calibration: SceneCalibration, source: str = "",
                  when: str = "", on_event: Callable[[Event], None] | None = None) -> None:
         self.cell, self.cal = cell, calibration
-        self.visions = scene_visions(vision, calibration, cell)
+        self.view = TableView.of(calibration, cell, cell.cube.edge)
+        self.vision = scene_vision(vision, self.view, cell)
         self.top_z = cell.cube.edge  # [m] the objects' top faces on the table
         self.source, self.when = source, when
         self.on_event = on_event
@@ -156,7 +157,7 @@ class Learner:
         if self.state is LearnState.DONE:
             return
         self.frames += 1
-        dets = detect_scene(image, self.visions, self.cal.to_table(self.top_z))
+        dets = detect_scene(image, self.view, self.vision)
         near = hand_distance(image)
         if self.state is LearnState.DIRECT_CONTROL:
             self.reference = image.copy()

@@ -1,14 +1,13 @@
-"""The scene camera's view for the learner: the detection configuration at its scale, the hand, the containers.
+"""The scene camera's view for the learner: its image rectified onto the table, the hand, the containers.
 
-Detection is the wrist camera's (:func:`wsort.vision.detect`, the same HSV ranges and face checks); only the
-expected top-face area changes, computed from the scene camera's calibrated pose and intrinsics, and the
-region of interest is the whole image.
+Detection is the wrist camera's (:func:`wsort.vision.detect`, the same HSV ranges and face checks), run on the
+image rectified onto the plane of the objects' top faces through the calibrated pose (:class:`TableView`).
 """
 
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -16,14 +15,13 @@ from wsort.calibration.scene import SceneCalibration
 from wsort.config import Box2D, Cell
 from wsort.vision import Detection, VisionConfig, detect
 
-SCENE_AREA_RATIO = (0.45, 1.9)  # accepted blob area / expected: the expected area varies with depth over the table
+VIEW_RES = 0.001  # [m] a pixel of the rectified table view (the camera sees the table at 0.8-1.3 mm a pixel)
 HAND_HSV_LOW = (5, 45, 110)  # OpenCV HSV (H 0-180): a skin tone, hue 10-40 deg, pale (below every colour's S floor)
 HAND_HSV_HIGH = (20, 118, 255)
 HAND_NEAR_PX = 30.0  # [px] an object this close to hand pixels is in the hand's reach
 CONTAINER_FILL_DIFF = 14  # grey levels per channel: a container's top is one flat colour
 MAX_CONTAINER_SHARE = 0.2  # of the image: a larger region from the drop point is the table, not a container
 MIN_CONTAINER_PX = 40
-SAME_FACE_PX = 4.0  # [px] two faces of one colour this close (|du| + |dv|) are one
 
 
 def project(cal: SceneCalibration, points: np.ndarray) -> np.ndarray:
@@ -38,39 +36,57 @@ def project(cal: SceneCalibration, points: np.ndarray) -> np.ndarray:
     return uv.reshape(-1, 2)
 
 
-def face_area_px(cal: SceneCalibration, x: float, y: float, edge: float) -> float:
-    """The area [px] of a cube's top face at (x, y) [m] as the scene camera sees it."""
-    import cv2
+@dataclass(frozen=True)
+class TableView:
+    """The scene camera's image rectified onto the plane of the objects' top faces, ``res`` [m] a pixel.
 
-    e = edge
-    square = np.array([[x - e / 2, y - e / 2, e], [x + e / 2, y - e / 2, e], [x + e / 2, y + e / 2, e],
-                       [x - e / 2, y + e / 2, e]])
-    return float(cv2.contourArea(project(cal, square).astype(np.float32)))
+    A pinhole camera maps a plane to its image by a homography, so warping the image back through it gives a
+    top-down view of that plane in which a cube's top face is an ``edge / res`` square wherever it lies: the
+    wrist camera's detection (the same colour ranges and face checks) works unchanged, with one expected face
+    area, and the perspective of an oblique camera (faces foreshortened and skewed towards the image's edges)
+    is gone. Rectified pixel (u, v) is the table point ``x = x_max - v res``, ``y = y_max - u res``.
+
+    Attributes:
+        M_view_to_image: The homography from rectified pixels to camera pixels, shape (3, 3).
+        A_view_to_table: Rectified pixels to table (x, y) [m] (affine), shape (3, 3).
+        size: Rectified image (width, height) [px].
+    """
+
+    M_view_to_image: np.ndarray
+    A_view_to_table: np.ndarray
+    size: tuple[int, int]
+
+    @classmethod
+    def of(cls, cal: SceneCalibration, cell: Cell, z: float, res: float = VIEW_RES) -> TableView:
+        t = cell.table
+        A = np.array([[0.0, -res, t.x[1]], [-res, 0.0, t.y[1]], [0.0, 0.0, 1.0]])
+        T = np.linalg.inv(cal.T_camera_to_cell)  # cell -> camera
+        H_table_to_image = cal.K @ np.column_stack([T[:3, 0], T[:3, 1], T[:3, 2] * z + T[:3, 3]])
+        w, h = round((t.y[1] - t.y[0]) / res), round((t.x[1] - t.x[0]) / res)
+        return cls(H_table_to_image @ A, A, (w, h))
+
+    def warp(self, image: np.ndarray) -> np.ndarray:
+        """The rectified view of a camera image (RGB)."""
+        import cv2
+
+        return cv2.warpPerspective(image, self.M_view_to_image, self.size,
+                                   flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP, borderMode=cv2.BORDER_CONSTANT)
+
+    def to_table(self, uv: np.ndarray) -> np.ndarray:
+        """Table positions (x, y) [m], shape (N, 2), of rectified pixels (N, 2)."""
+        uv = np.atleast_2d(np.asarray(uv, dtype=float))
+        return uv @ self.A_view_to_table[:2, :2].T + self.A_view_to_table[:2, 2]
 
 
-def scene_visions(vision: VisionConfig, cal: SceneCalibration, cell: Cell) -> tuple[VisionConfig, ...]:
-    """``vision`` for the scene camera: the whole image, at two scales. A face's sides must lie within 0.8-1.25
-    of the expected edge, and across the table the camera sees a cube's face from about 100 px (far) to 260 px
-    (near): one configuration for the near half of the areas, one for the far half (:func:`detect_scene`)."""
-    t = cell.table
-    areas = [face_area_px(cal, x, y, cell.cube.edge) for x in t.x for y in t.y]
-    lo, hi = min(areas), max(areas)
-    mid = float(np.sqrt(lo * hi))
-    out = []
-    for a in (float(np.sqrt(lo * mid)), float(np.sqrt(mid * hi))):
-        cube = dataclasses.replace(vision.cube, area_px=a, area_ratio=SCENE_AREA_RATIO)
-        out.append(dataclasses.replace(vision, roi=(0, 0, cal.size[0], cal.size[1]), cube=cube))
-    return tuple(out)
+def scene_vision(vision: VisionConfig, view: TableView, cell: Cell, res: float = VIEW_RES) -> VisionConfig:
+    """``vision`` for the rectified view: the whole view, a cube's top face ``(edge / res)^2`` px."""
+    cube = dataclasses.replace(vision.cube, area_px=(cell.cube.edge / res) ** 2)
+    return dataclasses.replace(vision, roi=(0, 0, view.size[0], view.size[1]), cube=cube)
 
 
-def detect_scene(image: np.ndarray, visions: tuple[VisionConfig, ...], to_table: Any) -> list[Detection]:
-    """The shared detection at each of ``visions``' scales; a face found at two scales is kept once."""
-    out: list[Detection] = []
-    for cfg in visions:
-        for d in detect(image, cfg, to_table=to_table):
-            if not any(o.color == d.color and abs(o.u - d.u) + abs(o.v - d.v) < SAME_FACE_PX for o in out):
-                out.append(d)
-    return out
+def detect_scene(image: np.ndarray, view: TableView, vision: VisionConfig) -> list[Detection]:
+    """The shared detection on the rectified view of a scene-camera image; table positions [m]."""
+    return detect(view.warp(image), vision, to_table=view.to_table)
 
 
 def hand_distance(image: np.ndarray) -> np.ndarray:
@@ -121,4 +137,4 @@ def container_extent(reference: np.ndarray, cal: SceneCalibration, drop_xy: tupl
     return box if box.contains(*drop_xy) else None
 
 
-__all__ = ["container_extent", "detect_scene", "face_area_px", "hand_distance", "project", "scene_visions"]
+__all__ = ["TableView", "container_extent", "detect_scene", "hand_distance", "project", "scene_vision"]
