@@ -12,6 +12,8 @@ import itertools
 import logging
 from collections.abc import Callable
 from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -27,6 +29,11 @@ from wsort.calibration.scene import (
 )
 from wsort.config import Cell
 from wsort.errors import PlanningError, UnreachableError
+
+if TYPE_CHECKING:  # the simulated cell drives the procedure; nothing here imports it at run time but the runner
+    from wsort.sim.cell import SimCell
+    from wsort.sim.world import SimWorld
+    from wsort.vision import VisionConfig
 
 log = logging.getLogger(__name__)
 
@@ -56,7 +63,7 @@ def fit_grid() -> list[tuple[float, float, float]]:
 def run_scene_calibration(cell: Cell, *, lighting: str = "neutral", seed: int = 0, noise: float = 0.0,
                           progress: Callable[[str], None] | None = None,
                           fit: list[tuple[float, float, float]] | None = None,
-                          heldout: list[tuple[float, float, float]] | None = None, vision_path: object = None,
+                          heldout: list[tuple[float, float, float]] | None = None, vision_path: str | Path | None = None,
                           color: str = "red") -> SceneCalibrationRun:
     """Calibrate the cell's scene camera to its robot in simulation (see the module docstring).
 
@@ -74,7 +81,7 @@ def run_scene_calibration(cell: Cell, *, lighting: str = "neutral", seed: int = 
     from wsort.sim.marker import MARKER_AHEAD, MARKER_BELOW, ToolMarker
     from wsort.vision import load_vision
 
-    vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))  # type: ignore[arg-type]
+    vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
     fit = fit_grid() if fit is None else fit
     heldout = heldout_grid() if heldout is None else heldout
     skipped: list[str] = []
@@ -137,25 +144,27 @@ def run_scene_calibration(cell: Cell, *, lighting: str = "neutral", seed: int = 
     return SceneCalibrationRun(cal, tuple(skipped))
 
 
-def _cube_errors(cell: Cell, sim: object, world: object, cal: SceneCalibration, points: list[tuple[float, float]],
-                 vision: object, color: str, skipped: list[str]) -> tuple[np.ndarray, np.ndarray]:
+def _cube_errors(cell: Cell, sim: SimCell, world: SimWorld, cal: SceneCalibration, points: list[tuple[float, float]],
+                 vision: VisionConfig, color: str, skipped: list[str]) -> tuple[np.ndarray, np.ndarray]:
     """Held-out table-position errors [mm] of cubes put at ``points`` [m] and found by the shared detection."""
     from wsort.teach.vision import TableView, detect_scene, scene_vision
 
     view = TableView.of(cal, cell, cell.cube.edge)
-    cfg = scene_vision(vision, view, cell)  # type: ignore[arg-type]
+    cfg = scene_vision(vision, view, cell)
     got, errs = [], []
     for x, y in points:
-        sim.request_placement(color, (x, y), f"put a {color} cube at ({x:.3f}, {y:.3f}) m")  # type: ignore[attr-defined]
-        sim.wait(SETTLE_S)  # type: ignore[attr-defined]
-        dets = [d for d in detect_scene(world.capture_scene().image, view, cfg)  # type: ignore[attr-defined]
+        sim.request_placement(color, (x, y), f"put a {color} cube at ({x:.3f}, {y:.3f}) m")
+        sim.wait(SETTLE_S)
+        dets = [d for d in detect_scene(world.capture_scene().image, view, cfg)
                 if d.color == color and d.table_xy is not None]
-        sim.request_removal(f"take the {color} cube away")  # type: ignore[attr-defined]
+        sim.request_removal(f"take the {color} cube away")
         if len(dets) != 1:
             skipped.append(f"cube at ({x:.3f}, {y:.3f}) m: {len(dets)} {color} cubes seen")
             continue
         got.append((x, y))
-        errs.append(1000 * float(np.hypot(dets[0].table_xy[0] - x, dets[0].table_xy[1] - y)))  # type: ignore[index]
+        at = dets[0].table_xy
+        assert at is not None  # kept only with a table position
+        errs.append(1000 * float(np.hypot(at[0] - x, at[1] - y)))
     return np.array(got).reshape(-1, 2), np.array(errs)
 
 

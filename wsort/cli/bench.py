@@ -95,8 +95,9 @@ def bench(
     cell = cell.with_robot(names[0])
     scns = load_scenarios(cell)
     spec = make_spec(scenarios=scenarios, seeds=seeds, lighting=lighting, planners=planners, moveit_seeds=moveit_seeds,
-                     cubes=cubes, known_scenarios=list(scns), known_lighting=lighting_names(),
-                     fixed_scenarios=[n for n, sc in scns.items() if sc.mode not in ("random", "teach")], robots=names)
+                     cubes=cubes, known_scenarios=[n for n, sc in scns.items() if sc.mode != "teach"],  # teach: python -m wsort.teach.bench
+                     known_lighting=lighting_names(),
+                     fixed_scenarios=[n for n, sc in scns.items() if sc.mode != "random"], robots=names)
     if cluster is not None and scheduler_file is not None:
         raise InputError("--cluster and --scheduler-file: give one of the two")
     if scheduler_file is not None and not scheduler_file.is_file():

@@ -20,11 +20,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from wsort.config import Box2D, Cell, CubePlacement, Scenario
 from wsort.errors import InputError
+
+if TYPE_CHECKING:
+    from wsort.motion.planner import MotionPlanner
 
 CONTAINER_RGBA = (0.45, 0.15, 0.60, 1.0)  # violet (hue 280 deg): no object, hand or marker colour
 CONTAINER_GAP = 0.03  # [m] between two containers, and from the recognition area and the robot's footprint
@@ -68,16 +72,16 @@ def _clear(a: Box2D, b: Box2D, gap: float) -> bool:
     return a.x[1] + gap <= b.x[0] or b.x[1] + gap <= a.x[0] or a.y[1] + gap <= b.y[0] or b.y[1] + gap <= a.y[0]
 
 
-def _reachable(planner: object, box: Box2D, edge: float) -> bool:
+def _reachable(planner: MotionPlanner, box: Box2D, edge: float) -> bool:
     """Every corner slot (``DROP_INSET`` inside) and the centre has a release IK solution."""
     from wsort.errors import UnreachableError
 
     inset = max(DROP_INSET, edge)
     pts = [box.center] + [(x, y) for x in (box.x[0] + inset, box.x[1] - inset) for y in (box.y[0] + inset, box.y[1] - inset)]
-    q0 = planner.capture_configuration()  # type: ignore[attr-defined]
+    q0 = planner.capture_configuration()
     try:
         for x, y in pts:
-            planner.release_goals(q0, float(x), float(y))  # type: ignore[attr-defined]
+            planner.release_goals(q0, float(x), float(y))
     except UnreachableError:
         return False
     return True
