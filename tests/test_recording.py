@@ -40,6 +40,7 @@ def _check_recording(s: dict[str, EntitySummary], doc: dict, cell: Cell) -> None
     # camera frames, detections, belief: one per capture
     captures = sum(1 for e in events if e["state"] == "capture" and e["message"] == "image taken")
     assert s["world/wrist_camera/image"].rows == captures
+    assert s["world/scene_camera/image"].rows == captures  # the fixed scene camera's view at each capture
     assert s["world/wrist_camera/image/detections"].rows == captures
     assert s["world/belief/cubes"].rows == captures
     # the state machine: every event, picks as counted in results.yaml
@@ -109,6 +110,7 @@ def test_calibration_recording(cell: Cell, tmp_path: Path) -> None:
     s = summarize(tmp_path / "cal.rrd")
     captures = sum(o.attempts for o in run.fit + run.heldout)
     assert s["world/wrist_camera/image"].rows == captures
+    assert s["world/scene_camera/image"].rows == captures  # the fixed scene camera's view at each capture
     assert s["world/wrist_camera/image/detections"].rows == captures
     truth = [e for e in s if e.startswith("world/ground_truth/")]
     assert len(truth) == 3  # one cube per point, each placed and taken away

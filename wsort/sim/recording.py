@@ -289,6 +289,9 @@ class RerunRecorder(RunObserver):
                                                  resolution=[frame.camera.width, frame.camera.height],
                                                  image_plane_distance=0.05))
         rec.log("world/wrist_camera/image", rr.Image(frame.image).compress(jpeg_quality=JPEG_QUALITY))
+        from wsort.sim.scene_camera_log import log_scene_camera
+
+        log_scene_camera(rr, rec, self.world)  # the fixed camera's view at the same moment
         self.counts["captures"] += 1
         if self.vision is not None:
             from wsort.vision import detect
