@@ -30,3 +30,16 @@ scenarios:
     colors: [red, green, blue]
     min_gap: 0.015               # m between cube footprints (bounding circles)
     border: 0.02                 # m kept clear inside the recognition area's edge
+  pair:
+    description: two red cubes touching side by side (no grasp fits between them; singulated by a push)
+    mode: all
+    cubes:
+      - {color: red, xy: [0.22, -0.01]}
+      - {color: red, xy: [0.22, 0.01]}
+  L:
+    description: three cubes touching in an L (singulated by pushes)
+    mode: all
+    cubes:
+      - {color: blue, xy: [0.22, 0.0]}
+      - {color: green, xy: [0.24, 0.0]}
+      - {color: red, xy: [0.22, 0.02]}

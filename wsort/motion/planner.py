@@ -324,7 +324,7 @@ class MotionPlanner:
         obstacles = self.obstacles() if obstacles is None else list(obstacles)
         target = self._lowered(cube_obstacle("target cube", x, y, yaw, self.cell.cube.edge, -K.TARGET_SHRINK))
         if released is not None:
-            obstacles.append(self._released_obstacle(released))
+            obstacles.append(self.released_obstacle(released))
         scene = CollisionScene(self.arm, obstacles, None, target)
         cands = self._grasp_candidates(q_start, x, y, self.z_grasp, yaw, f"grasp of cube at ({x:.3f}, {y:.3f}) m")
         move = self._plan_best(name, q_start, cands, scene, x, y, self.z_grasp,
@@ -396,9 +396,30 @@ class MotionPlanner:
             self._amax_plan, self._jerk_plan = self.amax, math.inf
         return self._finish(move, t0, "release")
 
+    def plan_descent(self, q_start: np.ndarray, x: float, y: float, z: float, yaws: Sequence[float],
+                     obstacles: Sequence[Obstacle], target: Obstacle | None = None, name: str = "descent") -> Move:
+        """Plan from ``q_start`` to a top-down tool pose at (x, y, z) [m] with one of ``yaws`` [rad], ending in a
+        straight vertical descent of ``approach_straight`` (e.g. beside a cube to push it; no tool action).
+
+        Args:
+            target: An object beside the goal that the whole arm must clear, fingers included (e.g. the cube
+                about to be pushed), or ``None``.
+
+        Raises:
+            UnreachableError: No IK branch of the pose inside the joint limits.
+            PlanningError: No collision-free, limit-respecting trajectory found.
+        """
+        t0 = time.perf_counter()
+        q_start = np.asarray(q_start, dtype=float)
+        scene = CollisionScene(self.arm, list(obstacles), None, target)
+        cands = self._candidates(q_start, x, y, z, list(yaws), f"{name} at ({x:.3f}, {y:.3f}, {z:.3f}) m", None)
+        move = self._plan_best(name, q_start, cands, scene, x, y, z, straight_end=self.options.approach_straight,
+                               straight_start=self.options.retreat_straight if self._near_table(q_start) else None)
+        return self._finish(move, t0, None)
+
     def plan_to(self, q_start: np.ndarray, q_goal: np.ndarray, obstacles: Sequence[Obstacle] | None = None,
                 carried: bool = False, name: str = "move",
-                released: tuple[float, float, float] | None = None) -> Move:
+                released: tuple[float, float, float] | None = None, between: Obstacle | None = None) -> Move:
         """Plan from ``q_start`` to ``q_goal`` (e.g. the capture pose), retreating vertically first when
         ``q_start`` is a top-down pose near the table.
 
@@ -406,6 +427,8 @@ class MotionPlanner:
             released: The cube just released between the fingers at the start, (x [m], y [m], yaw [rad]):
                 modelled shrunk like a pick's target (the open fingers straddle it) instead of being in
                 ``obstacles``.
+            between: An object between the open fingers at the start, modelled as given (e.g. a cube just pushed,
+                shrunk: a finger rests on its face); instead of ``released``.
 
         Raises:
             PlanningError: No collision-free trajectory found.
@@ -413,7 +436,7 @@ class MotionPlanner:
         t0 = time.perf_counter()
         q_start, q_goal = np.asarray(q_start, dtype=float), np.asarray(q_goal, dtype=float)
         obstacles = self.obstacles() if obstacles is None else list(obstacles)
-        target = self._released_obstacle(released) if released is not None else None
+        target = between if between is not None else self.released_obstacle(released) if released is not None else None
         scene = CollisionScene(self.arm, obstacles, self._carried if carried else None, target)
         Tg = self.kin.T_tool_to_base(q_goal)
         cand = _Candidate(q_goal, lower_bound(q_start, q_goal, self.vmax, self.amax), self.kin.yaw_of(Tg))
@@ -422,7 +445,7 @@ class MotionPlanner:
                                straight_start=self.options.retreat_straight if near else None)
         return self._finish(move, t0, None)
 
-    def _released_obstacle(self, released: tuple[float, float, float]) -> Obstacle:
+    def released_obstacle(self, released: tuple[float, float, float]) -> Obstacle:
         """The cube just released between the open fingers: grown sideways by ``RELEASED_MARGIN`` (it may
         settle a little off where it was let go, and the fingers must not brush it as they leave), but
         shrunk at its top like a pick's target (the palm is a few millimetres above it)."""

@@ -63,6 +63,7 @@ class SortResult:
     fates: tuple[CubeFate, ...] = ()  # one per cube, in the order of ``cubes``
     faults: tuple[FaultRecord, ...] = ()  # the faults injected, as injected (scoring's view)
     stopped: str | None = None  # why the run ended early (the cell stopped or did not answer), else None
+    pushes: tuple[dict[str, Any], ...] = ()  # every singulation push (see _push_yaml)
 
     @property
     def sorted_count(self) -> int:
@@ -99,6 +100,7 @@ class SortResult:
             "picks": self.picks,
             "retries": self.retries,
             "deferrals": self.deferrals,
+            "pushes": list(self.pushes),
             "cubes": [{"color": c.color, "start": [round(v, 4) for v in c.start], "final": [round(v, 4) for v in c.final],
                        "pad": c.pad, "sorted": c.sorted, **_fate_yaml(f)}
                       for c, f in itertools.zip_longest(self.cubes, self.fates[:len(self.cubes)])],
@@ -191,11 +193,25 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         starts = {id(c): world.cube_pose(c)[0] for c in world.cubes}
         first_capture: list[Any] = []
 
+        pushed: list[tuple[Any, tuple[float, float]]] = []  # per push: the cube pushed (ground truth), where it ended
+
         def event_hook(ev: Any) -> None:
             if ev.state == "capture" and ev.message == "image taken" and not first_capture:
                 first_capture.append(True)
                 if after_capture is not None:
                     after_capture(world)
+            if ev.state == "push" and len(pushed) < len(ctl.outcome.pushes):  # scoring: which cube it is
+                rec = ctl.outcome.pushes[len(pushed)]
+                cube = _nearest_cube(world, rec.color, rec.xy)
+                pushed.append((cube, rec.xy))
+                if cube is not None:
+                    audit.begin_push(cube.body)
+            if ev.state == "capture" and ev.message == "image taken" and pushed and audit.pushing:
+                audit.end_push()
+                cube = pushed[-1][0]
+                if cube is not None:
+                    x, y = world.cube_pose(cube)[0][:2]
+                    pushed[-1] = (cube, (float(x), float(y)))
             for o in observers:
                 o.on_event(ev, ctl.outcome)
             if on_event is not None:
@@ -214,7 +230,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         removed = list(faulty.removed) if faulty is not None else []
         scores += [CubeScore(c.color, (c.placement.x, c.placement.y, cell.cube.edge / 2), last, None, False, None)
                    for c, last in removed]
-        fates = _fates(world, outcome, records, removed, starts, q_capture)
+        fates = _fates(world, outcome, records, removed, starts, q_capture, pushed)
         sim_time = world.time - t_start
         # detection error of the first capture: each detection against the nearest cube of its colour at the start
         det_err: list[float] = []
@@ -240,10 +256,28 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         cubes=tuple(scores), detection_error_mm=tuple(det_err), planning_ms=tuple(1000 * t for t in outcome.planning_s),
         skipped=tuple(outcome.skipped), collisions=tuple(audit.summary), max_velocity_ratio=v_ratio,
         max_acceleration_ratio=a_ratio, events=tuple(outcome.events), lower_bound_best_s=best, fates=tuple(fates), faults=records,
-        deferrals=outcome.deferrals,
+        deferrals=outcome.deferrals, pushes=tuple(_push_yaml(r, t) for r, t in zip(outcome.pushes, pushed, strict=False)),
         stopped=outcome.stopped)
     observers.finish(result, None if keep_rerun is None else lambda o, r: o.kind != "rerun" or keep_rerun(r))
     return result
+
+
+def _push_yaml(rec: Any, truth: tuple[Any, tuple[float, float]]) -> dict[str, Any]:
+    """One push for results.yaml: the loop's account (detected, planned, re-detected) and physics' end."""
+    def xy(v: Sequence[float] | None) -> list[float] | None:
+        return None if v is None else [round(float(c), 4) for c in v]
+
+    return {"color": rec.color, "from": xy(rec.xy), "to_planned": xy(rec.to_planned), "to_measured": xy(rec.to_measured),
+            "to_physics": xy(truth[1]) if truth[0] is not None else None, "direction_deg": round(rec.direction_deg, 1),
+            "distance_mm": round(1000 * rec.distance_m, 1), "duration_s": round(sum(m.duration_s for m in rec.moves), 4)}
+
+
+def _nearest_cube(world: Any, color: str, xy: Sequence[float]) -> Any:
+    """Ground truth (scoring): the world's cube of ``color`` nearest ``xy`` [m] on the table, or ``None``."""
+    mine = [c for c in world.cubes if c.color == color]
+    if not mine:
+        return None
+    return min(mine, key=lambda c: float(np.hypot(*(world.cube_pose(c)[0][:2] - np.asarray(xy)))))
 
 
 def _observers(world: Any, video_path: str | Path | None, rerun_path: str | Path | None, title: str,
@@ -286,11 +320,13 @@ def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_c
 def _fate_yaml(f: CubeFate | None) -> dict[str, Any]:
     if f is None:
         return {}
-    return {"fate": f.fate, "detail": f.detail, "picks": f.picks, "faults": list(f.faults)}
+    return {"fate": f.fate, "summary": f.summary, "detail": f.detail, "picks": f.picks, "deferrals": f.deferrals,
+            "pushes": f.pushes, "faults": list(f.faults)}
 
 
 def _fates(world: Any, outcome: Any, records: Sequence[FaultRecord], removed: Sequence[tuple[Any, Any]],
-           starts: dict[int, np.ndarray], q_capture: np.ndarray) -> list[CubeFate]:
+           starts: dict[int, np.ndarray], q_capture: np.ndarray,
+           pushed: Sequence[tuple[Any, tuple[float, float]]] = ()) -> list[CubeFate]:
     """Each cube's fate (scoring: ground truth joined with the loop's records and the faults), in score order:
     the world's cubes, the sequential scenario's cubes that never appeared, then the cubes that vanished."""
     from wsort.sim.fates import cube_fate
@@ -307,9 +343,10 @@ def _fates(world: Any, outcome: Any, records: Sequence[FaultRecord], removed: Se
         places = [(cube.placement.x, cube.placement.y)] + ([] if start is None else [(float(start[0]), float(start[1]))])
         mine = [r for r in records if r.body == cube.body]
         places += [r.xy for r in mine if r.xy is not None]
-        return cube_fate(cube.color, places, pad, vanished=vanished, picks=picks, skips=outcome.skips,
+        moves = [xy for c, xy in pushed if c is cube]
+        return cube_fate(cube.color, places + moves, pad, vanished=vanished, picks=picks, skips=outcome.skips,
                          losses=outcome.losses, faults=[(r.name, r.detail) for r in mine], stopped=outcome.stopped,
-                         pixel=(float(pixel[0]), float(pixel[1])))
+                         pixel=(float(pixel[0]), float(pixel[1])), deferred=outcome.deferred, pushes=len(moves))
 
     out = [fate(c, cube_on_pad(world, c), False) for c in world.cubes]
     out += [CubeFate("not_seen", "it never appeared (the run ended first)", 0) for _ in world.pending_placements]

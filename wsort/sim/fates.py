@@ -12,8 +12,12 @@ Scoring only (it reads ground truth). Each cube of the run gets one :class:`Cube
   appeared);
 * ``lost`` — anything else: it was handled but did not end on its pad (e.g. dropped outside the view).
 
-A loop record (a pick, a skip, a loss) belongs to a cube when it has the cube's colour and lies within
-:data:`MATCH_RADIUS` of a place the cube has been at: its start, or where a fault left it.
+A loop record (a pick, a skip, a loss, a deferral) belongs to a cube when it has the cube's colour and lies
+within :data:`MATCH_RADIUS` of a place the cube has been at: its start, where a fault or a singulation push
+left it. Pushes are matched by scoring when they are made (the cube pushed is known from physics).
+
+Besides the fate, :attr:`CubeFate.summary` tells the cube's story in a few words: ``sorted``, ``deferred 2
+times then sorted``, ``pushed then sorted``, ``skipped: <reason>``.
 """
 
 from __future__ import annotations
@@ -36,12 +40,27 @@ class CubeFate:
         detail: What happened, in words (the skip reason, the faults and what the loop did about them).
         picks: Pick attempts the loop made at this cube.
         faults: The faults injected on this cube (names).
+        deferrals: How often the loop put its pick behind the others (no path then).
+        pushes: Singulation pushes that moved it.
     """
 
     fate: str
     detail: str
     picks: int
     faults: tuple[str, ...] = ()
+    deferrals: int = 0
+    pushes: int = 0
+
+    @property
+    def summary(self) -> str:
+        """The cube's story: e.g. ``deferred 2 times then sorted``, ``pushed then sorted``, ``skipped: <why>``."""
+        steps = []
+        if self.deferrals:
+            steps.append(f"deferred {self.deferrals} time{'s' if self.deferrals > 1 else ''}")
+        if self.pushes:
+            steps.append("pushed" if self.pushes == 1 else f"pushed {self.pushes} times")
+        end = f"skipped: {self.detail.split('; ')[0]}" if self.fate == "skipped" and self.detail else self.fate
+        return ", ".join(steps) + " then " + end if steps else end
 
 
 def _near(xy: Sequence[float], places: Iterable[Sequence[float]]) -> bool:
@@ -53,7 +72,8 @@ def cube_fate(color: str, places: Sequence[Sequence[float]], pad: str | None, *,
               skips: Sequence[tuple[str, tuple[float, float], str, tuple[float, float]]],
               losses: Sequence[tuple[str, tuple[float, float], str]],
               faults: Sequence[tuple[str, str]], stopped: str | None,
-              pixel: Sequence[float] | None = None) -> CubeFate:
+              pixel: Sequence[float] | None = None, deferred: Sequence[tuple[str, tuple[float, float]]] = (),
+              pushes: int = 0) -> CubeFate:
     """The fate of one cube.
 
     Args:
@@ -68,11 +88,14 @@ def cube_fate(color: str, places: Sequence[Sequence[float]], pad: str | None, *,
         stopped: Why the run stopped early, or ``None``.
         pixel: Where the capture pose's camera saw the cube's top face at the start [px] (a skip detected
             within :data:`MATCH_PIXELS` of it is about this cube, whatever table position a bad calibration gave).
+        deferred: The loop's deferrals: (colour, detected xy).
+        pushes: Singulation pushes that moved this cube (its places include where each left it).
     """
     mine = [p for p in picks if p[0] == color and _near(p[1], places)]
     my_skips = [s for s in skips if s[0] == color and (_near(s[1], places) or (
         pixel is not None and float(np.hypot(s[3][0] - pixel[0], s[3][1] - pixel[1])) <= MATCH_PIXELS))]
     noticed = sorted({w for c, xy, w in losses if c == color and _near(xy, places)})
+    n_deferred = sum(1 for c, xy in deferred if c == color and _near(xy, places))
     names = tuple(n for n, _ in faults)
     parts = [d for _, d in faults]
     if noticed:
@@ -98,7 +121,7 @@ def cube_fate(color: str, places: Sequence[Sequence[float]], pad: str | None, *,
         fate = "not_seen"
     else:
         fate = "lost"
-    return CubeFate(fate, "; ".join(parts), len(mine), names)
+    return CubeFate(fate, "; ".join(parts), len(mine), names, n_deferred, pushes)
 
 
 __all__ = ["MATCH_PIXELS", "MATCH_RADIUS", "CubeFate", "cube_fate"]

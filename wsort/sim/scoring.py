@@ -111,6 +111,7 @@ def _upright(R_cube_to_base: np.ndarray, tol_rad: float = math.radians(5)) -> bo
     return float(np.max(np.abs(R_cube_to_base[2, :]))) >= math.cos(tol_rad)
 
 
+_INTENDED = "the intended push"  # what set the pushed cube moving: not a violation
 PUSH_TOLERANCE = 0.003  # [m] a resting cube displaced further than this was pushed
 REST_SPEED = 0.002  # [m/s] a cube slower than this is at rest
 
@@ -126,6 +127,11 @@ class ContactAudit:
     and a resting cube displaced by more than :data:`PUSH_TOLERANCE` after the arm, the held cube or a cube
     set moving by them touched it (a cube pushed by another cube, knocked off a pad). A cube moved by
     something else (a fault moving it, a cube settling after a release) is not.
+
+    A singulation push (between :meth:`begin_push` and :meth:`end_push`) is the one intended contact besides a
+    grasp: the tool's links may touch the pushed cube (and no other), and that cube may be displaced. Every
+    other rule holds: another link on it, the tool on a second cube, another cube displaced by the pushed
+    one (sliding along a neighbour is allowed as long as the neighbour stays within :data:`PUSH_TOLERANCE`).
     """
 
     def __init__(self, world: SimWorld) -> None:
@@ -135,6 +141,20 @@ class ContactAudit:
         self.steps = 0
         self._rest: dict[int, tuple[float, float, str | None]] = {}  # body -> resting (x, y, pad or None)
         self._pushed_by: dict[int, str] = {}  # body -> what set it moving since it last rested
+        self._push: str | None = None  # the body name of the cube a singulation push may move, while it is under way
+
+    def begin_push(self, body: int) -> None:
+        """A singulation push of the cube ``body`` starts: the tool may touch it and move it."""
+        self._push = self.world.body_name(body)
+
+    @property
+    def pushing(self) -> bool:
+        """A push is under way."""
+        return self._push is not None
+
+    def end_push(self) -> None:
+        """The push is over (the arm is back at the capture pose)."""
+        self._push = None
 
     def __call__(self, *_: object) -> None:
         self.steps += 1
@@ -143,14 +163,18 @@ class ContactAudit:
         for link, other, _force in self.world.robot_contacts():
             if other == "robot":
                 continue
+            if link in self.fingers and other == self._push:
+                by_robot.setdefault(other, _INTENDED)
+                continue
             if link in self.fingers and other.startswith("cube:"):
                 touched_cubes.add(other)
                 continue
             if other.startswith("cube:"):
                 by_robot.setdefault(other, f"the arm's {link}")
             self._add(link, other)
-        if len(touched_cubes) > 1:
-            self._add("fingers", "+".join(sorted(touched_cubes)))
+        pushed = {n for n, who in by_robot.items() if who == _INTENDED}  # the pushed cube, when the tool is on it
+        if len(touched_cubes | pushed) > 1:
+            self._add("fingers", "+".join(sorted(touched_cubes | pushed)))
         self._objects(touched_cubes, by_robot)
 
     def _objects(self, held: set[str], by_robot: dict[str, str]) -> None:
@@ -186,7 +210,7 @@ class ContactAudit:
             if moved <= PUSH_TOLERANCE:
                 continue
             pad = cube_on_pad(w, cube)
-            if rest is not None and pusher is not None:
+            if rest is not None and pusher is not None and pusher != _INTENDED:
                 off = f", off the {rest[2]} pad" if rest[2] is not None and pad != rest[2] else ""
                 self._add(pusher, f"{n} (pushed {1000 * moved:.0f} mm{off})")
             self._rest[cube.body] = (x, y, pad)

@@ -1,6 +1,7 @@
 """The closed sorting loop: an explicit state machine over a :class:`~wsort.cell.interface.CellInterface`.
 
     CAPTURE -> DETECT -> CHOOSE -> PICK -> VERIFY_GRASP -> PLACE -> VERIFY_PLACE -> (PICK | CAPTURE) ... DONE
+                                    PICK -> PUSH -> CAPTURE  (every cube left blocked: :mod:`wsort.sort.singulate`)
 
 The controller decides from what the camera sees (detections mapped to the table by the calibration)
 and from the arm's and gripper's own readings. It never reads the simulator's ground truth; scoring
@@ -30,6 +31,7 @@ from wsort.motion.best_bound import BoundSolver
 from wsort.motion.collision import Obstacle, cube_obstacle
 from wsort.motion.limits import lower_bound
 from wsort.motion.planner import MotionPlanner, Move, PlannerOptions
+from wsort.sort.singulate import PushChoice, Singulator
 from wsort.vision import Detection, VisionConfig, detect
 
 log = logging.getLogger(__name__)
@@ -48,6 +50,7 @@ class State(enum.Enum):
     VERIFY_GRASP = "verify_grasp"
     PLACE = "place"
     VERIFY_PLACE = "verify_place"
+    PUSH = "push"
     DONE = "done"
 
 
@@ -63,6 +66,7 @@ class SortOptions:
         planner: Options of the motion planner.
         command_timeout_s: Real time [s] a cell command may take beyond its own duration before the cell is
             taken for hung: it is stopped and the run ends, reported (``None``: wait for ever).
+        max_pushes: Singulation pushes per run at most (then blocked cubes are skipped).
     """
 
     max_attempts: int = 3
@@ -71,6 +75,31 @@ class SortOptions:
     max_cycles: int = 400
     planner: PlannerOptions | None = None
     command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S
+    max_pushes: int = 6
+
+
+@dataclass
+class PushRecord:
+    """One singulation push, as the loop saw it.
+
+    Attributes:
+        color: The pushed cube's colour.
+        xy: Its detected table position before the push [m].
+        to_planned: Where the stroke was planned to leave it [m].
+        to_measured: Where the next capture saw it [m] (``None`` until then, or when not seen).
+        direction_deg: Push direction in the table plane [deg].
+        distance_m: Planned travel [m].
+        move: The stroke.
+    """
+
+    color: str
+    xy: tuple[float, float]
+    to_planned: tuple[float, float]
+    direction_deg: float
+    distance_m: float
+    to_measured: tuple[float, float] | None = None
+    moves: tuple[Move, ...] = ()
+    stops: tuple[np.ndarray, ...] = ()  # arm q at the pre-push pose, the stroke's end and the capture pose after it
 
 
 @dataclass(frozen=True)
@@ -107,6 +136,8 @@ class SortOutcome:
     last_release_t: float | None = None
     actuations: int = 0
     deferrals: int = 0  # picks put behind the others because no path cleared the neighbours then
+    deferred: list[tuple[str, tuple[float, float]]] = field(default_factory=list)  # each deferral: colour, table xy [m]
+    pushes: list[PushRecord] = field(default_factory=list)
     planning_s: list[float] = field(default_factory=list)
     detections: list[list[Detection]] = field(default_factory=list)
     # what the loop learnt about each cube, for the per-cube fate (its own view: colour, table xy [m], note)
@@ -160,6 +191,7 @@ class SortController:
         self._picked: list[Detection] = []  # cubes taken off the table (they leave the view, as expected)
         self._released: list[tuple[str, float, float, float]] = []  # cubes put on pads: (name, x, y, yaw)
         self._last_release: tuple[float, float, float] | None = None
+        self._singulator = Singulator(cell, lambda: self.planner, self._obstacles)
 
     # ------------------------------------------------------------------ helpers
     def _event(self, state: State, message: str) -> None:
@@ -285,6 +317,49 @@ class SortController:
         self._event(State.VERIFY_PLACE, f"planning at {CAREFUL_ACCEL_SCALE:.0%} of the acceleration limits from now "
                     "on (a held object was lost)")
 
+    def _plan_push(self, blocked: list[Detection]) -> PushChoice | None:
+        """A singulation push among the ``blocked`` cubes (:mod:`wsort.sort.singulate`), or ``None``."""
+        if len(self.outcome.pushes) >= self.options.max_pushes or self.q_capture is None:
+            return None
+        everyone = [*blocked, *(d for d in self._still_there if not any(d is b for b in blocked))]
+        released = self._last_release
+        between = None if released is None else self.planner.released_obstacle(released)
+        push = self._singulator.plan(self.iface.arm_q(), self.q_capture, blocked, everyone,
+                                     [None, *REPLAN_MARGINS], between)
+        if push is None:
+            self._event(State.PUSH, "no push separates the blocked cubes")
+            return None
+        self._take_release()
+        m, d = push.moves, push.target
+        self.outcome.pushes.append(PushRecord(d.color, _xy(d), m.cube_to, math.degrees(m.direction), m.distance))
+        return push
+
+    def _run_push(self, push: PushChoice) -> None:
+        """Push, stop at the stroke's end, go back to the capture pose (the next capture re-detects)."""
+        rec, m = self.outcome.pushes[-1], push.moves
+        self._event(State.PUSH, f"{rec.color} cube at {_fmt(rec.xy)}: push {1000 * rec.distance_m:.0f} mm at "
+                    f"{rec.direction_deg:.0f} deg to {_fmt(rec.to_planned)} ({push.duration_s:.2f} s; frees "
+                    f"{push.frees} of the blocked cubes)")
+        stops = []
+        for move in (m.approach, m.stroke, push.leave):
+            self._run_move(move)
+            stops.append(self.iface.arm_q())
+        self.outcome.stops.extend(stops)
+        rec.moves, rec.stops = (m.approach, m.stroke, push.leave), tuple(stops)
+        self._deferred.clear()  # a push changes the neighbourhood of every blocked cube
+
+    def _measure_push(self, dets: Sequence[Detection]) -> None:
+        """Where the capture after a push sees the pushed cube: the nearest detection of its colour."""
+        if not self.outcome.pushes or self.outcome.pushes[-1].to_measured is not None:
+            return
+        rec = self.outcome.pushes[-1]
+        near = [d for d in dets if d.color == rec.color and d.table_xy is not None]
+        if near:
+            best = min(near, key=lambda d: float(np.hypot(*np.subtract(_xy(d), rec.to_planned))))
+            rec.to_measured = _xy(best)
+            self._event(State.DETECT, f"the pushed {rec.color} cube is at {_fmt(rec.to_measured)} (planned "
+                        f"{_fmt(rec.to_planned)})")
+
     def _margin_mm(self, m: float | None) -> str:
         return f"{1000 * (self.planner.options.inflation if m is None else m):.0f}"
 
@@ -306,6 +381,7 @@ class SortController:
         queue: list[Detection] = []
         seen_last: list[Detection] = []
         target: Detection | None = None
+        push: PushChoice | None = None
         empty = 0
         frame = None
         for _ in range(opts.max_cycles):
@@ -342,6 +418,7 @@ class SortController:
                         self._give_up(state, seen[0], f"lost on the way {opts.max_attempts} times")
                     self._lost_give_up.discard(color)
                 todo = [d for d in inside if not self._skipped(d)]
+                self._measure_push(dets)
                 self._still_there = [d for d in dets if d.table_xy is not None and self._skipped(d)]
                 seen_last = inside
                 self._event(state, f"{len(dets)} cubes seen, {len(todo)} to sort: " +
@@ -370,16 +447,23 @@ class SortController:
                 self._attempts[key] = max(self._attempts.get(key, 0), self._lost_attempts.pop(target.color, 0)) + 1
                 x, y = _xy(target)
                 try:
+                    self._singulator.check_room(target, [*queue, *self._still_there])  # touching: no pick lifts it
                     move = self._plan_pick(iface.arm_q(), target, queue)
                 except PlanningError as exc:
                     self._deferred.add(key)
+                    self._attempts[key] -= 1  # (no pick was made)
                     if any(self._key(d) not in self._deferred for d in queue):  # blocked now: the others first
-                        self._attempts[key] -= 1  # (no pick was made)
                         self.outcome.deferrals += 1
+                        self.outcome.deferred.append((target.color, (x, y)))
                         queue.append(target)
                         self._event(state, f"{target.color} cube at {_fmt(target.table_xy)}: no path now; deferred "
                                     f"until the others are picked ({str(exc)[:80]}...)")
                         continue
+                    push = self._plan_push([target, *queue])  # every cube left is blocked: push one apart
+                    if push is not None:
+                        state = State.PUSH
+                        continue
+                    self._attempts[key] += 1
                     self._give_up(state, target, str(exc))  # nothing left that could change its way
                     self._still_there.append(target)
                     continue
@@ -452,6 +536,10 @@ class SortController:
                 state = State.PICK if queue and still else State.CAPTURE
                 if not still:
                     queue = []
+            elif state is State.PUSH:
+                assert push is not None
+                self._run_push(push)
+                queue, seen_last, state = [], [d for d in seen_last if d is not push.target], State.CAPTURE
             elif state is State.DONE:
                 break
         else:
