@@ -26,6 +26,16 @@ How it is minimised:
   ``D <= d_A + d_B``, else ``min(A + bb(D - d_A), bb(D - d_B) + B)`` (``bb`` is concave in the distance, so the
   optimum of ``bb(t) + bb(D - t)`` over the remaining stretch lies at one of its ends);
 * orders: dynamic programming over grasp candidates for every permutation of up to ``MAX_EXACT`` objects.
+
+Singulation pushes (:mod:`wsort.motion.push`). A run that had to push cubes apart did a task that the cubes as
+placed did not show: when ``pushes`` are given, each is a fixed chain of three stops, as the run made them —
+the pre-push pose, the stroke's end, and the capture configuration, where the camera must see where the
+cube went before it can be picked (no tool actuation: the fingers stay open). The bound does not choose the
+pushes: any other push that would have worked is not considered, so with pushes it is the best bound of the
+task the run performed, not of the task as placed (the bound without them, which relaxes the collisions that
+made the push necessary, is lower still). It is the least over every order of the picks and the pushes in
+which the pushes keep their order and each pushed object is picked after its push, from where the push left
+it (the caller gives that target there).
 """
 
 from __future__ import annotations
@@ -57,6 +67,20 @@ class Target:
     y: float
     yaw: float
     pad: str
+
+
+@dataclass(frozen=True)
+class PushStops:
+    """A singulation push as the bound sees it: fixed stops, and the object it moved.
+
+    Attributes:
+        stops: The arm's configurations [rad] at its stops, in order, shape (k, n): the pre-push pose, the end
+            of the stroke, the capture configuration after it.
+        target: Index (into the bound's targets) of the object it moved: picked only after it.
+    """
+
+    stops: np.ndarray
+    target: int
 
 
 @dataclass(frozen=True)
@@ -160,13 +184,14 @@ class BoundSolver:
         return self._releases[pad]
 
     def best(self, q_start: np.ndarray, targets: Sequence[Target], sequential: bool = False,
-             q_view: np.ndarray | None = None) -> BestBound:
+             q_view: np.ndarray | None = None, pushes: Sequence[PushStops] = ()) -> BestBound:
         """See :func:`best_bound`."""
-        return best_bound(self.planner, q_start, targets, sequential, q_view, self)
+        return best_bound(self.planner, q_start, targets, sequential, q_view, self, pushes)
 
 
 def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Target], sequential: bool = False,
-               q_view: np.ndarray | None = None, solver: BoundSolver | None = None) -> BestBound:
+               q_view: np.ndarray | None = None, solver: BoundSolver | None = None,
+               pushes: Sequence[PushStops] = ()) -> BestBound:
     """The best lower bound of picking every target and releasing it on its pad (see the module docstring).
 
     Args:
@@ -177,6 +202,8 @@ def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Ta
             there between each release and the next grasp.
         q_view: The viewing configuration (default ``q_start``).
         solver: Remembers the pads' release candidates between calls (default: none).
+        pushes: Singulation pushes the run made (see the module docstring; not with ``sequential``). The
+            returned order then numbers them after the targets: push ``k`` is ``len(targets) + k``.
 
     Raises:
         UnreachableError: A target or a pad cannot be reached at all.
@@ -200,6 +227,24 @@ def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Ta
         pair = {(i, j): to_view[i][:, None] + from_view[j][None, :] for i in range(n) for j in range(n) if i != j}
     else:
         pair = {(i, j): stops.via_release(G[i], R[targets[i].pad], G[j]) for i in range(n) for j in range(n) if i != j}
+    if pushes and sequential:
+        raise ValueError("a sequential task has no pushes in its bound")
+    n_items = n + len(pushes)
+    after: dict[int, int] = {}  # item -> the push that must come before it
+    for k, push in enumerate(pushes):
+        P = np.asarray(push.stops, dtype=float)
+        inner = float(sum(np.max(_bb(b - a, stops.v, stops.a)) for a, b in itertools.pairwise(P)))
+        e, x = P[:1], P[-1:]
+        start.append(stops.move(q_start[None, :], e)[0])
+        for i in range(n):
+            pair[(i, n + k)] = stops.via_release(G[i], R[targets[i].pad], e)
+            pair[(n + k, i)] = inner + stops.move(x, G[i])
+        for j, other in enumerate(pushes):
+            if j != k:
+                pair[(n + k, n + j)] = inner + stops.move(x, np.asarray(other.stops, dtype=float)[:1])
+        after[push.target] = n + k
+        if k:
+            after[n + k] = n + k - 1
 
     def chain(order: Sequence[int]) -> float:
         cost = start[order[0]]
@@ -207,16 +252,21 @@ def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Ta
             cost = np.min(cost[:, None] + pair[(i, j)], axis=0)
         return float(np.min(cost + last[order[-1]]))
 
-    exact = n <= MAX_EXACT
+    def allowed(order: Sequence[int]) -> bool:
+        at = {item: pos for pos, item in enumerate(order)}
+        return order[-1] < n and all(at[b] < at[a] for a, b in after.items())
+
+    exact = n_items <= MAX_EXACT
     if sequential:  # the objects appear one at a time, in their order
         order: tuple[int, ...] = tuple(range(n))
         exact = True
     elif exact:
-        order = min(itertools.permutations(range(n)), key=chain)
+        order = min((o for o in itertools.permutations(range(n_items)) if allowed(o)), key=chain)
     else:  # greedy by the cheapest next grasp, then its chain's bound (an estimate, no longer a bound)
-        left, seq, cost = set(range(n)), [], None
+        left, seq, cost = set(range(n_items)), [], None
         while left:
-            nxt = min(left, key=lambda j: float(np.min(start[j])) if cost is None else float(
+            ready = [j for j in left if after.get(j) not in left and (j < n or len(left) > 1)]
+            nxt = min(ready, key=lambda j: float(np.min(start[j])) if cost is None else float(
                 np.min(cost[:, None] + pair[(seq[-1], j)])))
             cost = start[nxt] if cost is None else np.min(cost[:, None] + pair[(seq[-1], nxt)], axis=0)
             seq.append(nxt)
@@ -226,4 +276,5 @@ def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Ta
     return BestBound(motion + 2 * n * act, motion, tuple(order), exact)
 
 
-__all__ = ["MAX_EXACT", "RELEASE_GRID", "BestBound", "BoundSolver", "Target", "best_bound", "release_candidates"]
+__all__ = ["MAX_EXACT", "RELEASE_GRID", "BestBound", "BoundSolver", "PushStops", "Target", "best_bound",
+           "release_candidates"]

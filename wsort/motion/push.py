@@ -11,7 +11,8 @@ the table plane). It is two moves, each between two stops of the arm:
   long along ``d``: IK waypoints every ``PUSH_STEP`` joined by small blends, checked by forward kinematics to
   stay within ``PUSH_LINE_TOL`` of the line, collision-checked against everything but the pushed cube (which
   moves with the pusher: where it sweeps is the caller's check, :mod:`wsort.sort.singulate`), and timed by
-  TOPP-RA at the same joint speed and acceleration limits as every other move.
+  TOPP-RA at the same joint speed limits as every other move and ``PUSH_ACCEL_SCALE`` of the acceleration
+  limits (the contact shakes the wrist).
 
 The pusher, per tool (:func:`pusher_of`):
 
@@ -50,6 +51,10 @@ PUSH_STEP = 0.004  # [m] tool travel between IK waypoints of a stroke (a joint-s
 PUSH_LINE_TOL = 0.001  # [m] largest deviation of the tool from the stroke's straight line (checked by FK)
 PUSH_CHECK_POINTS = 40  # FK samples of a stroke when checking that it is straight
 PUSH_CUP_HEIGHT = 0.004  # [m] a suction cup's rim above the table while it pushes
+PUSH_ACCEL_SCALE = 0.5  # share of the acceleration limits a stroke is timed with: the finger-cube contact shakes the
+# position-controlled wrist (as while carrying, CARRY_WRIST_ACCEL_SCALE); timed at the limits, the measured wrist
+# rotation reached 1.2x its acceleration limit during an L scene's push. A gentler stroke also leaves the cube
+# where it was planned to go (it slides on less after the pusher stops)
 PUSHED_SHRINK = 0.002  # [m] per side: the pushed cube as the move leaving it models it (a finger rests on its face)
 
 
@@ -191,7 +196,7 @@ def plan_stroke(planner: MotionPlanner, q_start: np.ndarray, x: float, y: float,
     check = CollisionScene(planner.arm, obstacles).check_path(path, path.length)
     if not check.free:
         raise PlanningError(f"{name}: {check.contact}")
-    traj = time_geometric_path(path, planner.vmax, planner.amax, planner.rate_hz)
+    traj = time_geometric_path(path, planner.vmax, PUSH_ACCEL_SCALE * planner.amax, planner.rate_hz)
     T1 = kin.T_tool_to_base(Wm[-1])
     return Move(name=name, trajectory=traj, duration_s=traj.duration,
                 lower_bound_s=lower_bound(q_start, Wm[-1], planner.vmax, planner.amax),

@@ -191,6 +191,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         world.tool.reset()
         t_start = world.time
         starts = {id(c): world.cube_pose(c)[0] for c in world.cubes}
+        yaws: dict[int, float] = {}  # per pushed cube: its yaw after the last push (ground truth)
         first_capture: list[Any] = []
 
         pushed: list[tuple[Any, tuple[float, float]]] = []  # per push: the cube pushed (ground truth), where it ended
@@ -210,7 +211,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
                 audit.end_push()
                 cube = pushed[-1][0]
                 if cube is not None:
-                    x, y = world.cube_pose(cube)[0][:2]
+                    (x, y, _), yaws[id(cube)] = world.cube_pose(cube)
                     pushed[-1] = (cube, (float(x), float(y)))
             for o in observers:
                 o.on_event(ev, ctl.outcome)
@@ -246,7 +247,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             on_log(sim.robot.log)
         v_ratio, a_ratio = _limit_ratios(sim.robot.log, cell)
     lb = ctl.lower_bound_s()
-    best = task_best_bound(cell, scn, seed, cubes, q_capture)
+    best = task_best_bound(cell, scn, seed, cubes, q_capture, _push_stops(outcome.pushes, pushed, starts, yaws))
     picks = len(outcome.picks)
     result = SortResult(
         scenario=scenario, seed=seed, lighting=lighting, success=bool(scores) and all(c.sorted for c in scores),
@@ -300,21 +301,50 @@ def _observers(world: Any, video_path: str | Path | None, rerun_path: str | Path
     return out
 
 
-def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_capture: np.ndarray) -> float:
+def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_capture: np.ndarray,
+                    pushes: Sequence[tuple[np.ndarray, tuple[float, float], tuple[float, float], float]] = ()) -> float:
     """The best lower bound [s] of a scenario's task (:mod:`wsort.motion.best_bound`) at the cell's competition
     limits, from the cubes where the scenario puts them (ground truth: scoring only); ``nan`` when some cube
-    or pad cannot be reached at all."""
+    or pad cannot be reached at all.
+
+    Args:
+        pushes: The run's singulation pushes, each (its stops [rad] (k, n), the pushed cube's start (x, y) [m],
+            where physics had it after the push (x, y) [m], its yaw then [rad]): the bound then includes their
+            stops, and the pushed cube is picked after its push, from there (see :mod:`wsort.motion.best_bound`).
+    """
     from wsort.errors import UnreachableError
-    from wsort.motion.best_bound import Target, best_bound
+    from wsort.motion.best_bound import PushStops, Target, best_bound
     from wsort.motion.planner import MotionPlanner
     from wsort.sim.scenarios import placements
 
     targets = [Target(pl.x, pl.y, pl.yaw, pl.color) for pl in placements(cell, scenario, seed, cubes)
                if pl.color in cell.pads]
+    stops = []
+    for q_stops, start, end, yaw in pushes:
+        if not targets:
+            break
+        i = min(range(len(targets)), key=lambda k: math.hypot(targets[k].x - start[0], targets[k].y - start[1]))
+        targets[i] = Target(end[0], end[1], yaw, targets[i].pad)
+        stops.append(PushStops(np.asarray(q_stops), i))
     try:
-        return best_bound(MotionPlanner(cell), q_capture, targets, sequential=scenario.mode == "sequential").seconds
+        return best_bound(MotionPlanner(cell), q_capture, targets, sequential=scenario.mode == "sequential",
+                          pushes=stops).seconds
     except UnreachableError:
         return math.nan
+
+
+def _push_stops(records: Sequence[Any], pushed: Sequence[tuple[Any, tuple[float, float]]],
+                starts: dict[int, np.ndarray], yaws: dict[int, float]
+                ) -> list[tuple[np.ndarray, tuple[float, float], tuple[float, float], float]]:
+    """The pushes made, for :func:`task_best_bound`: stops, the pushed cube's start, its end and yaw (physics).
+    A push the run did not finish (no stops, or not seen from the capture pose after it) is left out."""
+    out = []
+    for rec, (cube, end) in zip(records, pushed, strict=False):
+        if cube is None or len(rec.stops) < 3 or id(cube) not in yaws:
+            continue
+        x0, y0 = starts[id(cube)][:2]
+        out.append((np.array(rec.stops), (float(x0), float(y0)), end, yaws[id(cube)]))
+    return out
 
 
 def _fate_yaml(f: CubeFate | None) -> dict[str, Any]:

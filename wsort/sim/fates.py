@@ -28,6 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 
 MATCH_RADIUS = 0.02  # [m] a loop record this close to a place the cube has been (same colour) is about it
+DEFER_MATCH_RADIUS = 0.01  # [m] a deferral this close (same colour) is about the cube: less than half the least
+# distance of two cube centres (an edge), so two touching cubes of one colour are told apart
 MATCH_PIXELS = 8.0  # [px] a skipped detection this close to the cube's start in the capture image is about it
 
 
@@ -63,8 +65,8 @@ class CubeFate:
         return ", ".join(steps) + " then " + end if steps else end
 
 
-def _near(xy: Sequence[float], places: Iterable[Sequence[float]]) -> bool:
-    return any(float(np.hypot(xy[0] - p[0], xy[1] - p[1])) <= MATCH_RADIUS for p in places)
+def _near(xy: Sequence[float], places: Iterable[Sequence[float]], radius: float = MATCH_RADIUS) -> bool:
+    return any(float(np.hypot(xy[0] - p[0], xy[1] - p[1])) <= radius for p in places)
 
 
 def cube_fate(color: str, places: Sequence[Sequence[float]], pad: str | None, *, vanished: bool,
@@ -95,7 +97,7 @@ def cube_fate(color: str, places: Sequence[Sequence[float]], pad: str | None, *,
     my_skips = [s for s in skips if s[0] == color and (_near(s[1], places) or (
         pixel is not None and float(np.hypot(s[3][0] - pixel[0], s[3][1] - pixel[1])) <= MATCH_PIXELS))]
     noticed = sorted({w for c, xy, w in losses if c == color and _near(xy, places)})
-    n_deferred = sum(1 for c, xy in deferred if c == color and _near(xy, places))
+    n_deferred = sum(1 for c, xy in deferred if c == color and _near(xy, places, DEFER_MATCH_RADIUS))
     names = tuple(n for n, _ in faults)
     parts = [d for _, d in faults]
     if noticed:

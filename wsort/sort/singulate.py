@@ -54,6 +54,8 @@ SWEEP_SLACK = 0.0005  # [m] numerical slack of that check
 SWEEP_STEP = 0.001  # [m] the sweep is checked every this much travel
 GRASP_CHECK_MARGIN = 0.005  # [m] inflation of the other cubes when checking that a grasp goal is free at the end
 TRIED_RADIUS = 0.005  # [m] a cube detected this close to where a push of its colour started is the same cube
+LEAVE_ACCEL_SCALE = 0.9  # share of the acceleration limits the move leaving a pushed cube is planned with: its start
+# lifts the finger along the cube's face, and that contact shook the wrist to 1.07x its limit at full acceleration
 PLANS_PER_PUSH = 8  # (cube, direction) choices planned at most before singulation gives up
 
 
@@ -132,6 +134,15 @@ class Singulator:
         self.obstacles = obstacles
         self.edge = cell.cube.edge
         self._tried: list[tuple[str, tuple[float, float], float]] = []  # pushes planned: colour, table xy, direction
+        self._gentle: tuple[MotionPlanner, MotionPlanner] | None = None  # (the loop's planner, its gentler copy)
+
+    def _leave_planner(self, planner: MotionPlanner) -> MotionPlanner:
+        """The loop's planner at :data:`LEAVE_ACCEL_SCALE` of its acceleration limits (made once per planner)."""
+        if self._gentle is None or self._gentle[0] is not planner:
+            o = planner.options
+            self._gentle = (planner, MotionPlanner(planner.cell, dataclasses.replace(
+                o, acceleration_scale=o.acceleration_scale * LEAVE_ACCEL_SCALE)))
+        return self._gentle[1]
 
     def _was_tried(self, d: Detection, phi: float) -> bool:
         """The same push (a cube of this colour within :data:`TRIED_RADIUS`, the same direction) was made before:
@@ -241,7 +252,7 @@ class Singulator:
                 for lateral in LATERAL_OFFSETS:
                     try:
                         moves = plan_push(planner, q, d.table_xy, yaw, phi, s, obstacles, obstacles, lateral, between)
-                        leave = planner.plan_to(moves.stroke.trajectory.end, q_view, obstacles, name="push: to capture",
+                        leave = self._leave_planner(planner).plan_to(moves.stroke.trajectory.end, q_view, obstacles, name="push: to capture",
                                                 between=pushed_obstacle(planner, moves.cube_to, yaw))
                     except (PlanningError, UnreachableError) as exc:
                         log.debug("push of %s at %.0f deg, %.0f mm, offset %.0f mm: %s", d.color, math.degrees(phi),
