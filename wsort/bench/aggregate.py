@@ -80,6 +80,10 @@ class Aggregate:
         planning_ms_per_pick: Planning time per pick [ms] (wall clock).
         wall_time_s: Wall time per trial [s].
         real_time_factor: Simulated per wall-clock seconds, per trial.
+        cubes: Cubes in the trials, and ``sorted``: those on the pad of their colour at the end.
+        deferrals: Picks put behind the others, over every trial.
+        pushes: Singulation pushes, over every trial.
+        fates_complete: Trials whose fate list has one entry per cube (crashed trials have none).
     """
 
     scenario: str
@@ -97,6 +101,11 @@ class Aggregate:
     planning_ms_per_pick: Stats
     wall_time_s: Stats
     real_time_factor: Stats
+    cubes: int = 0
+    sorted: int = 0
+    deferrals: int = 0
+    pushes: int = 0
+    fates_complete: int = 0
 
     @property
     def success_rate(self) -> float:
@@ -117,13 +126,18 @@ class Aggregate:
             detection_error_max_mm=max(det) if det else math.nan,
             planning_ms_per_pick=Stats.of([r.planning_ms_per_pick for r in results if r.error is None]),
             wall_time_s=Stats.of([r.wall_time_s for r in results]),
-            real_time_factor=Stats.of([r.real_time_factor for r in results if r.error is None]))
+            real_time_factor=Stats.of([r.real_time_factor for r in results if r.error is None]),
+            cubes=sum(r.cube_count for r in results), sorted=sum(r.sorted_count for r in results),
+            deferrals=sum(r.deferrals for r in results), pushes=sum(r.pushes for r in results),
+            fates_complete=sum(r.cube_count > 0 and len(r.fates) == r.cube_count for r in results))
 
     def to_yaml(self) -> dict[str, Any]:
         """Plain data: deterministic figures, then the wall-clock ones under ``wall``."""
         return {
             "scenario": self.scenario, "planner": self.planner, "count": self.count, "failures": self.failures,
             "errors": self.errors, "success_rate": rounded(self.success_rate, 4),
+            "cubes": self.cubes, "sorted": self.sorted, "deferrals": self.deferrals, "pushes": self.pushes,
+            "fates_complete": self.fates_complete,
             "task_time_s": self.task_time_s.to_yaml(), "ratio": self.ratio.to_yaml(),
             "lower_bound_s": {"mean": rounded(self.lower_bound_s.mean, 4)},
             "ratio_best": self.ratio_best.to_yaml(),

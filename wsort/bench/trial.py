@@ -91,6 +91,10 @@ class TrialResult:
         max_velocity_ratio: Worst measured |qd| / vmax over the joint log.
         max_acceleration_ratio: Worst measured |qdd| / amax over the joint log.
         error: ``"ExceptionType: message"`` if the trial crashed, else ``None``.
+        deferrals: Picks the loop put behind the others (no path then).
+        pushes: Singulation pushes the loop made.
+        fates: Per cube, its story (:attr:`~wsort.sim.fates.CubeFate.summary`: ``sorted``, ``pushed then
+            sorted``, ``skipped: <why>``, ...), one per cube of the scene.
         wall_time_s: Real time of the trial [s] (wall clock).
         planning_ms: Planning time of every move [ms] (wall clock).
         worker_pid: Process that ran the trial.
@@ -115,6 +119,9 @@ class TrialResult:
     max_velocity_ratio: float = 0.0  # 0 when the trial kept no joint log (synthetic)
     max_acceleration_ratio: float = 0.0
     error: str | None = None
+    deferrals: int = 0
+    pushes: int = 0
+    fates: tuple[str, ...] = ()
     wall_time_s: float = field(default=0.0, compare=False)
     planning_ms: tuple[float, ...] = field(default=(), compare=False)
     worker_pid: int = field(default=0, compare=False)
@@ -171,7 +178,8 @@ class TrialResult:
                    retries=res.retries, detection_error_mm=tuple(float(e) for e in res.detection_error_mm),
                    sim_time_s=float(res.sim_time_s), skipped=tuple(res.skipped), collisions=tuple(res.collisions),
                    max_velocity_ratio=float(res.max_velocity_ratio),
-                   max_acceleration_ratio=float(res.max_acceleration_ratio), wall_time_s=float(res.wall_time_s),
+                   max_acceleration_ratio=float(res.max_acceleration_ratio), deferrals=res.deferrals,
+                   pushes=len(res.pushes), fates=tuple(f.summary for f in res.fates), wall_time_s=float(res.wall_time_s),
                    planning_ms=tuple(float(t) for t in res.planning_ms))
 
     def to_yaml(self) -> dict[str, Any]:
@@ -186,6 +194,7 @@ class TrialResult:
             "sim_time_s": rounded(self.sim_time_s, 4), "skipped": list(self.skipped),
             "collisions": list(self.collisions), "max_velocity_ratio": rounded(self.max_velocity_ratio, 4),
             "max_acceleration_ratio": rounded(self.max_acceleration_ratio, 4), "error": self.error,
+            "deferrals": self.deferrals, "pushes": self.pushes, "fates": list(self.fates),
             "wall": {"wall_time_s": rounded(self.wall_time_s, 3), "real_time_factor": rounded(self.real_time_factor, 3),
                      "planning_ms_per_pick": rounded(self.planning_ms_per_pick, 2),
                      "planning_ms_max": rounded(max(self.planning_ms), 2) if self.planning_ms else None},
