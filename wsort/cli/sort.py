@@ -44,6 +44,7 @@ def sort(
     bag: Annotated[Path | None, typer.Option("--bag", help="Write the executed motion as a ROS 2 bag folder.")] = None,
     fault: Annotated[str | None, typer.Option("--fault", help="Inject faults NAME[,NAME]: slip, bump, light, noise, occlude, missing, hang (see README).")] = None,
     command_timeout: Annotated[float, typer.Option("--command-timeout", min=0.1, max=86400.0, help="Real time [s] a cell command may take (plus 10x its own duration) before the cell is taken for hung.")] = 120.0,
+    max_pushes: Annotated[int, typer.Option("--max-pushes", min=0, max=100, help="Singulation pushes per run at most: when every cube left is blocked (touching, or too close for the fingers), push one apart (0: never push; blocked cubes are skipped).")] = 6,  # wsort.sort.controller.DEFAULT_MAX_PUSHES
     cell_file: CellFile = None,
     robot: Robot = None,
 ) -> None:
@@ -98,7 +99,7 @@ def sort(
             res = run_sort(cell, n, seed=seed, cubes=cubes, lighting=lighting, vision_path=vision, calibration_path=calib,
                            planner=opts, log_path=log_path, video_path=video_path, on_event=on_event,
                            wrap_cell=_recording(recorders) if any(ros_paths) else None, rerun_path=rerun_path,
-                           faults=faults, command_timeout_s=command_timeout)
+                           faults=faults, command_timeout_s=command_timeout, max_pushes=max_pushes)
         results.append(res)
         if recorders:
             from wsort.ros import export_program, run_metadata
@@ -171,17 +172,23 @@ class _Status:
 def _summary(res: Any, planner: str) -> None:
     t = Table(title=f"{res.scenario} (seed {res.seed}, {res.lighting} light, {planner}): "
                     f"{'[green]all sorted[/]' if res.success else '[red]NOT all sorted[/]'}")
-    for col in ("colour", "start (x, y) \\[m]", "final (x, y) \\[m]", "pad", "sorted"):
+    for col in ("colour", "start (x, y) \\[m]", "final (x, y) \\[m]", "pad", "sorted", "fate"):
         t.add_column(col, justify="right")
-    for c in res.cubes:
+    stories = [f.summary for f in res.fates]
+    for i, c in enumerate(res.cubes):
         t.add_row(c.color, f"({c.start[0]:.3f}, {c.start[1]:.3f})", f"({c.final[0]:.3f}, {c.final[1]:.3f})",
-                  c.pad or "-", "yes" if c.sorted else "[red]no[/]")
+                  c.pad or "-", "yes" if c.sorted else "[red]no[/]", stories[i][:40] if i < len(stories) else "")
     console.print(t)
     console.print(f"task time [bold]{res.task_time_s:.2f} s[/], [bold]{res.ratio_best:.3f}[/] x the best bound "
                   f"{res.lower_bound_best_s:.2f} s ({res.ratio:.3f} x {res.lower_bound_s:.2f} s, the bound of its own "
                   f"stops), {res.picks} picks, {res.retries} retries, wall time {res.wall_time_s:.2f} s")
     for s in res.skipped:
         console.print(f"[yellow]skipped:[/] {s}")
+    for p in res.pushes:
+        seen = "not seen after it" if p["to_measured"] is None else f"seen at ({p['to_measured'][0]:.3f}, {p['to_measured'][1]:.3f})"
+        console.print(f"[cyan]pushed[/] the {p['color']} cube at ({p['from'][0]:.3f}, {p['from'][1]:.3f}) "
+                      f"{p['distance_mm']:.0f} mm at {p['direction_deg']:.0f} deg to ({p['to_planned'][0]:.3f}, "
+                      f"{p['to_planned'][1]:.3f}), {seen}", highlight=False)
     for r in res.faults:
         console.print(f"[magenta]fault {r.name}[/] at t={r.t:.2f} s: {r.detail}", highlight=False)
     if res.stopped:

@@ -18,7 +18,7 @@ from wsort.sim.fates import CubeFate
 from wsort.sim.faults import FaultRecord
 from wsort.sim.observer import RunObservers
 from wsort.sim.scoring import ContactAudit, CubeScore
-from wsort.sort.controller import DEFAULT_COMMAND_TIMEOUT_S
+from wsort.sort.controller import DEFAULT_COMMAND_TIMEOUT_S, DEFAULT_MAX_PUSHES
 
 
 @dataclass(frozen=True)
@@ -127,7 +127,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
              vision: Any = None, calibration: Any = None, on_log: Callable[[Any], None] | None = None,
              wrap_cell: Callable[[Any], Any] | None = None, rerun_path: str | Path | None = None,
              keep_rerun: Callable[[SortResult], bool] | None = None, faults: str | Sequence[str] | None = None,
-             command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S) -> SortResult:
+             command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S, max_pushes: int = DEFAULT_MAX_PUSHES
+             ) -> SortResult:
     """Populate the cell with a scenario, run the sorting loop to the end and score it from physics.
 
     Args:
@@ -149,6 +150,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         faults: Faults to inject (``"slip,bump"`` or names, :data:`wsort.sim.faults.FAULTS`): the loop drives a
             :class:`~wsort.sim.faults.FaultyCell` around the simulated cell.
         command_timeout_s: Real time [s] a cell command may take before the loop stops the cell (``None``: none).
+        max_pushes: Singulation pushes the loop may make (0: none; blocked cubes are then skipped).
 
     Raises:
         InputError: An unknown fault name.
@@ -223,7 +225,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             iface = ObservedCell(iface, observers)
         if wrap_cell is not None:
             iface = wrap_cell(iface)
-        ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner, command_timeout_s=command_timeout_s),
+        ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner, command_timeout_s=command_timeout_s,
+                                                                   max_pushes=max_pushes),
                              on_state=event_hook)
         outcome = ctl.run()  # on an exception, the observers end (fail or abort) as the with block exits
         scores = score(world)

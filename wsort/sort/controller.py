@@ -39,6 +39,7 @@ log = logging.getLogger(__name__)
 SAME_CUBE_TOL = 0.015  # [m] two detections of one colour closer than this are the same cube
 CAREFUL_ACCEL_SCALE = 0.5  # share of the acceleration limits planned after a held object was lost on the way
 REPLAN_MARGINS = (0.005, 0.003)  # [m] smaller inflations of neighbour cubes tried when no pick path is found
+DEFAULT_MAX_PUSHES = 6  # singulation pushes per run at most (then blocked cubes are skipped)
 DEFAULT_COMMAND_TIMEOUT_S = 120.0  # [s] real time: a loaded 2-core host runs physics at ~1/3 of real time at worst
 
 
@@ -75,7 +76,7 @@ class SortOptions:
     max_cycles: int = 400
     planner: PlannerOptions | None = None
     command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S
-    max_pushes: int = 6
+    max_pushes: int = DEFAULT_MAX_PUSHES
 
 
 @dataclass

@@ -56,6 +56,8 @@ GRASP_CHECK_MARGIN = 0.005  # [m] inflation of the other cubes when checking tha
 TRIED_RADIUS = 0.005  # [m] a cube detected this close to where a push of its colour started is the same cube
 LEAVE_ACCEL_SCALE = 0.9  # share of the acceleration limits the move leaving a pushed cube is planned with: its start
 # lifts the finger along the cube's face, and that contact shook the wrist to 1.07x its limit at full acceleration
+LEAVE_STRAIGHT = 0.022  # [m] straight vertical lift off a pushed cube: the pusher rests on its face, and a transfer
+# that turns while the finger is still beside the face (8 mm of retreat) shook the wrist to 1.17x its limit
 PLANS_PER_PUSH = 8  # (cube, direction) choices planned at most before singulation gives up
 
 
@@ -137,11 +139,13 @@ class Singulator:
         self._gentle: tuple[MotionPlanner, MotionPlanner] | None = None  # (the loop's planner, its gentler copy)
 
     def _leave_planner(self, planner: MotionPlanner) -> MotionPlanner:
-        """The loop's planner at :data:`LEAVE_ACCEL_SCALE` of its acceleration limits (made once per planner)."""
+        """The loop's planner at :data:`LEAVE_ACCEL_SCALE` of its acceleration limits, lifting
+        :data:`LEAVE_STRAIGHT` straight up first (made once per planner)."""
         if self._gentle is None or self._gentle[0] is not planner:
             o = planner.options
             self._gentle = (planner, MotionPlanner(planner.cell, dataclasses.replace(
-                o, acceleration_scale=o.acceleration_scale * LEAVE_ACCEL_SCALE)))
+                o, acceleration_scale=o.acceleration_scale * LEAVE_ACCEL_SCALE,
+                retreat_straight=max(o.retreat_straight, LEAVE_STRAIGHT))))
         return self._gentle[1]
 
     def _was_tried(self, d: Detection, phi: float) -> bool:
