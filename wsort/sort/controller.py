@@ -17,7 +17,6 @@ import itertools
 import logging
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -30,7 +29,16 @@ from wsort.motion import constants as K
 from wsort.motion.best_bound import BoundSolver
 from wsort.motion.collision import Obstacle, cube_obstacle
 from wsort.motion.limits import lower_bound
-from wsort.motion.planner import MotionPlanner, Move, PlannerOptions
+from wsort.motion.planner import MotionPlanner, Move
+from wsort.sort.outcome import (
+    DEFAULT_COMMAND_TIMEOUT_S,
+    DEFAULT_MAX_PUSHES,
+    Event,
+    PickRecord,
+    PushRecord,
+    SortOptions,
+    SortOutcome,
+)
 from wsort.sort.singulate import PushChoice, Singulator
 from wsort.vision import Detection, VisionConfig, detect
 
@@ -39,8 +47,6 @@ log = logging.getLogger(__name__)
 SAME_CUBE_TOL = 0.015  # [m] two detections of one colour closer than this are the same cube
 CAREFUL_ACCEL_SCALE = 0.5  # share of the acceleration limits planned after a held object was lost on the way
 REPLAN_MARGINS = (0.005, 0.003)  # [m] smaller inflations of neighbour cubes tried when no pick path is found
-DEFAULT_MAX_PUSHES = 6  # singulation pushes per run at most (then blocked cubes are skipped)
-DEFAULT_COMMAND_TIMEOUT_S = 120.0  # [s] real time: a loaded 2-core host runs physics at ~1/3 of real time at worst
 
 
 class State(enum.Enum):
@@ -53,106 +59,6 @@ class State(enum.Enum):
     VERIFY_PLACE = "verify_place"
     PUSH = "push"
     DONE = "done"
-
-
-@dataclass(frozen=True)
-class SortOptions:
-    """Options of the sorting loop.
-
-    Attributes:
-        max_attempts: Grasp attempts per cube before it is skipped.
-        empty_captures: Consecutive empty captures that end the run.
-        empty_wait_s: Simulated wait between empty captures [s].
-        max_cycles: Bound on state transitions (a safety net against a loop that never ends).
-        planner: Options of the motion planner.
-        command_timeout_s: Real time [s] a cell command may take beyond its own duration before the cell is
-            taken for hung: it is stopped and the run ends, reported (``None``: wait for ever).
-        max_pushes: Singulation pushes per run at most (then blocked cubes are skipped).
-    """
-
-    max_attempts: int = 3
-    empty_captures: int = 2
-    empty_wait_s: float = 0.2
-    max_cycles: int = 400
-    planner: PlannerOptions | None = None
-    command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S
-    max_pushes: int = DEFAULT_MAX_PUSHES
-
-
-@dataclass
-class PushRecord:
-    """One singulation push, as the loop saw it.
-
-    Attributes:
-        color: The pushed cube's colour.
-        xy: Its detected table position before the push [m].
-        to_planned: Where the stroke was planned to leave it [m].
-        to_measured: Where the next capture saw it [m] (``None`` until then, or when not seen).
-        direction_deg: Push direction in the table plane [deg].
-        distance_m: Planned travel [m].
-        move: The stroke.
-    """
-
-    color: str
-    xy: tuple[float, float]
-    to_planned: tuple[float, float]
-    direction_deg: float
-    distance_m: float
-    to_measured: tuple[float, float] | None = None
-    moves: tuple[Move, ...] = ()
-    stops: tuple[np.ndarray, ...] = ()  # arm q at the pre-push pose, the stroke's end and the capture pose after it
-
-
-@dataclass(frozen=True)
-class Event:
-    """One state-machine step, as logged."""
-
-    t: float  # cell time [s]
-    state: str
-    message: str
-
-
-@dataclass
-class PickRecord:
-    color: str
-    xy: tuple[float, float]  # detected table position [m]
-    yaw_deg: float
-    attempt: int
-    held: bool
-    placed: bool
-    pick_move: Move | None = None
-    place_move: Move | None = None
-
-
-@dataclass
-class SortOutcome:
-    """What the controller did (its own view; scoring adds what physics says)."""
-
-    events: list[Event] = field(default_factory=list)
-    picks: list[PickRecord] = field(default_factory=list)
-    moves: list[Move] = field(default_factory=list)
-    skipped: list[str] = field(default_factory=list)
-    stops: list[np.ndarray] = field(default_factory=list)  # arm q at every gripper stop, from the first motion
-    first_motion_t: float | None = None
-    last_release_t: float | None = None
-    actuations: int = 0
-    deferrals: int = 0  # picks put behind the others because no path cleared the neighbours then
-    deferred: list[tuple[str, tuple[float, float]]] = field(default_factory=list)  # each deferral: colour, table xy [m]
-    pushes: list[PushRecord] = field(default_factory=list)
-    planning_s: list[float] = field(default_factory=list)
-    detections: list[list[Detection]] = field(default_factory=list)
-    # what the loop learnt about each cube, for the per-cube fate (its own view: colour, table xy [m], note)
-    skips: list[tuple[str, tuple[float, float], str, tuple[float, float]]] = field(default_factory=list)  # + pixel
-    losses: list[tuple[str, tuple[float, float], str]] = field(default_factory=list)
-    stopped: str | None = None  # why the run ended early (the cell stopped or timed out), else None
-    span_stops: int | None = None  # len(stops) at the last release: the lower bound's span ends there
-    span_actuations: int | None = None  # actuations at the last release
-
-    @property
-    def task_time_s(self) -> float:
-        if self.first_motion_t is None or self.last_release_t is None:
-            return 0.0
-        return self.last_release_t - self.first_motion_t
 
 
 class SortController:
@@ -578,3 +484,6 @@ def _same(a: Detection, b: Detection) -> bool:
 def _fmt(xy: Sequence[float] | None) -> str:
     return "(?)" if xy is None else f"({xy[0]:.3f}, {xy[1]:.3f})"
 
+
+__all__ = ["CAREFUL_ACCEL_SCALE", "DEFAULT_COMMAND_TIMEOUT_S", "DEFAULT_MAX_PUSHES", "REPLAN_MARGINS", "SAME_CUBE_TOL",
+           "Event", "PickRecord", "PushRecord", "SortController", "SortOptions", "SortOutcome", "State"]
