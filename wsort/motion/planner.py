@@ -322,7 +322,7 @@ class MotionPlanner:
         q_start = np.asarray(q_start, dtype=float)
         name = f"pick ({x:.3f}, {y:.3f}) yaw {math.degrees(yaw):.0f} deg"
         obstacles = self.obstacles() if obstacles is None else list(obstacles)
-        target = self._lowered(cube_obstacle("target cube", x, y, yaw, self.cell.cube.edge, -K.TARGET_SHRINK))
+        target = self.target_obstacle(x, y, yaw)
         if released is not None:
             obstacles.append(self.released_obstacle(released))
         scene = CollisionScene(self.arm, obstacles, None, target)
@@ -444,6 +444,11 @@ class MotionPlanner:
         move = self._plan_best(name, q_start, [cand], scene, None, None, float(Tg[2, 3]), straight_end=None,
                                straight_start=self.options.retreat_straight if near else None)
         return self._finish(move, t0, None)
+
+    def target_obstacle(self, x: float, y: float, yaw: float) -> Obstacle:
+        """The cube to pick at (x, y) [m] with ``yaw`` [rad] as a pick models it: shrunk by ``TARGET_SHRINK`` (the
+        open fingers straddle it), its top lowered by the tool's press into it (:meth:`_lowered`)."""
+        return self._lowered(cube_obstacle("target cube", x, y, yaw, self.cell.cube.edge, -K.TARGET_SHRINK))
 
     def released_obstacle(self, released: tuple[float, float, float]) -> Obstacle:
         """The cube just released between the open fingers: grown sideways by ``RELEASED_MARGIN`` (it may

@@ -22,8 +22,12 @@ The pusher, per tool (:func:`pusher_of`):
   the tool as it is. The tool frame is then ``open_gap / 2`` ahead of the contact face, at the grasp height
   (the pad spans the cube's face from 3.5 mm above the table up: a flat pusher over the whole face does not
   tip the cube);
-* a suction cup pushes with the side of its cup: the tool frame is ``diameter / 2`` behind the contact face,
-  the cup's rim ``PUSH_CUP_HEIGHT`` above the table, at any yaw.
+* a suction cup does not push (:func:`pusher_of` gives ``None``; the loop then skips cubes that stay blocked,
+  as before). Its side would have to touch the cube's face below the height at which a push tips the cube
+  (``edge / (2 mu)``, ~8 mm for a 2 cm cube at the friction of 1.2), but the iiwa14's cup is 12 mm tall on a
+  40 mm stem: with the cup's rim that low, the stem reaches below the cube's top and lands on it. Pushing with
+  the side of a cup whose stem clears the cube needs the cup's rim 11 mm or more above the table, and then it
+  pushes above the centre of mass.
 
 After the stroke the pusher rests on the cube's face; the move that leaves (to the capture pose, for a
 re-detection) models the cube there by :func:`pushed_obstacle`, shrunk, between the fingers.
@@ -50,7 +54,6 @@ PUSH_STANDOFF = 0.003  # [m] pusher face to the cube's rear face at the pre-push
 PUSH_STEP = 0.004  # [m] tool travel between IK waypoints of a stroke (a joint-space line bows off the Cartesian one)
 PUSH_LINE_TOL = 0.001  # [m] largest deviation of the tool from the stroke's straight line (checked by FK)
 PUSH_CHECK_POINTS = 40  # FK samples of a stroke when checking that it is straight
-PUSH_CUP_HEIGHT = 0.004  # [m] a suction cup's rim above the table while it pushes
 PUSH_ACCEL_SCALE = 0.5  # share of the acceleration limits a stroke is timed with: the finger-cube contact shakes the
 # position-controlled wrist (as while carrying, CARRY_WRIST_ACCEL_SCALE); timed at the limits, the measured wrist
 # rotation reached 1.2x its acceleration limit during an L scene's push. A gentler stroke also leaves the cube
@@ -69,7 +72,7 @@ class Pusher:
         yaw_turns: Tool yaws [rad] that push the same, relative to the yaw whose reference axis (the closing
             axis of a gripper) points along the push (a yaw is the reference axis's angle from the cell's +y,
             so that yaw is the push direction less 90 deg): 0 and pi, either finger may trail.
-        kind: ``"open finger"`` or ``"cup side"`` (for messages).
+        kind: What pushes, for messages (``"open finger"``).
     """
 
     offset: float
@@ -103,12 +106,12 @@ class PushMoves:
         return self.approach.duration_s + self.stroke.duration_s
 
 
-def pusher_of(planner: MotionPlanner) -> Pusher:
-    """The pusher of the planner's tool (see the module docstring)."""
+def pusher_of(planner: MotionPlanner) -> Pusher | None:
+    """The pusher of the planner's tool, or ``None`` for a tool that does not push (see the module docstring)."""
     tool = planner.cell.tool
     if isinstance(tool, TwoFingerGripper):
         return Pusher(tool.open_gap / 2, planner.z_grasp, (0.0, math.pi), "open finger")
-    return Pusher(-tool.diameter / 2, PUSH_CUP_HEIGHT, (0.0,), "cup side")
+    return None
 
 
 def pushed_obstacle(planner: MotionPlanner, xy: tuple[float, float], yaw: float) -> Obstacle:
@@ -141,9 +144,12 @@ def plan_push(planner: MotionPlanner, q_start: np.ndarray, xy: tuple[float, floa
 
     Raises:
         UnreachableError: No IK for the pre-push pose.
-        PlanningError: No collision-free approach, or a stroke that cannot be kept straight or collides.
+        PlanningError: The tool does not push; no collision-free approach; a stroke that cannot be kept straight
+            or collides.
     """
     pusher = pusher_of(planner)
+    if pusher is None:
+        raise PlanningError(f"a {planner.cell.tool.kind} tool does not push")
     edge = planner.cell.cube.edge
     (x0, y0), (x1, y1) = tool_line(pusher, edge, xy, direction, distance, lateral)
     cube = cube_obstacle("cube to push", xy[0], xy[1], yaw, edge, -K.TARGET_SHRINK)

@@ -114,7 +114,8 @@ class SortController:
 
     def _skipped(self, d: Detection) -> bool:
         assert d.table_xy is not None
-        return any(c == d.color and np.linalg.norm(xy - d.table_xy) < 2 * SAME_CUBE_TOL for c, xy in self._skip)
+        near = min(2 * SAME_CUBE_TOL, 0.9 * self.cell.cube.edge)  # two cubes are an edge apart at least (touching)
+        return any(c == d.color and np.linalg.norm(xy - d.table_xy) < near for c, xy in self._skip)
 
     def _give_up(self, state: State, d: Detection, reason: str) -> None:
         """Skip a cube for the rest of the run and report it (once per cube)."""
@@ -234,7 +235,8 @@ class SortController:
         push = self._singulator.plan(self.iface.arm_q(), self.q_capture, blocked, everyone,
                                      [None, *REPLAN_MARGINS], between)
         if push is None:
-            self._event(State.PUSH, "no push separates the blocked cubes")
+            why = "no push separates them" if self._singulator.can_push else f"the {self.cell.tool.kind} tool does not push"
+            self._event(State.PUSH, f"{len(blocked)} cubes blocked: {why}")
             return None
         self._take_release()
         m, d = push.moves, push.target

@@ -36,10 +36,9 @@ import numpy as np
 
 from wsort.config import Cell
 from wsort.errors import PlanningError, UnreachableError
-from wsort.motion import constants as K
-from wsort.motion.collision import CollisionScene, Obstacle, cube_obstacle
+from wsort.motion.collision import CollisionScene, Obstacle
 from wsort.motion.planner import MotionPlanner, Move
-from wsort.motion.push import PushMoves, plan_push, pushed_obstacle
+from wsort.motion.push import PushMoves, plan_push, pushed_obstacle, pusher_of
 from wsort.vision import Detection
 
 log = logging.getLogger(__name__)
@@ -58,6 +57,9 @@ LEAVE_ACCEL_SCALE = 0.9  # share of the acceleration limits the move leaving a p
 # lifts the finger along the cube's face, and that contact shook the wrist to 1.07x its limit at full acceleration
 LEAVE_STRAIGHT = 0.022  # [m] straight vertical lift off a pushed cube: the pusher rests on its face, and a transfer
 # that turns while the finger is still beside the face (8 mm of retreat) shook the wrist to 1.17x its limit
+REAR_DEPTH = 0.005  # [m] room a pusher needs behind the face it pushes, at least (a finger's pad, a cup's side)
+REAR_INSET = 0.002  # [m] that room is checked over the face less this at each side (a neighbour touching the next face
+# may reach its corner; the pusher is offset along the face to clear it)
 PLANS_PER_PUSH = 8  # (cube, direction) choices planned at most before singulation gives up
 
 
@@ -148,6 +150,11 @@ class Singulator:
                 retreat_straight=max(o.retreat_straight, LEAVE_STRAIGHT))))
         return self._gentle[1]
 
+    @property
+    def can_push(self) -> bool:
+        """Whether the tool pushes at all (:func:`wsort.motion.push.pusher_of`)."""
+        return pusher_of(self.planner()) is not None
+
     def _was_tried(self, d: Detection, phi: float) -> bool:
         """The same push (a cube of this colour within :data:`TRIED_RADIUS`, the same direction) was made before:
         it did not separate the cubes then, and is not made again."""
@@ -188,7 +195,7 @@ class Singulator:
             goals = planner.grasp_goals(q, x, y, None, yaw)
         except UnreachableError:
             return False
-        target = cube_obstacle("target cube", x, y, yaw, self.edge, -K.TARGET_SHRINK)
+        target = planner.target_obstacle(x, y, yaw)
         scene = CollisionScene(planner.arm, self.obstacles([o for o in others if o is not d], GRASP_CHECK_MARGIN),
                                None, target)
         return any(not scene.in_collision(g) for g in goals)
@@ -206,6 +213,16 @@ class Singulator:
                 return False
         return True
 
+    def _rear_free(self, d: Detection, others: Sequence[Detection], direction: float) -> bool:
+        """Nothing lies within :data:`REAR_DEPTH` behind the face the pusher would push (opposite ``direction``)."""
+        assert d.table_xy is not None
+        u = np.array([math.cos(direction), math.sin(direction)])
+        n = np.array([-u[1], u[0]])
+        c = np.asarray(d.table_xy) - u * (self.edge / 2 + REAR_DEPTH / 2)
+        h, w = REAR_DEPTH / 2, self.edge / 2 - REAR_INSET
+        strip = np.array([c + u * h + n * w, c - u * h + n * w, c - u * h - n * w, c + u * h - n * w])
+        return all(gap(strip, self._print(o)) > 0 for o in others if o is not d and o.table_xy is not None)
+
     def _candidates(self, q: np.ndarray, blocked: Sequence[Detection], everyone: Sequence[Detection]
                     ) -> list[tuple[int, float, Detection, float]]:
         """(cubes freed, distance [m], cube, direction [rad]) of every admissible push, best first."""
@@ -216,7 +233,7 @@ class Singulator:
             yaw = math.radians(d.yaw_deg)
             for k in range(4):
                 phi = _wrap(yaw + k * math.pi / 2)
-                if self._was_tried(d, phi):
+                if self._was_tried(d, phi) or not self._rear_free(d, everyone, phi):
                     continue
                 u = np.array([math.cos(phi), math.sin(phi)])
                 for s in PUSH_DISTANCES:
@@ -247,6 +264,8 @@ class Singulator:
             between: An object between the open fingers at ``q`` (the cube just released), or ``None``.
         """
         planner = self.planner()
+        if not self.can_push:
+            return None
         for frees, s, d, phi in self._candidates(q, blocked, everyone)[:PLANS_PER_PUSH]:
             assert d.table_xy is not None
             others = [o for o in everyone if o is not d]
