@@ -186,3 +186,14 @@ def test_without_pushes_a_deadlock_is_skipped(run_cli, tmp_path: Path) -> None:
     assert doc["pushes"] == [] and doc["collisions"] == []
     assert [c["fate"] for c in doc["cubes"]].count("skipped") >= 1
     assert all("touches the red cube" in c["detail"] for c in doc["cubes"] if c["fate"] == "skipped")
+
+
+def test_a_suction_cup_does_not_push_and_says_so(run_cli, tmp_path: Path) -> None:
+    out = tmp_path / "r.yaml"
+    r = run_cli("sort", "--robot", "iiwa14", "--scenario", "pair", "--out", out)
+    assert r.exit_code == 1, r.output
+    doc = yaml.safe_load(out.read_text())
+    assert doc["pushes"] == [] and doc["collisions"] == []
+    assert any("the suction tool does not push" in e["message"] for e in doc["events"])
+    assert [c["fate"] for c in doc["cubes"]] == ["skipped", "skipped"]  # both reported, each with its reason
+    assert len(doc["skipped"]) == 2
