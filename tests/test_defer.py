@@ -35,3 +35,27 @@ def test_the_panda_deadlock_is_pushed_apart_and_sorted(run_cli, tmp_path) -> Non
     assert len(doc["pushes"]) >= 1 and doc["deferrals"] >= 1
     assert [c["fate"] for c in doc["cubes"]] == ["sorted"] * 3
     assert any(c["pushes"] and c["summary"].endswith("then sorted") for c in doc["cubes"])
+
+
+def test_a_cube_with_no_place_on_its_pad_is_put_back_down_and_skipped(cell, monkeypatch) -> None:
+    """A pad with no free place (many cubes of one colour) no longer ends the run with an exception: the cube
+    is released where it was grasped, reported as skipped, and the others are sorted."""
+    from wsort.errors import UnreachableError
+    from wsort.motion.planner import MotionPlanner
+    from wsort.sim.episode import run_sort
+
+    real = MotionPlanner.plan_place
+
+    def full_blue(self, q_start, pad_color, *args, **kwargs):
+        if pad_color == "blue":
+            raise UnreachableError("placing on the blue pad", "no free slot reachable inside the joint limits")
+        return real(self, q_start, pad_color, *args, **kwargs)
+
+    monkeypatch.setattr(MotionPlanner, "plan_place", full_blue)
+    res = run_sort(cell, "ABC")
+    fates = {c.color: f for c, f in zip(res.cubes, res.fates, strict=True)}
+    assert fates["blue"].fate == "skipped" and "no place on the blue pad" in fates["blue"].detail
+    assert fates["red"].fate == fates["green"].fate == "sorted"
+    assert res.collisions == ()
+    blue = next(c for c in res.cubes if c.color == "blue")
+    assert abs(blue.final[0] - blue.start[0]) < 0.003 and abs(blue.final[1] - blue.start[1]) < 0.003  # left where it was

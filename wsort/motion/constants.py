@@ -79,6 +79,9 @@ PAD_SLOT_OFFSETS = (0.0, 0.03, -0.03)  # [m] place positions tried on a pad, aro
 PLACE_WRIST_TURNS = (0.0, math.pi / 8, -math.pi / 8, math.pi / 4, -math.pi / 4, math.pi / 2, -math.pi / 2, math.pi)
 # [rad] wrist turns tried at a release: the yaw on a pad is free, and beside placed cubes the open fingers may
 # fit only turned (the cube's 90 deg symmetry makes the last three the same fingers for the joint limits)
+DENSE_SLOT_STEP = 0.0125  # [m] pitch of the denser grid of pad places tried when every place of the 3 x 3 grid is taken
+# or blocked (a pad of 10 x 9 cm held 5 cubes on that grid; 7 of one colour in a 10-cube scene then crashed the run)
+DENSE_SLOT_INSET = 0.002  # [m] the denser grid keeps a cube's footprint this far inside the pad's edges
 PAD_SLOTS_SOLVED = 4  # pad slots (ranked by waist turn) whose IK is solved and planned
 RRT_MAX_ITERATIONS = 1500
 RRT_STEP = 0.15  # [rad] RRT-Connect extension step (max-norm)

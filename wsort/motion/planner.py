@@ -351,34 +351,44 @@ class MotionPlanner:
         scene = CollisionScene(self.arm, obstacles, self._carried if carried else None)
         pad = self.cell.pads[pad_color].area
         if xy is not None:
-            slots = [xy]
+            slot_sets = [[xy]]
         else:
-            slots = [(pad.center[0] + dx, pad.center[1] + dy) for dx in K.PAD_SLOT_OFFSETS
-                     for dy in K.PAD_SLOT_OFFSETS]
             # the waist usually dominates a transfer: solve IK only for the slots it reaches soonest
             az = self.kin.azimuth_of(q_start)
-            slots.sort(key=lambda p: abs(_wrap(arm_azimuth(np.asarray(p), self.facts.azimuth_axis_xy) - az)))
+
+            def by_waist(slots: list[tuple[float, float]]) -> list[tuple[float, float]]:
+                return sorted(slots, key=lambda p: abs(_wrap(arm_azimuth(np.asarray(p), self.facts.azimuth_axis_xy) - az)))
+
+            grid = [(pad.center[0] + dx, pad.center[1] + dy) for dx in K.PAD_SLOT_OFFSETS for dy in K.PAD_SLOT_OFFSETS]
+            # a pad whose grid is full (many cubes of one colour) still has room between them: a denser grid then
+            half = self.cell.cube.edge / 2 + K.DENSE_SLOT_INSET
+            dense = [(float(x), float(y)) for x in np.arange(pad.x[0] + half, pad.x[1] - half + 1e-9, K.DENSE_SLOT_STEP)
+                     for y in np.arange(pad.y[0] + half, pad.y[1] - half + 1e-9, K.DENSE_SLOT_STEP)]
+            slot_sets = [by_waist(grid), by_waist(dense)]
         cands: list[_Candidate] = []
-        n_free = 0
-        for sx, sy in slots:
-            if n_free >= K.PAD_SLOTS_SOLVED:
-                break
-            if carried and self._slot_blocked(sx, sy, obstacles):
-                continue  # every goal there collides: no IK, no goal checks
-            try:
-                got = self._candidates(q_start, sx, sy, self.z_release, None, f"{pad_color} pad at ({sx:.3f}, "
-                                       f"{sy:.3f}) m", self._free_wrists(q_start))
-            except UnreachableError:
-                continue
-            # a slot counts once one of its goals is collision-free; the goals after that one are checked
-            # only if the search is about to shape them (see _best_shaped), colliding ones before it are dropped
-            for c in got:
-                c.free = None
-            for i, c in enumerate(got):
-                if self._goal_free(c, scene):
-                    n_free += 1
-                    cands.extend(got[i:])
+        for slots in slot_sets:
+            n_free = 0
+            for sx, sy in slots:
+                if n_free >= K.PAD_SLOTS_SOLVED:
                     break
+                if carried and self._slot_blocked(sx, sy, obstacles):
+                    continue  # every goal there collides: no IK, no goal checks
+                try:
+                    got = self._candidates(q_start, sx, sy, self.z_release, None, f"{pad_color} pad at ({sx:.3f}, "
+                                           f"{sy:.3f}) m", self._free_wrists(q_start))
+                except UnreachableError:
+                    continue
+                # a slot counts once one of its goals is collision-free; the goals after that one are checked
+                # only if the search is about to shape them (see _best_shaped), colliding ones before it are dropped
+                for c in got:
+                    c.free = None
+                for i, c in enumerate(got):
+                    if self._goal_free(c, scene):
+                        n_free += 1
+                        cands.extend(got[i:])
+                        break
+            if cands:
+                break
         cands.sort(key=lambda c: c.lb)
         if not cands:
             raise UnreachableError(f"placing on the {pad_color} pad", "no free slot reachable inside the joint "

@@ -412,9 +412,16 @@ class SortController:
                 try:
                     move = self._with_margins(state, queue, functools.partial(
                         self.planner.plan_place, iface.arm_q(), rec.color))
-                except (UnreachableError, PlanningError) as exc:
-                    self._event(state, f"cannot reach the {rec.color} pad: {exc}")
-                    raise
+                except (UnreachableError, PlanningError) as exc:  # (e.g. a full pad): put it back down, skip it
+                    assert target is not None
+                    self._event(state, f"cannot reach the {rec.color} pad: {exc}; the cube is put back down")
+                    self._gripper_stop(close=False)
+                    self._last_release = (*rec.xy, math.radians(rec.yaw_deg))  # between the open fingers
+                    self._picked = [d for d in self._picked if d is not target]
+                    self._give_up(state, target, f"no place on the {rec.color} pad ({str(exc)[:100]})")
+                    self._still_there.append(target)
+                    state = State.PICK
+                    continue
                 rec.place_move = move
                 tx, ty, _, tyaw = move.tool_target
                 self._pending_release = (f"{rec.color} cube released at ({tx:.3f}, {ty:.3f})", tx, ty, tyaw)
