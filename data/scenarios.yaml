@@ -46,3 +46,16 @@ scenarios:
     container_size: [0.07, 0.12] # m, each side of a container drawn from this range
     min_gap: 0.015
     border: 0.02
+  pair:
+    description: two red cubes touching side by side (no grasp fits between them; singulated by a push)
+    mode: all
+    cubes:
+      - {color: red, xy: [0.22, -0.01]}
+      - {color: red, xy: [0.22, 0.01]}
+  L:
+    description: three cubes touching in an L (singulated by pushes)
+    mode: all
+    cubes:
+      - {color: blue, xy: [0.22, 0.0]}
+      - {color: green, xy: [0.24, 0.0]}
+      - {color: red, xy: [0.22, 0.02]}

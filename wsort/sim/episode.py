@@ -19,6 +19,7 @@ from wsort.sim.fates import CubeFate
 from wsort.sim.faults import FaultRecord
 from wsort.sim.observer import RunObservers
 from wsort.sim.scoring import ContactAudit, CubeScore
+from wsort.sort.outcome import DEFAULT_MAX_PUSHES
 
 
 @dataclass(frozen=True)
@@ -66,6 +67,7 @@ class SortResult:
     rules: str | None = None  # the rules.yaml sorted by (None: the cell's pads)
     on_unknown: str = "skip"  # what the loop did with an object no rule covers
     unknown: tuple[str, ...] = ()  # the objects no rule covers, as the loop saw them (colour, shape, table xy)
+    pushes: tuple[dict[str, Any], ...] = ()  # every singulation push (see _push_yaml)
 
     @property
     def sorted_count(self) -> int:
@@ -102,6 +104,7 @@ class SortResult:
             "picks": self.picks,
             "retries": self.retries,
             "deferrals": self.deferrals,
+            "pushes": list(self.pushes),
             "cubes": [{"color": c.color, "start": [round(v, 4) for v in c.start], "final": [round(v, 4) for v in c.final],
                        "pad": c.pad, "sorted": c.sorted, **_fate_yaml(f)}
                       for c, f in itertools.zip_longest(self.cubes, self.fates[:len(self.cubes)])],
@@ -132,7 +135,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
              wrap_cell: Callable[[Any], Any] | None = None, rerun_path: str | Path | None = None,
              keep_rerun: Callable[[SortResult], bool] | None = None, faults: str | Sequence[str] | None = None,
              command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S, rules: Any = None,
-             rules_path: str | Path | None = None, on_unknown: str = "skip") -> SortResult:
+             rules_path: str | Path | None = None, on_unknown: str = "skip", max_pushes: int = DEFAULT_MAX_PUSHES
+             ) -> SortResult:
     """Populate the cell with a scenario, run the sorting loop to the end and score it from physics.
 
     Args:
@@ -158,6 +162,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             into its rule's box; success: every object a rule covers rests inside its box).
         rules_path: Where ``rules`` was read from (named in results.yaml).
         on_unknown: ``skip`` (reported) or ``stop`` at an object no rule covers.
+        max_pushes: Singulation pushes the loop may make (0: none; blocked cubes are then skipped).
 
     Raises:
         InputError: An unknown fault name.
@@ -210,13 +215,28 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         world.tool.reset()
         t_start = world.time
         starts = {id(c): world.cube_pose(c)[0] for c in world.cubes}
+        yaws: dict[int, float] = {}  # per pushed cube: its yaw after the last push (ground truth)
         first_capture: list[Any] = []
+
+        pushed: list[tuple[Any, tuple[float, float]]] = []  # per push: the cube pushed (ground truth), where it ended
 
         def event_hook(ev: Any) -> None:
             if ev.state == "capture" and ev.message == "image taken" and not first_capture:
                 first_capture.append(True)
                 if after_capture is not None:
                     after_capture(world)
+            if ev.state == "push" and len(pushed) < len(ctl.outcome.pushes):  # scoring: which cube it is
+                rec = ctl.outcome.pushes[len(pushed)]
+                cube = _nearest_cube(world, rec.color, rec.xy)
+                pushed.append((cube, rec.xy))
+                if cube is not None:
+                    audit.begin_push(cube.body)
+            if ev.state == "capture" and ev.message == "image taken" and pushed and audit.pushing:
+                audit.end_push()
+                cube = pushed[-1][0]
+                if cube is not None:
+                    (x, y, _), yaws[id(cube)] = world.cube_pose(cube)
+                    pushed[-1] = (cube, (float(x), float(y)))
             for o in observers:
                 o.on_event(ev, ctl.outcome)
             if on_event is not None:
@@ -228,7 +248,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         if wrap_cell is not None:
             iface = wrap_cell(iface)
         ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner, command_timeout_s=command_timeout_s,
-                                                                   watch_xy=watch_point(scn)),
+                                                                   watch_xy=watch_point(scn), max_pushes=max_pushes),
                              on_state=event_hook, placing=placing)
         outcome = ctl.run()  # on an exception, the observers end (fail or abort) as the with block exits
         scores = score(world, placing)
@@ -240,7 +260,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         removed = list(faulty.removed) if faulty is not None else []
         scores += [CubeScore(c.color, (c.placement.x, c.placement.y, cell.cube.edge / 2), last, None, False, None)
                    for c, last in removed]
-        fates = _fates(world, outcome, records, removed, starts, q_capture)
+        fates = _fates(world, outcome, records, removed, starts, q_capture, pushed)
         sim_time = world.time - t_start
         # detection error of the first capture: each detection against the nearest cube of its colour at the start
         det_err: list[float] = []
@@ -256,7 +276,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             on_log(sim.robot.log)
         v_ratio, a_ratio = _limit_ratios(sim.robot.log, cell)
     lb = ctl.lower_bound_s()
-    best = task_best_bound(cell, scn, seed, cubes, q_capture, placing, ctl.viewing_configurations())
+    best = task_best_bound(cell, scn, seed, cubes, q_capture, placing, ctl.viewing_configurations(),
+                           _push_stops(outcome.pushes, pushed, starts, yaws))
     picks = len(outcome.picks)
     # by rules: every object a rule covers sorted (the others are skipped and reported, or stopped the run)
     scored = scores if placing.from_pads else [c for c in scores if placing.target(c.color) is not None]
@@ -268,11 +289,29 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         cubes=tuple(scores), detection_error_mm=tuple(det_err), planning_ms=tuple(1000 * t for t in outcome.planning_s),
         skipped=tuple(outcome.skipped), collisions=tuple(audit.summary), max_velocity_ratio=v_ratio,
         max_acceleration_ratio=a_ratio, events=tuple(outcome.events), lower_bound_best_s=best, fates=tuple(fates), faults=records,
-        deferrals=outcome.deferrals,
+        deferrals=outcome.deferrals, pushes=tuple(_push_yaml(r, t) for r, t in zip(outcome.pushes, pushed, strict=False)),
         stopped=outcome.stopped, rules=None if placing.from_pads else str(rules_path or "rules"),
         on_unknown=on_unknown, unknown=tuple(outcome.unknown))
     observers.finish(result, None if keep_rerun is None else lambda o, r: o.kind != "rerun" or keep_rerun(r))
     return result
+
+
+def _push_yaml(rec: Any, truth: tuple[Any, tuple[float, float]]) -> dict[str, Any]:
+    """One push for results.yaml: the loop's account (detected, planned, re-detected) and physics' end."""
+    def xy(v: Sequence[float] | None) -> list[float] | None:
+        return None if v is None else [round(float(c), 4) for c in v]
+
+    return {"color": rec.color, "from": xy(rec.xy), "to_planned": xy(rec.to_planned), "to_measured": xy(rec.to_measured),
+            "to_physics": xy(truth[1]) if truth[0] is not None else None, "direction_deg": round(rec.direction_deg, 1),
+            "distance_mm": round(1000 * rec.distance_m, 1), "duration_s": round(sum(m.duration_s for m in rec.moves), 4)}
+
+
+def _nearest_cube(world: Any, color: str, xy: Sequence[float]) -> Any:
+    """Ground truth (scoring): the world's cube of ``color`` nearest ``xy`` [m] on the table, or ``None``."""
+    mine = [c for c in world.cubes if c.color == color]
+    if not mine:
+        return None
+    return min(mine, key=lambda c: float(np.hypot(*(world.cube_pose(c)[0][:2] - np.asarray(xy)))))
 
 
 def _observers(world: Any, video_path: str | Path | None, rerun_path: str | Path | None, title: str,
@@ -305,13 +344,22 @@ def watch_point(scenario: Any) -> tuple[float, float] | None:
 
 
 def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_capture: np.ndarray,
-                    placing: Any = None, q_views: np.ndarray | None = None) -> float:
+                    placing: Any = None, q_views: np.ndarray | None = None,
+                    pushes: Sequence[tuple[np.ndarray, tuple[float, float], tuple[float, float], float]] = ()) -> float:
     """The best lower bound [s] of a scenario's task (:mod:`wsort.motion.best_bound`) at the cell's competition
     limits, from the cubes where the scenario puts them (ground truth: scoring only); ``nan`` when some cube
-    or pad cannot be reached at all. A sequential task's viewing stops are the best of ``q_views`` (k, n)
-    (default: the capture configuration)."""
+    or pad cannot be reached at all.
+
+    Args:
+        placing: Where each colour goes (default: the cell's pads).
+        q_views: A sequential task's viewing configurations, shape (k, n): its viewing stops are the best of
+            them (default: the capture configuration).
+        pushes: The run's singulation pushes, each (its stops [rad] (k, n), the pushed cube's start (x, y) [m],
+            where physics had it after the push (x, y) [m], its yaw then [rad]): the bound then includes their
+            stops, and the pushed cube is picked after its push, from there (see :mod:`wsort.motion.best_bound`).
+    """
     from wsort.errors import UnreachableError
-    from wsort.motion.best_bound import Target, best_bound
+    from wsort.motion.best_bound import PushStops, Target, best_bound
     from wsort.motion.planner import MotionPlanner
     from wsort.sim.scenarios import placements
     from wsort.sort.placing import Placing
@@ -319,21 +367,44 @@ def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_c
     placing = placing if placing is not None else Placing.of(cell)
     targets = [Target(pl.x, pl.y, pl.yaw, place) for pl in placements(cell, scenario, seed, cubes)
                if (place := placing.target(pl.color)) is not None]
+    stops = []
+    for q_stops, start, end, yaw in pushes:
+        if not targets:
+            break
+        i = min(range(len(targets)), key=lambda k: math.hypot(targets[k].x - start[0], targets[k].y - start[1]))
+        targets[i] = Target(end[0], end[1], yaw, targets[i].pad)
+        stops.append(PushStops(np.asarray(q_stops), i))
     try:
         return best_bound(MotionPlanner(cell, places=placing.places), q_capture, targets,
-                          sequential=scenario.mode == "sequential", q_view=q_views).seconds
+                          sequential=scenario.mode == "sequential", q_view=q_views, pushes=stops).seconds
     except UnreachableError:
         return math.nan
+
+
+def _push_stops(records: Sequence[Any], pushed: Sequence[tuple[Any, tuple[float, float]]],
+                starts: dict[int, np.ndarray], yaws: dict[int, float]
+                ) -> list[tuple[np.ndarray, tuple[float, float], tuple[float, float], float]]:
+    """The pushes made, for :func:`task_best_bound`: stops, the pushed cube's start, its end and yaw (physics).
+    A push the run did not finish (no stops, or not seen from the capture pose after it) is left out."""
+    out = []
+    for rec, (cube, end) in zip(records, pushed, strict=False):
+        if cube is None or len(rec.stops) < 3 or id(cube) not in yaws:
+            continue
+        x0, y0 = starts[id(cube)][:2]
+        out.append((np.array(rec.stops), (float(x0), float(y0)), end, yaws[id(cube)]))
+    return out
 
 
 def _fate_yaml(f: CubeFate | None) -> dict[str, Any]:
     if f is None:
         return {}
-    return {"fate": f.fate, "detail": f.detail, "picks": f.picks, "faults": list(f.faults)}
+    return {"fate": f.fate, "summary": f.summary, "detail": f.detail, "picks": f.picks, "deferrals": f.deferrals,
+            "pushes": f.pushes, "faults": list(f.faults)}
 
 
 def _fates(world: Any, outcome: Any, records: Sequence[FaultRecord], removed: Sequence[tuple[Any, Any]],
-           starts: dict[int, np.ndarray], q_capture: np.ndarray) -> list[CubeFate]:
+           starts: dict[int, np.ndarray], q_capture: np.ndarray,
+           pushed: Sequence[tuple[Any, tuple[float, float]]] = ()) -> list[CubeFate]:
     """Each cube's fate (scoring: ground truth joined with the loop's records and the faults), in score order:
     the world's cubes, the sequential scenario's cubes that never appeared, then the cubes that vanished."""
     from wsort.sim.fates import cube_fate
@@ -350,9 +421,10 @@ def _fates(world: Any, outcome: Any, records: Sequence[FaultRecord], removed: Se
         places = [(cube.placement.x, cube.placement.y)] + ([] if start is None else [(float(start[0]), float(start[1]))])
         mine = [r for r in records if r.body == cube.body]
         places += [r.xy for r in mine if r.xy is not None]
-        return cube_fate(cube.color, places, pad, vanished=vanished, picks=picks, skips=outcome.skips,
+        moves = [xy for c, xy in pushed if c is cube]
+        return cube_fate(cube.color, places + moves, pad, vanished=vanished, picks=picks, skips=outcome.skips,
                          losses=outcome.losses, faults=[(r.name, r.detail) for r in mine], stopped=outcome.stopped,
-                         pixel=(float(pixel[0]), float(pixel[1])))
+                         pixel=(float(pixel[0]), float(pixel[1])), deferred=outcome.deferred, pushes=len(moves))
 
     out = [fate(c, cube_on_pad(world, c), False) for c in world.cubes]
     out += [CubeFate("not_seen", "it never appeared (the run ended first)", 0) for _ in world.pending_placements]

@@ -1,6 +1,7 @@
 """The closed sorting loop: an explicit state machine over a :class:`~wsort.cell.interface.CellInterface`.
 
     CAPTURE -> DETECT -> CHOOSE -> PICK -> VERIFY_GRASP -> PLACE -> VERIFY_PLACE -> (PICK | CAPTURE) ... DONE
+                                    PICK -> PUSH -> CAPTURE  (every cube left blocked: :mod:`wsort.sort.singulate`)
 
 The controller decides from what the camera sees (detections mapped to the table by the calibration)
 and from the arm's and gripper's own readings. It never reads the simulator's ground truth; scoring
@@ -16,23 +17,31 @@ import itertools
 import logging
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
 from wsort.calibration import Calibration
 from wsort.cell.interface import CellInterface, CellStopped
-from wsort.cell.watchdog import DEFAULT_COMMAND_TIMEOUT_S, with_timeout
+from wsort.cell.watchdog import with_timeout
 from wsort.config import Cell
 from wsort.errors import PlanningError, UnreachableError
 from wsort.motion import constants as K
 from wsort.motion.best_bound import BoundSolver
 from wsort.motion.collision import Obstacle, cube_obstacle
 from wsort.motion.limits import lower_bound
-from wsort.motion.planner import MotionPlanner, Move, PlannerOptions
+from wsort.motion.planner import MotionPlanner, Move
 from wsort.motion.viewing import ViewPose, best_view, describe_view, view_candidates
-from wsort.sort.outcome import Event, PickRecord, SortOutcome
+from wsort.sort.outcome import (
+    DEFAULT_COMMAND_TIMEOUT_S,
+    DEFAULT_MAX_PUSHES,
+    Event,
+    PickRecord,
+    PushRecord,
+    SortOptions,
+    SortOutcome,
+)
 from wsort.sort.placing import Placing, shape_of
+from wsort.sort.singulate import PushChoice, Singulator
 from wsort.vision import Detection, VisionConfig, detect
 
 log = logging.getLogger(__name__)
@@ -50,33 +59,8 @@ class State(enum.Enum):
     VERIFY_GRASP = "verify_grasp"
     PLACE = "place"
     VERIFY_PLACE = "verify_place"
+    PUSH = "push"
     DONE = "done"
-
-
-@dataclass(frozen=True)
-class SortOptions:
-    """Options of the sorting loop.
-
-    Attributes:
-        max_attempts: Grasp attempts per cube before it is skipped.
-        empty_captures: Consecutive empty captures that end the run.
-        empty_wait_s: Simulated wait between empty captures [s].
-        max_cycles: Bound on state transitions (a safety net against a loop that never ends).
-        planner: Options of the motion planner.
-        command_timeout_s: Real time [s] a cell command may take beyond its own duration before the cell is
-            taken for hung: it is stopped and the run ends, reported (``None``: wait for ever).
-        watch_xy: Where the next cube appears in a sequential task (the course's point E) [m], or ``None``.
-            After a release the arm looks at it from the viewing pose of least time on its way
-            (:mod:`wsort.motion.viewing`) instead of the capture pose, when the calibration can be carried there.
-    """
-
-    max_attempts: int = 3
-    empty_captures: int = 2
-    empty_wait_s: float = 0.2
-    max_cycles: int = 400
-    planner: PlannerOptions | None = None
-    command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S
-    watch_xy: tuple[float, float] | None = None
 
 
 class SortController:
@@ -123,6 +107,7 @@ class SortController:
         self._views: tuple[ViewPose, ...] | None = None  # viewing poses of options.watch_xy, found when first needed
         self._view: ViewPose | None = None  # where the last image was taken (None: the capture pose)
         self._placed_since_capture = False  # a release since the last image: only the watched point can have changed
+        self._singulator = Singulator(cell, lambda: self.planner, self._obstacles)
 
     # ------------------------------------------------------------------ helpers
     def _event(self, state: State, message: str) -> None:
@@ -138,7 +123,8 @@ class SortController:
 
     def _skipped(self, d: Detection) -> bool:
         assert d.table_xy is not None
-        return any(c == d.color and np.linalg.norm(xy - d.table_xy) < 2 * SAME_CUBE_TOL for c, xy in self._skip)
+        near = min(2 * SAME_CUBE_TOL, 0.9 * self.cell.cube.edge)  # two cubes are an edge apart at least (touching)
+        return any(c == d.color and np.linalg.norm(xy - d.table_xy) < near for c, xy in self._skip)
 
     def _give_up(self, state: State, d: Detection, reason: str) -> None:
         """Skip a cube for the rest of the run and report it (once per cube)."""
@@ -263,6 +249,50 @@ class SortController:
         self._event(State.VERIFY_PLACE, f"planning at {CAREFUL_ACCEL_SCALE:.0%} of the acceleration limits from now "
                     "on (a held object was lost)")
 
+    def _plan_push(self, blocked: list[Detection]) -> PushChoice | None:
+        """A singulation push among the ``blocked`` cubes (:mod:`wsort.sort.singulate`), or ``None``."""
+        if len(self.outcome.pushes) >= self.options.max_pushes or self.q_capture is None:
+            return None
+        everyone = [*blocked, *(d for d in self._still_there if not any(d is b for b in blocked))]
+        released = self._last_release
+        between = None if released is None else self.planner.released_obstacle(released)
+        push = self._singulator.plan(self.iface.arm_q(), self.q_capture, blocked, everyone,
+                                     [None, *REPLAN_MARGINS], between)
+        if push is None:
+            why = "no push separates them" if self._singulator.can_push else f"the {self.cell.tool.kind} tool does not push"
+            self._event(State.PUSH, f"{len(blocked)} cubes blocked: {why}")
+            return None
+        self._take_release()
+        m, d = push.moves, push.target
+        self.outcome.pushes.append(PushRecord(d.color, _xy(d), m.cube_to, math.degrees(m.direction), m.distance))
+        return push
+
+    def _run_push(self, push: PushChoice) -> None:
+        """Push, stop at the stroke's end, go back to the capture pose (the next capture re-detects)."""
+        rec, m = self.outcome.pushes[-1], push.moves
+        self._event(State.PUSH, f"{rec.color} cube at {_fmt(rec.xy)}: push {1000 * rec.distance_m:.0f} mm at "
+                    f"{rec.direction_deg:.0f} deg to {_fmt(rec.to_planned)} ({push.duration_s:.2f} s; frees "
+                    f"{push.frees} of the blocked cubes)")
+        stops = []
+        for move in (m.approach, m.stroke, push.leave):
+            self._run_move(move)
+            stops.append(self.iface.arm_q())
+        self.outcome.stops.extend(stops)
+        rec.moves, rec.stops = (m.approach, m.stroke, push.leave), tuple(stops)
+        self._deferred.clear()  # a push changes the neighbourhood of every blocked cube
+
+    def _measure_push(self, dets: Sequence[Detection]) -> None:
+        """Where the capture after a push sees the pushed cube: the nearest detection of its colour."""
+        if not self.outcome.pushes or self.outcome.pushes[-1].to_measured is not None:
+            return
+        rec = self.outcome.pushes[-1]
+        near = [d for d in dets if d.color == rec.color and d.table_xy is not None]
+        if near:
+            best = min(near, key=lambda d: float(np.hypot(*np.subtract(_xy(d), rec.to_planned))))
+            rec.to_measured = _xy(best)
+            self._event(State.DETECT, f"the pushed {rec.color} cube is at {_fmt(rec.to_measured)} (planned "
+                        f"{_fmt(rec.to_planned)})")
+
     def _margin_mm(self, m: float | None) -> str:
         return f"{1000 * (self.planner.options.inflation if m is None else m):.0f}"
 
@@ -284,6 +314,7 @@ class SortController:
         queue: list[Detection] = []
         seen_last: list[Detection] = []
         target: Detection | None = None
+        push: PushChoice | None = None
         empty = 0
         frame = None
         for _ in range(opts.max_cycles):
@@ -331,6 +362,7 @@ class SortController:
                     state = State.DONE
                     continue
                 todo = [d for d in inside if not self._skipped(d)]
+                self._measure_push(dets)
                 given_up = [d for d in dets if d.table_xy is not None and self._skipped(d)]
                 self._still_there = given_up if self._view is None else self._still_there + [
                     d for d in given_up if not any(_same(d, e) for e in self._still_there)]
@@ -364,16 +396,23 @@ class SortController:
                 self._attempts[key] = max(self._attempts.get(key, 0), self._lost_attempts.pop(target.color, 0)) + 1
                 x, y = _xy(target)
                 try:
+                    self._singulator.check_room(target, [*queue, *self._still_there])  # touching: no pick lifts it
                     move = self._plan_pick(iface.arm_q(), target, queue)
                 except PlanningError as exc:
                     self._deferred.add(key)
+                    self._attempts[key] -= 1  # (no pick was made)
                     if any(self._key(d) not in self._deferred for d in queue):  # blocked now: the others first
-                        self._attempts[key] -= 1  # (no pick was made)
                         self.outcome.deferrals += 1
+                        self.outcome.deferred.append((target.color, (x, y)))
                         queue.append(target)
                         self._event(state, f"{target.color} cube at {_fmt(target.table_xy)}: no path now; deferred "
                                     f"until the others are picked ({str(exc)[:80]}...)")
                         continue
+                    push = self._plan_push([target, *queue])  # every cube left is blocked: push one apart
+                    if push is not None:
+                        state = State.PUSH
+                        continue
+                    self._attempts[key] += 1
                     self._give_up(state, target, str(exc))  # nothing left that could change its way
                     self._still_there.append(target)
                     continue
@@ -415,9 +454,16 @@ class SortController:
                 try:
                     move = self._with_margins(state, queue, functools.partial(
                         self.planner.plan_place, iface.arm_q(), place))
-                except (UnreachableError, PlanningError) as exc:
-                    self._event(state, f"cannot reach {self.placing.describe(place)}: {exc}")
-                    raise
+                except (UnreachableError, PlanningError) as exc:  # (e.g. a full pad): put it back down, skip it
+                    assert target is not None
+                    self._event(state, f"cannot reach {self.placing.describe(place)}: {exc}; the cube is put back down")
+                    self._gripper_stop(close=False)
+                    self._last_release = (*rec.xy, math.radians(rec.yaw_deg))  # between the open fingers
+                    self._picked = [d for d in self._picked if d is not target]
+                    self._give_up(state, target, f"no place on {self.placing.describe(place)} ({str(exc)[:100]})")
+                    self._still_there.append(target)
+                    state = State.PICK
+                    continue
                 rec.place_move = move
                 tx, ty, _, tyaw = move.tool_target
                 self._pending_release = (f"{rec.color} cube released at ({tx:.3f}, {ty:.3f})", tx, ty, tyaw)
@@ -451,6 +497,10 @@ class SortController:
                 state = State.PICK if queue and still else State.CAPTURE
                 if not still:
                     queue = []
+            elif state is State.PUSH:
+                assert push is not None
+                self._run_push(push)
+                queue, seen_last, state = [], [d for d in seen_last if d is not push.target], State.CAPTURE
             elif state is State.DONE:
                 break
         else:
@@ -507,3 +557,6 @@ def _same(a: Detection, b: Detection) -> bool:
 def _fmt(xy: Sequence[float] | None) -> str:
     return "(?)" if xy is None else f"({xy[0]:.3f}, {xy[1]:.3f})"
 
+
+__all__ = ["CAREFUL_ACCEL_SCALE", "DEFAULT_COMMAND_TIMEOUT_S", "DEFAULT_MAX_PUSHES", "REPLAN_MARGINS", "SAME_CUBE_TOL",
+           "Event", "PickRecord", "PushRecord", "SortController", "SortOptions", "SortOutcome", "State"]
