@@ -2,9 +2,9 @@
 # the origin is where the wx250s stands (each robot's robot.yaml places its base in this frame).
 version: 1
 robot: wx250s                      # the default robot: data/robots/<robot>/ (--robot chooses another)
-table:
-  x: [-0.15, 0.45]
-  y: [-0.30, 0.30]
+table:                             # wide enough for the bins beside the pile container (containers: below)
+  x: [-0.20, 0.45]
+  y: [-0.45, 0.45]
   thickness: 0.02
   rgba: [0.78, 0.77, 0.74, 1.0]
 recognition_area:                  # 18 x 30 cm
@@ -26,6 +26,25 @@ cube:
   lateral_friction: 1.2
   rolling_friction: 0.0001
   spinning_friction: 0.001
+objects:                           # object kinds besides the cube above (a scenario names them with kind:)
+  ball:                            # the published sorting work's 60 mm plastic ball (a hollow pit ball)
+    shape: ball
+    diameter: 0.06
+    mass: 0.02                     # kg
+    lateral_friction: 0.8
+    rolling_friction: 0.02         # soft plastic: a ball comes to rest in a few cm, and a pile holds
+    spinning_friction: 0.005
+  can:                             # an upright cylinder (a bottle cap-like can)
+    shape: cylinder
+    diameter: 0.03
+    height: 0.03
+    mass: 0.012
+    lateral_friction: 1.0
+containers:                        # boxes with walls that a scenario stands on the table (inner size along x, y)
+  pile: {center: [0.22, 0.0], size: [0.23, 0.38], wall_height: 0.04}        # the published 380 x 230 mm container
+  bin_a: {center: [0.125, 0.3725], size: [0.19, 0.125], wall_height: 0.04}  # the published 190 x 125 mm targets
+  bin_b: {center: [0.125, -0.3725], size: [0.19, 0.125], wall_height: 0.04}
+  bin_c: {center: [-0.085, 0.3725], size: [0.19, 0.125], wall_height: 0.04}
 points:                            # named points of the course task (x, y)
   A: [0.17, 0.10]
   B: [0.27, 0.10]

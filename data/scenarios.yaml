@@ -1,5 +1,7 @@
-# Cube placements. mode: all (every cube present at the start), sequential (the next cube appears at its
-# place once the previous one has left the recognition area), random (count cubes at random poses, from the seed).
+# Object placements. mode: all (every object present at the start), sequential (the next one appears at its
+# place once the previous one has left the recognition area), random (count objects at random poses, from the
+# seed), pile (count objects dropped in physics into a container or the recognition area, from the seed).
+# An object's kind is one of data/cell.yaml's (default: cube); containers: the cell's containers on the table.
 version: 1
 scenarios:
   ABC:
@@ -30,3 +32,19 @@ scenarios:
     colors: [red, green, blue]
     min_gap: 0.015               # m between cube footprints (bounding circles)
     border: 0.02                 # m kept clear inside the recognition area's edge
+  shapes:
+    description: red cubes and red balls in the recognition area (sort by shape, e.g. data/rules/shapes.yaml)
+    mode: random
+    count: 4
+    colors: [red]
+    kinds: [cube, ball]
+    min_gap: 0.02
+    containers: [bin_a, bin_b]
+  pile:
+    description: objects dropped on one another; the iiwa's 8 balls in the 380 x 230 mm container
+    mode: pile
+    count: 8
+    kinds: [cube]
+    drop_height: 0.005
+    robots:
+      iiwa14: {kinds: [ball], container: pile, containers: [pile, bin_a, bin_b, bin_c]}

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +21,7 @@ from wsort.config.fields import (
     Vector2,
     Version1,
 )
+from wsort.config.objects import Container, ContainerModel, ObjectKind, ObjectKindModel
 from wsort.config.validate import FileModel, KeyProblem, load_model
 from wsort.errors import ArgumentError, ConfigError, UnknownNameError
 from wsort.resources import data_path
@@ -115,6 +116,22 @@ class Cell:
     solver_iterations: int  # physics solver iterations per step, arm moving free
     solver_iterations_gripping: int  # ... while the fingers close on or hold a cube
     default_robot: str = ""  # cell.yaml's ``robot``: the one ``--robot`` replaces (load_cell sets it)
+    kinds: dict[str, ObjectKind] = field(default_factory=dict)  # object kinds by name; ``cube`` is ``cube`` above
+    containers: dict[str, Container] = field(default_factory=dict)  # containers a scenario may stand on the table
+
+    def kind(self, name: str = "cube") -> ObjectKind:
+        """The object kind ``name`` (``cube``: the cell's cube, also when the cell lists no kinds).
+
+        Raises:
+            UnknownNameError: The cell has no such kind.
+        """
+        if name in self.kinds:
+            return self.kinds[name]
+        if name == "cube":
+            c = self.cube
+            return ObjectKind("cube", "cube", c.edge, c.edge, c.mass, c.lateral_friction, c.rolling_friction,
+                              c.spinning_friction)
+        raise UnknownNameError("object kind", name, list(self.kinds) or ["cube"], self.source)
 
     @property
     def camera(self) -> CameraSpec:
@@ -232,12 +249,20 @@ class CellFile(FileModel):
     cube: _Cube
     points: dict[Name, Vector2]
     simulation: _Simulation
+    objects: dict[Name, ObjectKindModel] = Field(default_factory=dict)
+    containers: dict[Name, ContainerModel] = Field(default_factory=dict)
 
     @model_validator(mode="after")
     def _pads_have_colors(self) -> CellFile:
         for name in self.pads:
             if name not in self.colors:
                 raise KeyProblem(f"pads.{name}", f"pad colour {name!r} is not in colors ({', '.join(self.colors)})")
+        for name, kind in self.objects.items():
+            if name == "cube":
+                raise KeyProblem("objects.cube", "the kind 'cube' is the cube: block; give this kind another name")
+            if kind.color is not None and kind.color not in self.colors:
+                raise KeyProblem(f"objects.{name}.color",
+                                 f"{kind.color!r} is not in colors ({', '.join(self.colors)})")
         return self
 
 
@@ -273,7 +298,16 @@ def load_cell(path: str | Path | None = None, robot: str | Path | None = None) -
         limits=Limits(spec.velocity_limits(), spec.acceleration_limits()),
         sim_rate_hz=sim.rate_hz, solver_iterations=sim.solver_iterations,
         solver_iterations_gripping=sim.solver_iterations_gripping, default_robot=f.robot,
+        kinds=_kinds(f), containers={name: m.container(name) for name, m in f.containers.items()},
     )
+
+
+def _kinds(f: CellFile) -> dict[str, ObjectKind]:
+    """The cell's object kinds: ``cube`` (the cube: block) first, then ``objects:`` in file order."""
+    c = f.cube
+    cube = ObjectKind("cube", "cube", c.edge, c.edge, c.mass, c.lateral_friction, c.rolling_friction,
+                      c.spinning_friction)
+    return {"cube": cube, **{name: m.kind(name) for name, m in f.objects.items()}}
 
 
 __all__ = ["CELL_FILE_VERSION", "Box2D", "CameraSpec", "Cell", "CellFile", "CubeSpec", "Limits", "Pad", "load_cell"]

@@ -1,4 +1,11 @@
-"""Scenarios (data/scenarios.yaml): where the cubes of a task are placed."""
+"""Scenarios (data/scenarios.yaml): where the objects of a task are placed, and which containers stand on the table.
+
+Modes: ``all`` and ``sequential`` place a list of objects; ``random`` draws ``count`` of them apart; ``pile``
+drops ``count`` objects into a container (or the recognition area) from above, in physics, so they touch and
+some rest on others. An object names its ``kind`` (a kind of the cell, default ``cube``). ``robots:`` gives a
+robot its own values of a scenario's keys (the iiwa's pile is of 60 mm balls in a container, the wx250s's of
+2 cm cubes in its recognition area).
+"""
 
 from __future__ import annotations
 
@@ -20,19 +27,23 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class CubePlacement:
-    """A cube to place: colour, table position [m], yaw [rad]."""
+    """An object to place: colour, table position [m], yaw [rad], its kind, and the height [m] of its centre
+    when dropped (``None``: resting on the table)."""
 
     color: str
     x: float
     y: float
     yaw: float = 0.0
+    kind: str = "cube"
+    z: float | None = None
 
 
-SCENARIO_MODES = ("all", "sequential", "random")
+SCENARIO_MODES = ("all", "sequential", "random", "pile")
 SCENARIOS_FILE_VERSION = 1
 DEFAULT_COUNT = 3  # cubes of a random scenario
 DEFAULT_MIN_GAP = 0.015  # [m] between the bounding circles of random cubes
 DEFAULT_BORDER = 0.02  # [m] kept clear inside the recognition area's edge
+DEFAULT_DROP_HEIGHT = 0.02  # [m] between dropped objects (pile), and above the walls or table for the first
 
 
 @dataclass(frozen=True)
@@ -47,6 +58,10 @@ class Scenario:
     colors: tuple[str, ...] = ()
     min_gap: float = DEFAULT_MIN_GAP  # [m]
     border: float = DEFAULT_BORDER  # [m]
+    kinds: tuple[str, ...] = ("cube",)  # random and pile: the kinds drawn
+    containers: tuple[str, ...] = ()  # the cell's containers standing on the table
+    container: str | None = None  # pile: the container the objects drop into (None: the recognition area)
+    drop_height: float = DEFAULT_DROP_HEIGHT  # [m]
 
 
 def _known(info: ValidationInfo, what: str) -> tuple[str, ...] | None:
@@ -63,6 +78,12 @@ class _Cube(FileModel):
     at: Name | None = None
     xy: Vector2 | None = None
     yaw_deg: Number = 0.0
+    kind: Name = "cube"
+
+    @field_validator("kind")
+    @classmethod
+    def _kind_known(cls, v: str, info: ValidationInfo) -> str:
+        return _check_kind(v, info)
 
     @field_validator("color")
     @classmethod
@@ -89,17 +110,84 @@ class _Cube(FileModel):
         return self
 
 
+def _check_kind(v: str, info: ValidationInfo) -> str:
+    kinds = _known(info, "kinds")
+    if kinds is not None and v not in kinds:
+        raise ValueError(f"{v!r} is not one of the cell's object kinds: {', '.join(kinds)}")
+    return v
+
+
+def _check_containers(v: tuple[str, ...] | None, info: ValidationInfo) -> tuple[str, ...] | None:
+    known = _known(info, "containers")
+    for name in v or ():
+        if known is not None and name not in known:
+            raise ValueError(f"{name!r} is not one of the cell's containers: {', '.join(known) or 'none'}")
+    return v
+
+
+class _RobotValues(FileModel):
+    """A robot's own values of a scenario's keys (``robots: {<robot>: {...}}``)."""
+
+    count: PositiveInteger | None = None
+    colors: tuple[Name, ...] | None = None
+    kinds: tuple[Name, ...] | None = None
+    containers: tuple[Name, ...] | None = None
+    container: Name | None = None
+
+    @field_validator("kinds")
+    @classmethod
+    def _kinds_known(cls, v: tuple[str, ...] | None, info: ValidationInfo) -> tuple[str, ...] | None:
+        for k in v or ():
+            _check_kind(k, info)
+        return v
+
+    @field_validator("containers")
+    @classmethod
+    def _containers_known(cls, v: tuple[str, ...] | None, info: ValidationInfo) -> tuple[str, ...] | None:
+        return _check_containers(v, info)
+
+    @field_validator("container")
+    @classmethod
+    def _container_known(cls, v: str | None, info: ValidationInfo) -> str | None:
+        _check_containers((v,) if v else None, info)
+        return v
+
+
 class _Scenario(FileModel):
-    """One scenario: ``mode`` all or sequential with ``cubes``; random with ``count``, ``colors``, ``min_gap``
-    [m] and ``border`` [m]."""
+    """One scenario: ``mode`` all or sequential with ``cubes``; random with ``count``, ``colors``, ``kinds``,
+    ``min_gap`` [m] and ``border`` [m]; pile with ``count``, ``colors``, ``kinds``, ``container`` and
+    ``drop_height`` [m]. Any mode: ``containers`` (names of the cell's) standing on the table, ``robots``."""
 
     description: Text = ""
-    mode: Literal["all", "sequential", "random"]
+    mode: Literal["all", "sequential", "random", "pile"]
     cubes: tuple[_Cube, ...] | None = None
     count: PositiveInteger = DEFAULT_COUNT
     colors: tuple[Name, ...] | None = None
     min_gap: NonNegative = DEFAULT_MIN_GAP
     border: NonNegative = DEFAULT_BORDER
+    kinds: tuple[Name, ...] | None = None
+    containers: tuple[Name, ...] = ()
+    container: Name | None = None
+    drop_height: NonNegative = DEFAULT_DROP_HEIGHT
+    robots: dict[Name, _RobotValues] = {}
+
+    @field_validator("kinds")
+    @classmethod
+    def _kinds_known(cls, v: tuple[str, ...] | None, info: ValidationInfo) -> tuple[str, ...] | None:
+        for k in v or ():
+            _check_kind(k, info)
+        return v
+
+    @field_validator("containers")
+    @classmethod
+    def _containers_known(cls, v: tuple[str, ...], info: ValidationInfo) -> tuple[str, ...]:
+        return _check_containers(v, info) or ()
+
+    @field_validator("container")
+    @classmethod
+    def _container_known(cls, v: str | None, info: ValidationInfo) -> str | None:
+        _check_containers((v,) if v else None, info)
+        return v
 
     @field_validator("colors")
     @classmethod
@@ -112,16 +200,27 @@ class _Scenario(FileModel):
 
     @model_validator(mode="after")
     def _keys_of_mode(self) -> _Scenario:
-        random_only = ("count", "colors", "min_gap", "border")
-        if self.mode == "random":
+        random_only = ("count", "colors", "min_gap", "border", "kinds")
+        if self.mode != "pile":
+            for key in ("container", "drop_height"):
+                if key in self.model_fields_set:
+                    raise KeyProblem(key, f"only for mode pile (mode {self.mode} does not drop objects)")
+        if self.mode == "pile":
+            for key in ("min_gap", "border"):
+                if key in self.model_fields_set:
+                    raise KeyProblem(key, "only for mode random (a pile's objects touch)")
+        if self.mode in ("random", "pile"):
             if "cubes" in self.model_fields_set:
-                raise KeyProblem("cubes", "only for mode all or sequential (a random scenario has count and colors)")
+                raise KeyProblem("cubes", f"only for mode all or sequential (a {self.mode} scenario has count "
+                                 "and colors)")
         else:
             if self.cubes is None:
                 raise KeyProblem("cubes", f"missing (mode {self.mode} places a list of cubes)")
             for key in random_only:
                 if key in self.model_fields_set:
                     raise KeyProblem(key, f"only for mode random (mode {self.mode} places its list of cubes)")
+            if "robots" in self.model_fields_set:
+                raise KeyProblem("robots", "only for mode random or pile")
         return self
 
 
@@ -139,16 +238,26 @@ def load_scenarios(cell: Cell, path: str | Path | None = None) -> dict[str, Scen
         ConfigError: The file is missing or invalid, or names a colour or point the cell does not have.
     """
     path = Path(path) if path is not None else data_path("scenarios.yaml")
-    f = load_model(path, ScenariosFile, context={"colors": tuple(cell.colors), "points": tuple(cell.points)})
+    context = {"colors": tuple(cell.colors), "points": tuple(cell.points), "kinds": tuple(cell.kinds or ("cube",)),
+               "containers": tuple(cell.containers)}
+    f = load_model(path, ScenariosFile, context=context)
     out: dict[str, Scenario] = {}
     for name, s in f.scenarios.items():
         cubes = []
         for c in s.cubes or ():
             x, y = cell.points[c.at] if c.at is not None else (c.xy or (0.0, 0.0))[:2]
-            cubes.append(CubePlacement(c.color, x, y, math.radians(c.yaw_deg)))
-        colors = (s.colors if s.colors is not None else tuple(cell.colors)) if s.mode == "random" else ()
-        out[name] = Scenario(name=name, description=s.description, mode=s.mode, cubes=tuple(cubes), count=s.count,
-                             colors=colors, min_gap=s.min_gap, border=s.border)
+            cubes.append(CubePlacement(c.color, x, y, math.radians(c.yaw_deg), c.kind))
+        mine = s.robots.get(cell.robot.name)
+        count = mine.count if mine is not None and mine.count is not None else s.count
+        colors_of = mine.colors if mine is not None and mine.colors is not None else s.colors
+        kinds = mine.kinds if mine is not None and mine.kinds is not None else s.kinds
+        containers = mine.containers if mine is not None and mine.containers is not None else s.containers
+        container = mine.container if mine is not None and mine.container is not None else s.container
+        drawn = s.mode in ("random", "pile")
+        colors = (colors_of if colors_of is not None else tuple(cell.colors)) if drawn else ()
+        out[name] = Scenario(name=name, description=s.description, mode=s.mode, cubes=tuple(cubes), count=count,
+                             colors=colors, min_gap=s.min_gap, border=s.border, kinds=tuple(kinds or ("cube",)),
+                             containers=tuple(containers), container=container, drop_height=s.drop_height)
     return out
 
 

@@ -1,4 +1,4 @@
-"""Where a scenario puts its cubes: fixed placements from data, or a seeded random draw."""
+"""Where a scenario puts its objects: fixed placements from data, a seeded random draw, or a seeded pile drop."""
 
 from __future__ import annotations
 
@@ -10,34 +10,78 @@ from wsort.config import Cell, CubePlacement, Scenario
 from wsort.errors import InputError
 
 MAX_DRAWS = 20000  # rejection-sampling attempts before giving up
+PILE_CLUSTER_SHARE = 1.25  # a pile's objects drop over a disc of this x (count x footprint)^0.5 radius: they pile up
 
 
-def placements(cell: Cell, scenario: Scenario, seed: int = 0, count: int | None = None) -> list[CubePlacement]:
-    """The cubes of ``scenario``, in the order they appear.
+def _kind_of(cell: Cell, kinds: tuple[str, ...], rng: np.random.Generator) -> str:
+    return kinds[int(rng.integers(len(kinds)))] if len(kinds) > 1 else kinds[0]
 
-    For ``random`` scenarios, ``count`` cubes (default: the scenario's) are drawn with random colours and
-    yaw inside the recognition area, at least ``scenario.border`` from its edge and ``scenario.min_gap``
-    apart (between bounding circles), deterministically from ``seed``.
+
+def placements(cell: Cell, scenario: Scenario, seed: int = 0, count: int | None = None,
+               attempt: int = 0) -> list[CubePlacement]:
+    """The objects of ``scenario``, in the order they appear.
+
+    For ``random`` scenarios, ``count`` objects (default: the scenario's) are drawn with random colours, kinds
+    and yaw inside the recognition area, at least ``scenario.border`` from its edge and ``scenario.min_gap``
+    apart (between bounding circles), deterministically from ``seed``. A ``pile`` drops them (:func:`pile_drop`).
+    ``attempt`` draws a pile again (another draw of the same seed).
     """
-    if scenario.mode != "random":
+    if scenario.mode in ("all", "sequential"):
         return list(scenario.cubes)
     n = scenario.count if count is None else count
     if n < 1:
         raise InputError(f"--cubes: expected at least 1, got {n}")
+    if scenario.mode == "pile":
+        return pile_drop(cell, scenario, seed, n, attempt)
     rng = np.random.default_rng(seed)
     area = cell.recognition_area
-    radius = cell.cube.edge * math.sqrt(2) / 2
-    margin = scenario.border + radius
     out: list[CubePlacement] = []
+    radii: list[float] = []
     for _ in range(MAX_DRAWS):
         if len(out) == n:
             break
+        kind = _kind_of(cell, scenario.kinds, rng)  # (draws only when there is a choice: old seeds hold)
+        radius = cell.kind(kind).footprint_radius
+        margin = scenario.border + radius
         x = rng.uniform(area.x[0] + margin, area.x[1] - margin)
         y = rng.uniform(area.y[0] + margin, area.y[1] - margin)
         color = scenario.colors[int(rng.integers(len(scenario.colors)))]
         yaw = float(rng.uniform(0.0, math.pi / 2))
-        if all(math.hypot(x - c.x, y - c.y) >= 2 * radius + scenario.min_gap for c in out):
-            out.append(CubePlacement(color, float(x), float(y), yaw))
+        if all(math.hypot(x - c.x, y - c.y) >= radius + r + scenario.min_gap for c, r in zip(out, radii, strict=True)):
+            out.append(CubePlacement(cell.kind(kind).color or color, float(x), float(y), yaw, kind))
+            radii.append(radius)
     if len(out) < n:
-        raise InputError(f"--cubes: {n} cubes do not fit in the recognition area with the scenario's gaps")
+        raise InputError(f"--cubes: {n} objects do not fit in the recognition area with the scenario's gaps")
+    return out
+
+
+def pile_drop(cell: Cell, scenario: Scenario, seed: int, n: int, attempt: int = 0) -> list[CubePlacement]:
+    """``n`` objects to drop in physics, one after another, over random points of a disc about one spot of the
+    pile's area (:func:`wsort.sim.pile.drop_pile` drops each just above what lies under it).
+
+    The spot is drawn against the front or back wall of the container (or edge of the recognition area), where
+    the wall holds the bottom layer and the rest land on it; seeded by (``seed``, ``attempt``).
+    """
+    rng = np.random.default_rng([seed, attempt, 15])
+    if scenario.container is not None:
+        c = cell.containers[scenario.container]
+        (cx, cy), (sx, sy) = c.center, c.size
+    else:
+        a = cell.recognition_area
+        (cx, cy), (sx, sy) = a.center, a.size
+    kinds = [cell.kind(_kind_of(cell, scenario.kinds, rng)) for _ in range(n)]
+    r_max = max(k.footprint_radius for k in kinds)
+    spread = PILE_CLUSTER_SHARE * r_max * math.sqrt(n) / 2
+    hx, hy = sx / 2 - r_max, sy / 2 - r_max  # centres stay this far inside
+    # the spot: against the front or back wall, in the middle sixth across, so the bottom layer leans on the wall
+    # and the pile stays inside the wrist camera's view (it sees the iiwa's container just to its side walls)
+    side = float(rng.choice([-1.0, 1.0]))
+    spot = (cx + side * max(hx - spread * rng.uniform(0.5, 1.0), 0.0), cy + hy * rng.uniform(-1.0, 1.0) / 6)
+    out: list[CubePlacement] = []
+    for kind in kinds:
+        ang, rad = rng.uniform(0.0, 2 * math.pi), spread * math.sqrt(rng.uniform(0.0, 1.0))
+        x = float(np.clip(spot[0] + rad * math.cos(ang), cx - hx, cx + hx))
+        y = float(np.clip(spot[1] + rad * math.sin(ang), cy - hy, cy + hy))
+        color = kind.color or scenario.colors[int(rng.integers(len(scenario.colors)))]
+        out.append(CubePlacement(color, x, y, float(rng.uniform(0.0, math.pi / 2)), kind.name))
     return out

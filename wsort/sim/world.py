@@ -15,8 +15,10 @@ import numpy as np
 
 from wsort.camera import CubeTruth, Frame, PinholeCamera
 from wsort.config import Cell, CubePlacement, Lighting, Scenario, load_lighting
+from wsort.config.objects import ObjectKind
 from wsort.motion.kinematics import arm_kinematics, capture_configuration
 from wsort.sim._pybullet import p
+from wsort.sim.objects import create_container, create_object
 from wsort.sim.scenarios import placements
 from wsort.sim.tools import SimTool, make_tool
 
@@ -39,11 +41,16 @@ ARM_VELOCITY_GAIN = 1.0
 
 @dataclass
 class SimCube:
-    """A cube body in the world."""
+    """An object's body in the world (a cube, a ball or a cylinder: ``kind``)."""
 
     body: int
     color: str
     placement: CubePlacement
+    kind: ObjectKind | None = None  # None: the cell's cube
+
+    @property
+    def shape(self) -> str:
+        return "cube" if self.kind is None else self.kind.shape
 
 
 class SimWorld:
@@ -106,7 +113,16 @@ class SimWorld:
         self.obstacles: list[int] = []  # bodies added by add_obstacle
         self._queue: list[CubePlacement] = []
         self.scenario = scenario
+        self.containers: dict[str, list[int]] = {}  # container name -> its wall bodies
+        self.pile_draw: int | None = None  # a pile scenario: the draw the pile kept (wsort.sim.pile)
         if scenario is not None:
+            for name in scenario.containers:
+                self.containers[name] = create_container(c, cell.containers[name])
+            if scenario.mode == "pile":
+                from wsort.sim.pile import drop_pile
+
+                drop_pile(self, scenario, seed, cubes)
+                return
             todo = placements(cell, scenario, seed, cubes)
             if scenario.mode == "sequential":
                 self._queue = todo[1:]
@@ -126,19 +142,18 @@ class SimWorld:
                                  physicsClientId=c)
 
     def spawn_cube(self, pl: CubePlacement) -> SimCube:
-        """Put a cube on the table at ``pl`` (resting on the table top)."""
-        c, spec = self.client, self.cell.cube
-        half = [spec.edge / 2] * 3
-        col = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=c)
-        vis = p.createVisualShape(p.GEOM_BOX, halfExtents=half, rgbaColor=list(self.cell.colors[pl.color]),
-                                  physicsClientId=c)
+        """Put an object of ``pl.kind`` at ``pl``: resting on the table, or with its centre at ``pl.z`` [m]."""
+        kind = self.cell.kind(pl.kind)
         orn = p.getQuaternionFromEuler([0, 0, pl.yaw])
-        body = p.createMultiBody(spec.mass, col, vis, [pl.x, pl.y, spec.edge / 2], orn, physicsClientId=c)
-        p.changeDynamics(body, -1, lateralFriction=spec.lateral_friction, rollingFriction=spec.rolling_friction,
-                         spinningFriction=spec.spinning_friction, frictionAnchor=1, physicsClientId=c)
-        cube = SimCube(body, pl.color, pl)
+        z = kind.height / 2 if pl.z is None else pl.z
+        body = create_object(self.client, kind, self.cell.colors[pl.color], [pl.x, pl.y, z], orn)
+        cube = SimCube(body, pl.color, pl, None if pl.kind == "cube" else kind)
         self.cubes.append(cube)
         return cube
+
+    def object_kind(self, cube: SimCube) -> ObjectKind:
+        """The kind of an object of the world."""
+        return self.cell.kind("cube") if cube.kind is None else cube.kind
 
     def remove_cube(self, cube: SimCube) -> None:
         """Take a cube off the table (a person removing it)."""
@@ -171,7 +186,8 @@ class SimWorld:
     def move_cube(self, cube: SimCube, x: float, y: float) -> None:
         """Put a cube elsewhere on the table, at rest, keeping its yaw (a push; fault injection only)."""
         _, orn = p.getBasePositionAndOrientation(cube.body, physicsClientId=self.client)
-        p.resetBasePositionAndOrientation(cube.body, [x, y, self.cell.cube.edge / 2], orn, physicsClientId=self.client)
+        p.resetBasePositionAndOrientation(cube.body, [x, y, self.object_kind(cube).height / 2], orn,
+                                          physicsClientId=self.client)
         p.resetBaseVelocity(cube.body, [0, 0, 0], [0, 0, 0], physicsClientId=self.client)
 
     def cube_speed(self, cube: SimCube) -> float:
@@ -329,7 +345,8 @@ class SimWorld:
         return T
 
     def body_name(self, body: int) -> str:
-        """``robot``, ``table``, ``pad:<color>``, ``cube:<i>`` (index in :attr:`cubes`), ``obstacle:<i>``."""
+        """``robot``, ``table``, ``pad:<color>``, ``cube:<i>`` (index in :attr:`cubes`, any kind of object),
+        ``container:<name>``, ``obstacle:<i>``."""
         if body == self.robot:
             return "robot"
         if body == self.table:
@@ -340,6 +357,9 @@ class SimWorld:
         for i, cube in enumerate(self.cubes):
             if body == cube.body:
                 return f"cube:{i}"
+        for name, walls in self.containers.items():
+            if body in walls:
+                return f"container:{name}"
         if body in self.obstacles:
             return f"obstacle:{self.obstacles.index(body)}"
         return f"body:{body}"
