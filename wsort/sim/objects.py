@@ -2,12 +2,35 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 from wsort.config.objects import Container, ObjectKind
 from wsort.sim._pybullet import p
 
 CONTAINER_RGBA = (0.55, 0.55, 0.58, 1.0)  # grey walls: no object colour's hue
+# PyBullet's own sphere visual is a coarse polygon whose outline is a few per cent inside the true sphere (an
+# apparent radius 3 % short, ~7 mm of height on a pile): the balls are drawn as a finer UV sphere instead.
+SPHERE_SEGMENTS = (48, 24)  # (around, pole to pole)
+
+
+def _sphere_mesh(radius: float) -> tuple[list[list[float]], list[int], list[list[float]]]:
+    """A UV sphere of ``radius`` [m]: vertices, triangle indices (outward), normals."""
+    n_around, n_polar = SPHERE_SEGMENTS
+    verts, normals = [], []
+    for i in range(n_polar + 1):
+        th = math.pi * i / n_polar
+        for j in range(n_around + 1):
+            ph = 2 * math.pi * j / n_around
+            nrm = [math.sin(th) * math.cos(ph), math.sin(th) * math.sin(ph), math.cos(th)]
+            normals.append(nrm)
+            verts.append([radius * c for c in nrm])
+    idx = []
+    for i in range(n_polar):
+        for j in range(n_around):
+            a, b = i * (n_around + 1) + j, (i + 1) * (n_around + 1) + j
+            idx += [a, b, a + 1, a + 1, b, b + 1]
+    return verts, idx, normals
 
 
 def create_object(client: int, kind: ObjectKind, rgba: Sequence[float], position: Sequence[float],
@@ -19,7 +42,9 @@ def create_object(client: int, kind: ObjectKind, rgba: Sequence[float], position
     """
     if kind.shape == "ball":
         col = p.createCollisionShape(p.GEOM_SPHERE, radius=kind.radius, physicsClientId=client)
-        vis = p.createVisualShape(p.GEOM_SPHERE, radius=kind.radius, rgbaColor=list(rgba), physicsClientId=client)
+        verts, idx, normals = _sphere_mesh(kind.radius)
+        vis = p.createVisualShape(p.GEOM_MESH, vertices=verts, indices=idx, normals=normals, rgbaColor=list(rgba),
+                                  physicsClientId=client)
     elif kind.shape == "cylinder":
         col = p.createCollisionShape(p.GEOM_CYLINDER, radius=kind.radius, height=kind.height, physicsClientId=client)
         vis = p.createVisualShape(p.GEOM_CYLINDER, radius=kind.radius, length=kind.height, rgbaColor=list(rgba),

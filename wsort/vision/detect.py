@@ -1,4 +1,10 @@
-"""Cube detection: every colour of a :class:`VisionConfig` in one pass over the ROI.
+"""Object detection: cubes, balls and cylinders of every colour of a :class:`VisionConfig` in one pass over the ROI.
+
+Shapes: a colour component whose top face is a square is a cube (below); one without a square top face is
+searched for discs (:mod:`wsort.vision.discs`: distance-transform cores, ray-cast radius), which are balls or
+upright cylinders. Every detection carries its ``shape`` and apparent size ``size_px`` (a cube's top-face
+edge, a disc's radius); :mod:`wsort.vision.sizes` adds the size in metres and the height through the
+calibration.
 
 Pipeline, per colour: HSV threshold (hue wrap through a look-up table), morphological open/close,
 connected components. Inside each component the *top face* is kept: the pixels whose V is at least
@@ -24,6 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from wsort.vision.discs import find_discs
 from wsort.vision.masks import check_image, clean_mask, color_mask, crop, hue_lut, to_hsv
 from wsort.vision.split import split_squares
 from wsort.vision.thresholds import ColorRange, CubeShape, VisionConfig
@@ -42,14 +49,23 @@ REPORT_FRACTION = 0.3  # top-face blobs smaller than this x a cube's area are sp
 
 @dataclass(frozen=True)
 class Detection:
-    """One cube found in an image.
+    """One object found in an image.
 
     Attributes:
         color: Colour name from the vision configuration.
-        u, v: Top-face centre [px], full-image OpenCV coordinates (integers at pixel centres).
-        area_px: Top-face area [px].
-        yaw_deg: Yaw of the cube in the table frame [deg], modulo 90, in [0, 90).
-        table_xy: Table position (x, y) [m] in the base frame, when a pixel-to-table mapping was given.
+        u, v: Top-face (cube) or disc (ball, cylinder) centre [px], full-image OpenCV coordinates (integers at
+            pixel centres).
+        area_px: Top-face area [px] (a disc: its mask pixels within the radius).
+        yaw_deg: Yaw of the cube in the table frame [deg], modulo 90, in [0, 90) (0 for a round object).
+        table_xy: Table position (x, y) [m] in the base frame, when a pixel-to-table mapping was given (at the
+            calibration's plane; :func:`wsort.vision.sizes.measure` moves it to the object's own height).
+        shape: ``cube``, ``ball`` or ``cylinder``.
+        size_px: Apparent size [px]: a cube's top-face edge (square root of its area), a disc's radius (mean
+            of the middle 50 % of the rays cast from its centre).
+        size_m: Edge of a cube, diameter of a ball or cylinder [m], through the calibration, as if it rested on
+            the table (``None``: not measured).
+        height_m: Height of its top above the table [m] from its apparent size and its kind's size (``None``:
+            not measured); the top of a pile is the highest.
     """
 
     color: str
@@ -58,6 +74,10 @@ class Detection:
     area_px: float
     yaw_deg: float
     table_xy: tuple[float, float] | None = None
+    shape: str = "cube"
+    size_px: float = 0.0
+    size_m: float | None = None
+    height_m: float | None = None
 
 
 @dataclass(frozen=True)
@@ -100,6 +120,8 @@ class _Face:
     v: float
     area_px: float
     edge: tuple[float, float]  # unit edge direction (du, dv) of the minimum-area rectangle
+    shape: str = "cube"
+    size_px: float = 0.0  # [px] top-face edge of a cube, radius of a disc
 
 
 def _row_extremes(pts: np.ndarray) -> np.ndarray:
@@ -192,7 +214,8 @@ def _faces_in_blob(color: str, points: np.ndarray, shape: CubeShape,
         problem, edge = shape_problem(part, shape, sides)
         if problem is None:
             c = part.mean(axis=0)
-            faces.append(_Face(color, float(c[0]), float(c[1]), float(len(part)), edge))
+            faces.append(_Face(color, float(c[0]), float(c[1]), float(len(part)), edge, "cube",
+                               math.sqrt(len(part))))
         else:
             reject(part, problem + of)
     return faces
@@ -270,6 +293,8 @@ def find_faces(image: np.ndarray, cfg: VisionConfig,
                 bright = _bright_level(v_sub[inside])
                 top = (inside & (v_sub >= shape.top_face_fraction * bright)).astype(np.uint8)
                 m, top_labels, top_stats, _ = cv2.connectedComponentsWithStats(top, connectivity=8)
+                here: list[_Face] = []
+                turned_down: list[Rejection] = []
                 for t in range(1, m):
                     area = top_stats[t, cv2.CC_STAT_AREA]
                     if area < min_face and (rejected is None or area < min_reported):
@@ -279,8 +304,30 @@ def find_faces(image: np.ndarray, cfg: VisionConfig,
                     points[:, 0] = cols
                     points[:, 1] = rows
                     points += (cx + bx0 + x0, cy + by0 + y0)
-                    found[ci].extend(_faces_in_blob(name, points, shape, rejected))
+                    here.extend(_faces_in_blob(name, points, shape, turned_down if rejected is not None else None))
+                if not here:  # no square top face: round objects?
+                    offset = (cx + bx0 + x0, cy + by0 + y0)
+                    here = _discs(name, inside, v_sub, offset, turned_down)
+                    if here:
+                        turned_down = []
+                found[ci].extend(here)
+                if rejected is not None:
+                    rejected.extend(turned_down)
     return [f for per_color in found for f in sorted(per_color, key=lambda f: (f.v, f.u))]
+
+
+def _discs(color: str, inside: np.ndarray, value: np.ndarray, offset: tuple[int, int],
+           rejected: list[Rejection]) -> list[_Face]:
+    """The balls and cylinders of a colour component (its mask and V over its bounding box, the box's offset
+    in the image [px]); a component with round cores that are not discs adds one rejection."""
+    discs, turned = find_discs(inside.astype(np.uint8), value)
+    out = [_Face(color, d.u + offset[0], d.v + offset[1], d.area_px, (1.0, 0.0), d.shape, d.radius_px)
+           for d in discs]
+    if turned and not out:
+        ys, xs = np.nonzero(inside)
+        rejected.append(Rejection(color, float(xs.mean() + offset[0]), float(ys.mean() + offset[1]),
+                                  float(len(xs)), "no square top face, and not a disc (its rays disagree)"))
+    return out
 
 
 def _yaw_deg(dx: float, dy: float) -> float:
@@ -294,15 +341,16 @@ def _to_detections(faces: list[_Face], to_table: PixelToTable | None) -> list[De
         out = []
         for f in faces:
             dx, dy = IMAGE_TO_TABLE_AXES @ np.array(f.edge)
-            out.append(Detection(f.color, f.u, f.v, f.area_px, _yaw_deg(float(dx), float(dy))))
+            out.append(Detection(f.color, f.u, f.v, f.area_px, _yaw_deg(float(dx), float(dy)) if f.shape == "cube"
+                                 else 0.0, None, f.shape, f.size_px))
         return out
     centres = np.array([[f.u, f.v] for f in faces])
     probes = centres + YAW_PROBE_PX * np.array([f.edge for f in faces])
     xy = np.asarray(to_table(np.vstack([centres, probes])), dtype=float).reshape(-1, 2)
     n = len(faces)
     return [Detection(f.color, f.u, f.v, f.area_px,
-                      _yaw_deg(float(xy[n + i, 0] - xy[i, 0]), float(xy[n + i, 1] - xy[i, 1])),
-                      (float(xy[i, 0]), float(xy[i, 1])))
+                      _yaw_deg(float(xy[n + i, 0] - xy[i, 0]), float(xy[n + i, 1] - xy[i, 1])) if f.shape == "cube"
+                      else 0.0, (float(xy[i, 0]), float(xy[i, 1])), f.shape, f.size_px)
             for i, f in enumerate(faces)]
 
 

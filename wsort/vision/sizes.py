@@ -1,0 +1,77 @@
+"""Sizes in metres and heights of detections, through the calibration's camera pose.
+
+A detection's apparent size (a cube's top-face edge, a disc's radius [px]) is turned into metres by the camera
+pose the calibration implies (:class:`wsort.calibration.camera_pose.CameraPose`): as if the object rested on
+the table (``size_m``, what tells a 2 cm cube from a 4 cm one). Given the cell's object kinds, the kind of that
+shape nearest in size fixes the true size, and the apparent size then says how far the object is from the
+camera: ``height_m``, its top's height above the table, and ``table_xy`` on its own centre's ray at that height
+(a ball resting on others is off the calibration plane). Nothing here reads the simulator.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from wsort.vision.detect import Detection
+
+if TYPE_CHECKING:
+    from wsort.calibration.camera_pose import CameraPose
+    from wsort.config.objects import ObjectKind
+
+STACKED_SHARE = 0.5  # a cube whose top is this share of its edge above resting on the table lies on something
+
+
+def _near_kind(kinds: Mapping[str, ObjectKind], shape: str, size_m: float) -> ObjectKind | None:
+    of_shape = [k for k in kinds.values() if k.shape == shape]
+    return min(of_shape, key=lambda k: abs(k.size - size_m)) if of_shape else None
+
+
+def _resting_face(pose: CameraPose, uv: tuple[float, float], edge_px: float) -> float:
+    """The edge [m] of a horizontal square face whose height equals its edge (a cube resting on the table),
+    seen ``edge_px`` [px] wide at ``uv``: the face height is linear in the assumed edge, ``z = C_z - k e``."""
+    cz = float(pose.C_base[2])
+    k = cz - pose.face_depth(uv, edge_px, 1.0)
+    return cz / (1.0 + k)
+
+
+def measure(dets: Sequence[Detection], pose: CameraPose, kinds: Mapping[str, ObjectKind] | None = None
+            ) -> list[Detection]:
+    """``dets`` with ``size_m`` and, given the cell's ``kinds``, ``height_m`` (and a ball's or cylinder's
+    ``table_xy`` at its own height; a cube keeps the calibration's, exact for a cube on the table)."""
+    out = []
+    for d in dets:
+        uv = (d.u, d.v)
+        if d.shape == "ball":
+            size_m = 2 * pose.resting_sphere_radius(uv, d.size_px)
+        elif d.shape == "cylinder":
+            size_m = _resting_face(pose, uv, 2 * d.size_px)  # (its top taken as high as it is wide)
+        else:
+            size_m = _resting_face(pose, uv, d.size_px)
+        new = dataclasses.replace(d, size_m=float(size_m))
+        kind = _near_kind(kinds, d.shape, size_m) if kinds else None
+        if kind is not None:
+            if d.shape == "ball":
+                zc = max(pose.sphere_height(uv, d.size_px, kind.radius), kind.radius)
+                xy = pose.at_height(np.array([uv]), zc)[0]
+                new = dataclasses.replace(new, height_m=float(zc + kind.radius), table_xy=(float(xy[0]), float(xy[1])))
+            elif d.shape == "cylinder":
+                top = max(pose.face_depth(uv, 2 * d.size_px, kind.size), kind.height)
+                xy = pose.at_height(np.array([uv]), top)[0]
+                new = dataclasses.replace(new, height_m=float(top), table_xy=(float(xy[0]), float(xy[1])))
+            else:
+                top = max(pose.face_depth(uv, d.size_px, kind.size), kind.height)
+                new = dataclasses.replace(new, height_m=float(top))
+        out.append(new)
+    return out
+
+
+def cube_on_another(d: Detection, kind: ObjectKind) -> bool:
+    """Whether a cube's measured top is well above a cube's resting on the table (:data:`STACKED_SHARE`)."""
+    return d.height_m is not None and d.height_m > kind.height * (1 + STACKED_SHARE)
+
+
+__all__ = ["STACKED_SHARE", "cube_on_another", "measure"]
