@@ -91,7 +91,7 @@ class CameraPose:
         """The mean apparent radius [px] of a sphere of ``radius`` [m] centred at ``P_base`` (3,)."""
         v = np.asarray(P_base, dtype=float) - self.C_base
         D = float(np.linalg.norm(v))
-        if D <= radius:
+        if radius >= D:
             return math.inf
         axis = v / D
         ref = np.array([1.0, 0.0, 0.0]) if abs(axis[0]) < 0.9 else np.array([0.0, 1.0, 0.0])

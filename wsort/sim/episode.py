@@ -63,6 +63,9 @@ class SortResult:
     fates: tuple[CubeFate, ...] = ()  # one per cube, in the order of ``cubes``
     faults: tuple[FaultRecord, ...] = ()  # the faults injected, as injected (scoring's view)
     stopped: str | None = None  # why the run ended early (the cell stopped or did not answer), else None
+    pick_order: tuple[dict[str, Any], ...] = ()  # each pick: what was seen (shape, apparent radius, height)
+    stacked_at_start: int | None = None  # a pile: objects resting on others at the start (ground truth)
+    knocked_out: tuple[str, ...] = ()  # a pile: objects that left its container unheld (ground truth)
 
     @property
     def sorted_count(self) -> int:
@@ -105,6 +108,9 @@ class SortResult:
             "skipped": list(self.skipped),
             "faults": [{"name": r.name, "t": r.t, "detail": r.detail} for r in self.faults],
             "stopped": self.stopped,
+            "pick_order": list(self.pick_order),
+            **({} if self.stacked_at_start is None else {"pile": {"stacked_at_start": self.stacked_at_start,
+                                                                    "knocked_out": list(self.knocked_out)}}),
             "collisions": list(self.collisions),
             # measured from the joint log (finite differences of measured positions), worst joint and sample
             "max_velocity_ratio": round(self.max_velocity_ratio, 4),
@@ -125,7 +131,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
              vision: Any = None, calibration: Any = None, on_log: Callable[[Any], None] | None = None,
              wrap_cell: Callable[[Any], Any] | None = None, rerun_path: str | Path | None = None,
              keep_rerun: Callable[[SortResult], bool] | None = None, faults: str | Sequence[str] | None = None,
-             command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S) -> SortResult:
+             command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S, rules: Any = None) -> SortResult:
     """Populate the cell with a scenario, run the sorting loop to the end and score it from physics.
 
     Args:
@@ -147,6 +153,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         faults: Faults to inject (``"slip,bump"`` or names, :data:`wsort.sim.faults.FAULTS`): the loop drives a
             :class:`~wsort.sim.faults.FaultyCell` around the simulated cell.
         command_timeout_s: Real time [s] a cell command may take before the loop stops the cell (``None``: none).
+        rules: The sorting rule (:class:`~wsort.config.rules.Rules` or a rules.yaml path): objects go to the places
+            of their (colour, shape) and are scored there; ``None``: each colour to its pad.
 
     Raises:
         InputError: An unknown fault name.
@@ -167,16 +175,29 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
     cal_path = calibration_path if calibration_path is not None else calib_path(cell.calibration_name)
     cal = calibration if calibration is not None else load_calibration(cal_path)
+    if rules is not None and not hasattr(rules, "target_for"):
+        from wsort.config.rules import load_rules
+
+        rules = load_rules(rules, tuple(cell.colors))
+    containers = tuple(cell.containers[n] for n in scn.containers)
+    pile_box = cell.containers[scn.container] if scn.container is not None else None
     with SimWorld(cell, lighting, scn, seed=seed, cubes=cubes) as world, _observers(
             world, video_path, rerun_path, f"sort {scenario} seed {seed}",
             {"scenario": scenario, "seed": seed, "lighting": lighting, "robot": cell.robot.name}) as observers:
+        from wsort.sim.pile import stacked
+        from wsort.sim.places import PileAudit, score_by_rules
+
         audit = ContactAudit(world)
+        pile_audit = PileAudit(world, pile_box) if pile_box is not None else None
+        stacked_at_start = len(stacked(world)) if scn.mode == "pile" else None
         faulty: FaultyCell | None = None
 
         def on_step(ev: Any) -> None:
             if faulty is not None:
                 faulty.on_step(ev)
             audit(ev)
+            if pile_audit is not None:
+                pile_audit(ev)
             for o in observers:
                 o.on_step(ev)
 
@@ -206,10 +227,15 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             iface = ObservedCell(iface, observers)
         if wrap_cell is not None:
             iface = wrap_cell(iface)
+        from wsort.config import Box2D
+
+        area = None if pile_box is None else Box2D(
+            (pile_box.center[0] - pile_box.size[0] / 2, pile_box.center[0] + pile_box.size[0] / 2),
+            (pile_box.center[1] - pile_box.size[1] / 2, pile_box.center[1] + pile_box.size[1] / 2))
         ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner, command_timeout_s=command_timeout_s),
-                             on_state=event_hook)
+                             on_state=event_hook, rules=rules, containers=containers, pick_area=area)
         outcome = ctl.run()  # on an exception, the observers end (fail or abort) as the with block exits
-        scores = score(world)
+        scores = score(world) if rules is None else score_by_rules(world, rules)
         records = tuple(faulty.records) if faulty is not None else ()
         removed = list(faulty.removed) if faulty is not None else []
         scores += [CubeScore(c.color, (c.placement.x, c.placement.y, cell.cube.edge / 2), last, None, False, None)
@@ -230,7 +256,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             on_log(sim.robot.log)
         v_ratio, a_ratio = _limit_ratios(sim.robot.log, cell)
     lb = ctl.lower_bound_s()
-    best = task_best_bound(cell, scn, seed, cubes, q_capture)
+    plain = rules is None and all(k == "cube" for k in scn.kinds) and scn.mode != "pile"
+    best = task_best_bound(cell, scn, seed, cubes, q_capture) if plain else math.nan
     picks = len(outcome.picks)
     result = SortResult(
         scenario=scenario, seed=seed, lighting=lighting, success=bool(scores) and all(c.sorted for c in scores),
@@ -241,7 +268,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         skipped=tuple(outcome.skipped), collisions=tuple(audit.summary), max_velocity_ratio=v_ratio,
         max_acceleration_ratio=a_ratio, events=tuple(outcome.events), lower_bound_best_s=best, fates=tuple(fates), faults=records,
         deferrals=outcome.deferrals,
-        stopped=outcome.stopped)
+        stopped=outcome.stopped, pick_order=tuple(_pick_yaml(r) for r in outcome.picks),
+        stacked_at_start=stacked_at_start, knocked_out=tuple(pile_audit.knocked) if pile_audit is not None else ())
     observers.finish(result, None if keep_rerun is None else lambda o, r: o.kind != "rerun" or keep_rerun(r))
     return result
 
@@ -281,6 +309,14 @@ def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_c
         return best_bound(MotionPlanner(cell), q_capture, targets, sequential=scenario.mode == "sequential").seconds
     except UnreachableError:
         return math.nan
+
+
+def _pick_yaml(r: Any) -> dict[str, Any]:
+    """One pick as results.yaml reports it: what the camera saw of the object and where it went."""
+    return {"color": r.color, "shape": r.shape, "xy": [round(v, 4) for v in r.xy],
+            "apparent_size_px": round(r.size_px, 2),
+            "height_m": None if r.height_m is None else round(r.height_m, 4),
+            "place": r.place, "attempt": r.attempt, "held": r.held, "placed": r.placed}
 
 
 def _fate_yaml(f: CubeFate | None) -> dict[str, Any]:

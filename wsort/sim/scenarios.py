@@ -77,11 +77,14 @@ def pile_drop(cell: Cell, scenario: Scenario, seed: int, n: int, attempt: int = 
     # and the pile stays inside the wrist camera's view (it sees the iiwa's container just to its side walls)
     side = float(rng.choice([-1.0, 1.0]))
     spot = (cx + side * max(hx - spread * rng.uniform(0.5, 1.0), 0.0), cy + hy * rng.uniform(-1.0, 1.0) / 6)
+    # colours as even as they go (3, 3, 2 of three), in a random order: a bin per colour holds its share
+    colors = [scenario.colors[i % len(scenario.colors)] for i in range(n)]
+    rng.shuffle(colors)
     out: list[CubePlacement] = []
-    for kind in kinds:
+    for kind, color_drawn in zip(kinds, colors, strict=True):
         ang, rad = rng.uniform(0.0, 2 * math.pi), spread * math.sqrt(rng.uniform(0.0, 1.0))
         x = float(np.clip(spot[0] + rad * math.cos(ang), cx - hx, cx + hx))
         y = float(np.clip(spot[1] + rad * math.sin(ang), cy - hy, cy + hy))
-        color = kind.color or scenario.colors[int(rng.integers(len(scenario.colors)))]
+        color = kind.color or color_drawn
         out.append(CubePlacement(color, x, y, float(rng.uniform(0.0, math.pi / 2)), kind.name))
     return out

@@ -16,25 +16,29 @@ import itertools
 import logging
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from wsort.calibration import Calibration
 from wsort.cell.interface import CellInterface, CellStopped
 from wsort.cell.watchdog import with_timeout
-from wsort.config import Cell
+from wsort.config import Box2D, Cell
+from wsort.config.objects import Container
+from wsort.config.rules import Rules
 from wsort.errors import PlanningError, UnreachableError
 from wsort.motion import constants as K
 from wsort.motion.best_bound import BoundSolver
 from wsort.motion.collision import Obstacle, cube_obstacle
 from wsort.motion.limits import lower_bound
 from wsort.motion.planner import MotionPlanner, Move, PlannerOptions
+from wsort.sort.objects import ObjectPlanning, camera_pose_of, top_first
+from wsort.sort.outcome import SAME_CUBE_TOL, Event, PickRecord, SortOutcome, fmt_xy, same_object, xy_of
 from wsort.vision import Detection, VisionConfig, detect
+from wsort.vision.sizes import measure
 
 log = logging.getLogger(__name__)
 
-SAME_CUBE_TOL = 0.015  # [m] two detections of one colour closer than this are the same cube
 CAREFUL_ACCEL_SCALE = 0.5  # share of the acceleration limits planned after a held object was lost on the way
 REPLAN_MARGINS = (0.005, 0.003)  # [m] smaller inflations of neighbour cubes tried when no pick path is found
 DEFAULT_COMMAND_TIMEOUT_S = 120.0  # [s] real time: a loaded 2-core host runs physics at ~1/3 of real time at worst
@@ -73,56 +77,6 @@ class SortOptions:
     command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S
 
 
-@dataclass(frozen=True)
-class Event:
-    """One state-machine step, as logged."""
-
-    t: float  # cell time [s]
-    state: str
-    message: str
-
-
-@dataclass
-class PickRecord:
-    color: str
-    xy: tuple[float, float]  # detected table position [m]
-    yaw_deg: float
-    attempt: int
-    held: bool
-    placed: bool
-    pick_move: Move | None = None
-    place_move: Move | None = None
-
-
-@dataclass
-class SortOutcome:
-    """What the controller did (its own view; scoring adds what physics says)."""
-
-    events: list[Event] = field(default_factory=list)
-    picks: list[PickRecord] = field(default_factory=list)
-    moves: list[Move] = field(default_factory=list)
-    skipped: list[str] = field(default_factory=list)
-    stops: list[np.ndarray] = field(default_factory=list)  # arm q at every gripper stop, from the first motion
-    first_motion_t: float | None = None
-    last_release_t: float | None = None
-    actuations: int = 0
-    deferrals: int = 0  # picks put behind the others because no path cleared the neighbours then
-    planning_s: list[float] = field(default_factory=list)
-    detections: list[list[Detection]] = field(default_factory=list)
-    # what the loop learnt about each cube, for the per-cube fate (its own view: colour, table xy [m], note)
-    skips: list[tuple[str, tuple[float, float], str, tuple[float, float]]] = field(default_factory=list)  # + pixel
-    losses: list[tuple[str, tuple[float, float], str]] = field(default_factory=list)
-    stopped: str | None = None  # why the run ended early (the cell stopped or timed out), else None
-    span_stops: int | None = None  # len(stops) at the last release: the lower bound's span ends there
-    span_actuations: int | None = None  # actuations at the last release
-
-    @property
-    def task_time_s(self) -> float:
-        if self.first_motion_t is None or self.last_release_t is None:
-            return 0.0
-        return self.last_release_t - self.first_motion_t
-
-
 class SortController:
     """Runs the loop on a cell.
 
@@ -136,7 +90,9 @@ class SortController:
     """
 
     def __init__(self, cell: Cell, iface: CellInterface, vision: VisionConfig, calibration: Calibration,
-                 options: SortOptions | None = None, on_state: Callable[[Event], None] | None = None) -> None:
+                 options: SortOptions | None = None, on_state: Callable[[Event], None] | None = None,
+                 rules: Rules | None = None, containers: Sequence[Container] = (), pick_area: Box2D | None = None
+                 ) -> None:
         self.cell = cell
         self.options = options or SortOptions()
         self.iface = with_timeout(iface, self.options.command_timeout_s)
@@ -144,6 +100,9 @@ class SortController:
         self.calibration = calibration
         self.planner = MotionPlanner(cell, self.options.planner)
         self._bounds = BoundSolver(self.planner)
+        self.objects = ObjectPlanning(cell, self.options.planner, rules, containers)
+        self.pick_area = pick_area if pick_area is not None else cell.recognition_area
+        self.pose = camera_pose_of(calibration, cell)
         self.on_state = on_state
         self.q_capture = np.array(calibration.capture_q) if calibration.capture_q else None
         self.outcome = SortOutcome()
@@ -181,9 +140,9 @@ class SortController:
         """Skip a cube for the rest of the run and report it (once per cube)."""
         if self._skipped(d):
             return
-        self._event(state, f"{d.color} cube at {_fmt(d.table_xy)}: {reason}; skipped")
-        self.outcome.skipped.append(f"{d.color} at {_fmt(d.table_xy)}: {reason}")
-        self.outcome.skips.append((d.color, _xy(d), reason, (d.u, d.v)))
+        self._event(state, f"{d.color} cube at {fmt_xy(d.table_xy)}: {reason}; skipped")
+        self.outcome.skipped.append(f"{d.color} at {fmt_xy(d.table_xy)}: {reason}")
+        self.outcome.skips.append((d.color, xy_of(d), reason, (d.u, d.v)))
         self._skip.append((d.color, np.asarray(d.table_xy)))
 
     def _obstacles(self, others: Sequence[Detection], margin: float | None = None,
@@ -194,8 +153,8 @@ class SortController:
         edge = self.cell.cube.edge
         m = self.planner.options.inflation if margin is None else margin
         others = [*others, *(d for d in self._still_there if not any(d is e for e in others))]
-        cubes = [cube_obstacle(f"{d.color} cube at {_fmt(d.table_xy)}", d.table_xy[0], d.table_xy[1],
-                               math.radians(d.yaw_deg), edge, m) for d in others if d.table_xy is not None]
+        others = [d for d in others if not any(d is e for e in self._picked)]  # (taken off the table)
+        cubes = self.objects.object_obstacles(others, m) + self.objects.wall_obstacles()
         last = released if released is not None else self._last_release
         placed = [cube_obstacle(n, x, y, yaw, edge, K.PLACED_CUBE_MARGIN, z_bottom=self.cell.pad_thickness)
                   for n, x, y, yaw in self._released if last is None or (x, y, yaw) != last]  # not the one at the tool
@@ -228,7 +187,7 @@ class SortController:
         for i, d in enumerate(dets):
             if d.color not in self.cell.pads:
                 continue
-            x, y = _xy(d)
+            x, y = xy_of(d)
             try:
                 self.planner.grasp_goals(q, x, y, None, math.radians(d.yaw_deg))
             except UnreachableError:
@@ -244,6 +203,12 @@ class SortController:
         first = [dets[idx[k]] for k in order]
         return first + [d for d in dets if not any(d is f for f in first)]
 
+    def _by_height(self, dets: Sequence[Detection]) -> bool:
+        """Pick the top first (a pile, other shapes, a rule's places) rather than in the best bound's order
+        (cubes on the table to the cell's pads)."""
+        return self.objects.rules is not None or any(
+            d.shape != "cube" or self.objects.top_of(d) > self.objects.kind_of(d).height * 1.5 for d in dets)
+
     def _take_release(self) -> tuple[float, float, float] | None:
         """The cube just released between the open fingers (if the arm is still there), once."""
         r, self._last_release = self._last_release, None
@@ -251,9 +216,10 @@ class SortController:
 
     def _plan_pick(self, q: np.ndarray, target: Detection, others: Sequence[Detection]) -> Move:
         """A pick from where the arm is; straight from a pad, the arm first retreats off the released cube."""
-        x, y = _xy(target)
+        x, y = xy_of(target)
         released = self._take_release()
-        return self._with_margins(State.PICK, others, lambda obs: self.planner.plan_pick(
+        planner = self.objects.pick_planner(target)
+        return self._with_margins(State.PICK, others, lambda obs: planner.plan_pick(
             q, x, y, math.radians(target.yaw_deg), obs, released=released), released)
 
     def _with_margins(self, state: State, others: Sequence[Detection],
@@ -282,6 +248,7 @@ class SortController:
             return
         self.planner = MotionPlanner(self.cell, dataclasses.replace(o, acceleration_scale=o.acceleration_scale
                                                                     * CAREFUL_ACCEL_SCALE))
+        self.objects = self.objects.with_options(self.planner.options)
         self._event(State.VERIFY_PLACE, f"planning at {CAREFUL_ACCEL_SCALE:.0%} of the acceleration limits from now "
                     "on (a held object was lost)")
 
@@ -301,7 +268,7 @@ class SortController:
             return o
 
     def _run(self) -> SortOutcome:
-        o, opts, iface, area = self.outcome, self.options, self.iface, self.cell.recognition_area
+        o, opts, iface, area = self.outcome, self.options, self.iface, self.pick_area
         state = State.CAPTURE
         queue: list[Detection] = []
         seen_last: list[Detection] = []
@@ -325,17 +292,19 @@ class SortController:
             elif state is State.DETECT:
                 assert frame is not None
                 dets = detect(frame.image, self.vision, to_table=self.calibration.pixel_to_table)
+                if self.pose is not None:
+                    dets = measure(dets, self.pose, self.cell.kinds)
                 o.detections.append(dets)
                 inside = [d for d in dets if d.table_xy is not None and area.contains(*d.table_xy, margin=-0.01)]
                 for d in dets:
                     if d.table_xy is not None and d not in inside:
                         self._give_up(state, d, "outside the recognition area")
-                    elif d.table_xy is not None and d.color not in self.cell.pads:
-                        self._give_up(state, d, f"no pad for the colour {d.color!r} (pads: {', '.join(self.cell.pads)})")
+                    elif d.table_xy is not None and self.objects.place_for(d.color, d.shape) is None:
+                        self._give_up(state, d, self.objects.no_place_reason(d))
                 for d in seen_last:
-                    if not any(_same(e, d) for e in dets) and not any(_same(p, d) for p in self._picked):
-                        self._event(state, f"{d.color} cube last seen at {_fmt(d.table_xy)} has disappeared")
-                        o.losses.append((d.color, _xy(d), "disappeared between captures"))
+                    if not any(same_object(e, d) for e in dets) and not any(same_object(p, d) for p in self._picked):
+                        self._event(state, f"{d.color} cube last seen at {fmt_xy(d.table_xy)} has disappeared")
+                        o.losses.append((d.color, xy_of(d), "disappeared between captures"))
                 for color in sorted(self._lost_give_up):
                     seen = [d for d in inside if d.color == color and not self._skipped(d)]
                     if seen:
@@ -345,7 +314,7 @@ class SortController:
                 self._still_there = [d for d in dets if d.table_xy is not None and self._skipped(d)]
                 seen_last = inside
                 self._event(state, f"{len(dets)} cubes seen, {len(todo)} to sort: " +
-                            ", ".join(f"{d.color} {_fmt(d.table_xy)}" for d in todo))
+                            ", ".join(f"{d.color} {fmt_xy(d.table_xy)}" for d in todo))
                 if not todo:
                     empty += 1
                     if empty >= opts.empty_captures:
@@ -358,8 +327,14 @@ class SortController:
                 state = State.CHOOSE
                 queue = todo
             elif state is State.CHOOSE:
-                queue = self._order(iface.arm_q(), queue)
-                self._event(state, "order: " + " -> ".join(d.color for d in queue))
+                if self._by_height(queue):
+                    queue = top_first(queue, self.objects.top_of)
+                    self._event(state, "order, top first: " + " -> ".join(
+                        f"{d.color} {d.shape} (r {d.size_px:.1f} px, top {1000 * self.objects.top_of(d):.0f} mm)"
+                        for d in queue))
+                else:
+                    queue = self._order(iface.arm_q(), queue)
+                    self._event(state, "order: " + " -> ".join(d.color for d in queue))
                 state = State.PICK
             elif state is State.PICK:
                 if not queue:
@@ -368,7 +343,7 @@ class SortController:
                 target = queue.pop(0)
                 key = self._key(target)
                 self._attempts[key] = max(self._attempts.get(key, 0), self._lost_attempts.pop(target.color, 0)) + 1
-                x, y = _xy(target)
+                x, y = xy_of(target)
                 try:
                     move = self._plan_pick(iface.arm_q(), target, queue)
                 except PlanningError as exc:
@@ -377,7 +352,7 @@ class SortController:
                         self._attempts[key] -= 1  # (no pick was made)
                         self.outcome.deferrals += 1
                         queue.append(target)
-                        self._event(state, f"{target.color} cube at {_fmt(target.table_xy)}: no path now; deferred "
+                        self._event(state, f"{target.color} cube at {fmt_xy(target.table_xy)}: no path now; deferred "
                                     f"until the others are picked ({str(exc)[:80]}...)")
                         continue
                     self._give_up(state, target, str(exc))  # nothing left that could change its way
@@ -388,9 +363,12 @@ class SortController:
                     self._still_there.append(target)
                     continue
                 self._deferred.clear()  # a pick changes the neighbourhood of every deferred cube
-                rec = PickRecord(target.color, (x, y), target.yaw_deg, self._attempts[key], False, False, pick_move=move)
+                place = self.objects.place_for(target.color, target.shape)
+                rec = PickRecord(target.color, (x, y), target.yaw_deg, self._attempts[key], False, False, pick_move=move,
+                                 shape=target.shape, size_px=target.size_px, height_m=target.height_m,
+                                 place=None if place is None else place.name)
                 o.picks.append(rec)
-                self._event(state, f"{target.color} cube at {_fmt(target.table_xy)}, yaw {target.yaw_deg:.1f} deg "
+                self._event(state, f"{target.color} {target.shape} at {fmt_xy(target.table_xy)}, yaw {target.yaw_deg:.1f} deg "
                             f"(attempt {rec.attempt}, {move.duration_s:.2f} s, bound {move.lower_bound_s:.2f} s)")
                 self._run_move(move)
                 self._gripper_stop(close=True)
@@ -407,18 +385,22 @@ class SortController:
                 self._event(state, "grasp failed: nothing between the fingers")
                 self._gripper_stop(close=False)
                 # the open fingers straddle where the cube was believed to be: leave it like a released cube
-                self._last_release = (*_xy(target), math.radians(target.yaw_deg))
+                self._last_release = (*xy_of(target), math.radians(target.yaw_deg))
                 seen_last = [d for d in seen_last if d is not target]
-                o.losses.append((target.color, _xy(target), "grasp failed: nothing between the fingers"))
+                o.losses.append((target.color, xy_of(target), "grasp failed: nothing between the fingers"))
                 if self._attempts[self._key(target)] >= opts.max_attempts:
                     self._give_up(state, target, f"grasp failed {opts.max_attempts} times")
                 queue = []
                 state = State.CAPTURE  # look again: the cube may have moved
             elif state is State.PLACE:
                 rec = o.picks[-1]
+                assert target is not None
+                place = self.objects.place_for(target.color, target.shape)
+                assert place is not None  # (DETECT gave up objects without one)
                 try:
                     move = self._with_margins(state, queue, functools.partial(
-                        self.planner.plan_place, iface.arm_q(), rec.color))
+                        self.objects.planner(self.objects.kind_of(target), place).plan_place, iface.arm_q(),
+                        place.name))
                 except (UnreachableError, PlanningError) as exc:
                     self._event(state, f"cannot reach the {rec.color} pad: {exc}")
                     raise
@@ -437,8 +419,8 @@ class SortController:
                 rec.placed = still
                 if not still:
                     o.losses.append((rec.color, rec.xy, "lost on the way to the pad"))
-                if still:
-                    name, tx, ty, tyaw = self._pending_release
+                if still and self.objects.container_at(self.objects.planning_cell.pads[rec.place or rec.color].area) is None:
+                    name, tx, ty, tyaw = self._pending_release  # on a pad: it stays where it was let go
                     self._released.append(self._pending_release)
                     self._last_release = (tx, ty, tyaw)
                 self._event(state, "released over the pad" if still else "the cube was lost on the way")
@@ -449,7 +431,8 @@ class SortController:
                         self._lost_give_up.add(rec.color)
                     else:
                         self._lost_attempts[rec.color] = tries
-                state = State.PICK if queue and still else State.CAPTURE
+                # a pile changes with every pick (and a rule's places are any shape's): look again first
+                state = State.PICK if queue and still and not self._by_height(queue) else State.CAPTURE
                 if not still:
                     queue = []
             elif state is State.DONE:
@@ -473,19 +456,4 @@ class SortController:
         moves = sum((lower_bound(a, b, vmax, amax) for a, b in itertools.pairwise(stops)), 0.0)
         return moves + actuations * self.cell.tool.actuation_time
 
-
-def _xy(d: Detection) -> tuple[float, float]:
-    """The table position of a detection (the loop only keeps detections that have one)."""
-    if d.table_xy is None:
-        raise ValueError(f"{d.color} detection at pixel ({d.u:.1f}, {d.v:.1f}) has no table position")
-    return d.table_xy
-
-
-def _same(a: Detection, b: Detection) -> bool:
-    """The same cube: one colour, within 2 SAME_CUBE_TOL on the table."""
-    return a.color == b.color and float(np.linalg.norm(np.subtract(_xy(a), _xy(b)))) < 2 * SAME_CUBE_TOL
-
-
-def _fmt(xy: Sequence[float] | None) -> str:
-    return "(?)" if xy is None else f"({xy[0]:.3f}, {xy[1]:.3f})"
 

@@ -1,0 +1,18 @@
+# calib/vision.yaml with the ROI over the whole image, for the pile (its container fills the iiwa's view)
+# produced by: wsort tune-hsv /tmp/x.png --auto --margin 12
+# image: simulation capture, scenario ABC, seed 0, neutral light (wsort capture --scenario ABC --seed 0 --lighting neutral)
+# ROI from the camera pose in /tmp/x.yaml; hue in degrees (0-360, hmin > hmax wraps through 0), S and V 0-255
+version: 1
+roi: {x: 0, y: 0, width: 640, height: 480}   # the whole image: the pile container fills it
+colors:
+  red: {hmin_deg: 347.3, hmax_deg: 12.7, smin: 119, smax: 255, vmin: 41, vmax: 255}
+  green: {hmin_deg: 116.67, hmax_deg: 142.08, smin: 114, smax: 255, vmin: 41, vmax: 255}
+  blue: {hmin_deg: 216.52, hmax_deg: 241.92, smin: 119, smax: 255, vmin: 41, vmax: 255}
+cube:
+  area_px: 1017.1
+  area_ratio: [0.6, 1.45]
+  max_aspect: 1.35
+  min_solidity: 0.85
+  top_face_fraction: 0.85
+  corner_fraction: 0.15
+morphology: {open_px: 3, close_px: 3}

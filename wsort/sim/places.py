@@ -1,0 +1,96 @@
+"""Scoring where objects end: in the place their (colour, shape) rule names, and the pile's audit.
+
+Ground truth, for scoring only. An object is sorted when its centre lies inside its rule's place (a bin's
+inner extent) and it rests there, low (below :data:`IN_PLACE_HEIGHTS` of its own height: on the floor or on
+another object inside the walls, not held over it). :class:`PileAudit` watches every physics step for an object that leaves the
+pile's container without being held by the tool: knocked out by the arm (or by a ball the arm moved).
+"""
+
+from __future__ import annotations
+
+import math
+
+from wsort.config.objects import Container
+from wsort.config.rules import Rules
+from wsort.sim.scoring import REST_SPEED, CubeScore
+from wsort.sim.world import SimCube, SimWorld
+
+IN_PLACE_HEIGHTS = 3.0  # a sorted object's centre is below this many of its heights: in the place (maybe on
+# another object, inside a bin's walls), not held over it
+HELD_GRACE_S = 0.5  # [s] an object dropped by the tool this recently is falling into place, not knocked
+
+
+def place_of(world: SimWorld, cube: SimCube, rules: Rules) -> str | None:
+    """Ground truth: the name (``<colour>/<shape>``) of the rule place the object rests in, else ``None``."""
+    T = world.body_pose(cube.body)
+    x, y, z = (float(v) for v in T[:3, 3])
+    kind = world.object_kind(cube)
+    if z > IN_PLACE_HEIGHTS * kind.height or world.cube_speed(cube) > REST_SPEED:
+        return None
+    for r in rules.rules:
+        if r.place.contains(x, y):
+            return f"{r.color}/{r.shape}"
+    return None
+
+
+def score_by_rules(world: SimWorld, rules: Rules) -> list[CubeScore]:
+    """Every object's fate against the rule: sorted when it rests in the place of its colour and shape."""
+    out = []
+    for cube in world.cubes:
+        T = world.body_pose(cube.body)
+        x, y, z = (float(v) for v in T[:3, 3])
+        where = place_of(world, cube, rules)
+        want = rules.target_for(cube.color, cube.shape)
+        ok = where is not None and want is not None and where == f"{want.color}/{want.shape}"
+        inset = None
+        if where is not None and want is not None:
+            a = want.place
+            inset = min(x - a.x[0], a.x[1] - x, y - a.y[0], a.y[1] - y)
+        pl = cube.placement
+        start = (pl.x, pl.y, world.object_kind(cube).height / 2 if pl.z is None else pl.z)
+        out.append(CubeScore(cube.color, start, (x, y, z), where, ok, inset))
+    return out
+
+
+class PileAudit:
+    """Objects that leave the pile's container without the tool holding them (scoring only).
+
+    Called after every physics step. An object inside the container (its centre inside the walls) that is
+    next seen outside them, and that the tool did not hold within :data:`HELD_GRACE_S`, was knocked out.
+    """
+
+    def __init__(self, world: SimWorld, container: Container) -> None:
+        self.world, self.container = world, container
+        self.knocked: list[str] = []
+        self._inside = {c.body: self._in(c) for c in world.cubes}
+        self._held_t: dict[int, float] = {}
+
+    def _in(self, cube: SimCube) -> bool:
+        x, y = (float(v) for v in self.world.body_pose(cube.body)[:2, 3])
+        return self.container.contains(x, y)
+
+    def _held(self) -> set[int]:
+        tool = self.world.tool
+        sealed = getattr(tool, "sealed_body", None)
+        if sealed is not None:
+            return {sealed}
+        fingers = set(tool.links)
+        return {c.body for c in self.world.cubes
+                if sum(1 for link, other, _f in self.world.robot_contacts()
+                       if link in fingers and other == self.world.body_name(c.body)) >= 2}
+
+    def __call__(self, *_: object) -> None:
+        w = self.world
+        for b in self._held():
+            self._held_t[b] = w.time
+        for c in w.cubes:
+            now = self._in(c)
+            unheld = w.time - self._held_t.get(c.body, -math.inf) > HELD_GRACE_S
+            if self._inside.get(c.body) and not now and unheld:
+                x, y, z = (float(v) for v in w.body_pose(c.body)[:3, 3])
+                self.knocked.append(f"{w.body_name(c.body)} ({c.color} {c.shape}) left the {self.container.name} "
+                                    f"at t={w.time:.2f} s, at ({x:.3f}, {y:.3f}, {z:.3f}) m, not held")
+            self._inside[c.body] = now
+
+
+__all__ = ["PileAudit", "place_of", "score_by_rules"]

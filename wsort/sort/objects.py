@@ -1,0 +1,198 @@
+"""What the loop needs to know about each object it sees: its kind, where it goes, how the planner models it.
+
+The planner models every object as a box (:mod:`wsort.motion.collision`); here each kind gets a planner whose
+"cube" is the kind's bounding box (a 60 mm ball: a 60 mm box), its grasp at the object's measured top less the
+tool's ``grasp_depth`` (a ball on a pile is grasped at its own top, from the camera's view), and its release
+over a container high enough that the object clears the walls and drops in. Places come from the sorting rule
+(:class:`~wsort.config.rules.Rules`, by colour and shape) or, without one, the cell's pad of the colour; a rule's
+place becomes a pad of a planning copy of the cell, so the planner's slots and pad checks apply unchanged.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Iterable, Sequence
+from typing import TYPE_CHECKING, Any
+
+from wsort.config import Cell, Pad
+from wsort.config.cell import Box2D, CubeSpec
+from wsort.config.objects import Container, ObjectKind
+from wsort.config.rules import Rules
+from wsort.motion.collision import Obstacle
+from wsort.motion.planner import MotionPlanner, PlannerOptions
+from wsort.vision import Detection
+
+if TYPE_CHECKING:
+    from wsort.calibration.camera_pose import CameraPose
+
+DROP_CLEARANCE = 0.02  # [m] an object released over a container: its bottom this far above the walls' top
+LIFT_CLEARANCE = 0.015  # [m] a held object out of a pile rises straight its own height and this much
+PLACE_KEY_SEP = "/"  # a rule's place as a pad name: "<colour>/<shape>"
+
+
+@dataclasses.dataclass(frozen=True)
+class Place:
+    """Where an object goes: a pad name of the planning cell, and its box in the cell frame [m]."""
+
+    name: str
+    area: Box2D
+
+
+class ObjectPlanning:
+    """Kinds, places and per-kind planners of one run.
+
+    Args:
+        cell: The cell (its kinds, pads, containers).
+        options: Planner options of the run.
+        rules: The sorting rule (``None``: each colour to its pad).
+        containers: The containers standing on the table (planning obstacles; a place inside one is dropped into).
+    """
+
+    def __init__(self, cell: Cell, options: PlannerOptions | None = None, rules: Rules | None = None,
+                 containers: Iterable[Container] = ()) -> None:
+        self.cell = cell
+        self.options = options or PlannerOptions()
+        self.rules = rules
+        self.containers = tuple(containers)
+        pads = dict(cell.pads)
+        if rules is not None:
+            for r in rules.rules:
+                key = f"{r.color}{PLACE_KEY_SEP}{r.shape}"
+                pads[key] = Pad(key, r.place)
+        self.planning_cell = dataclasses.replace(cell, pads=pads)
+        self._planners: dict[tuple[str, float], MotionPlanner] = {}
+
+    # ------------------------------------------------------------------ kinds and places
+    def kind_of(self, d: Detection) -> ObjectKind:
+        """The cell's kind of ``d``'s shape nearest its measured size (the cube when it has none)."""
+        of_shape = [k for k in self.cell.kinds.values() if k.shape == d.shape]
+        if not of_shape:
+            return self.cell.kind("cube")
+        if d.size_m is None:
+            return of_shape[0]
+        return min(of_shape, key=lambda k: abs(k.size - (d.size_m or 0.0)))
+
+    def place_for(self, color: str, shape: str) -> Place | None:
+        """Where an object of ``color`` and ``shape`` goes (``None``: no rule, or no pad of the colour)."""
+        if self.rules is not None:
+            r = self.rules.target_for(color, shape)
+            if r is None:
+                return None
+            key = f"{r.color}{PLACE_KEY_SEP}{r.shape}"
+            return Place(key, r.place)
+        pad = self.cell.pads.get(color)
+        return None if pad is None else Place(color, pad.area)
+
+    def no_place_reason(self, d: Detection) -> str:
+        if self.rules is not None:
+            return f"no rule for a {d.color} {d.shape} (rules for: {', '.join(self.rules.colors)})"
+        return f"no pad for the colour {d.color!r} (pads: {', '.join(self.cell.pads)})"
+
+    def container_at(self, area: Box2D) -> Container | None:
+        """The container whose inside holds the centre of ``area`` (a place dropped into over its walls)."""
+        cx, cy = area.center
+        return next((c for c in self.containers if c.contains(cx, cy)), None)
+
+    # ------------------------------------------------------------------ planners
+    def top_of(self, d: Detection) -> float:
+        """The height of ``d``'s top [m]: measured (a pile), never below resting on the table. A cube's measured
+        top counts only when it says the cube lies on another (a top face's edge in pixels is too coarse to
+        move the fingers' grasp of a cube on the table)."""
+        from wsort.vision.sizes import cube_on_another
+
+        kind = self.kind_of(d)
+        if d.height_m is None or (d.shape == "cube" and not cube_on_another(d, kind)):
+            return kind.height
+        return max(d.height_m, kind.height)
+
+    def planner(self, kind: ObjectKind, place: Place | None = None) -> MotionPlanner:
+        """A planner whose cube is ``kind``'s bounding box, releasing over ``place`` (into its container)."""
+        depth = self.cell.tool.grasp_depth
+        release_extra = 0.0
+        if place is not None:
+            box = self.container_at(place.area)
+            if box is not None:
+                release_extra = box.wall_height + DROP_CLEARANCE - self.cell.pad_thickness
+        key = (kind.name, round(release_extra, 6))
+        if key not in self._planners:
+            cube = CubeSpec(plan_size(kind), kind.mass,
+                            kind.lateral_friction, kind.rolling_friction, kind.spinning_friction)
+            cell = dataclasses.replace(self.planning_cell, cube=cube)
+            opts = dataclasses.replace(self.options, grasp_height=kind.height - depth)
+            if kind.shape != "cube" or self.containers:
+                # out of a pile or a container: straight up until the held object clears neighbours as tall
+                # as it and the walls, before it moves sideways
+                lift = max(opts.lift_straight, kind.height + LIFT_CLEARANCE,
+                           max((c.wall_height for c in self.containers), default=0.0) + LIFT_CLEARANCE)
+                # and every transfer height raised by how much taller it is than the cube they were chosen for
+                # (a held 60 mm ball hangs 40 mm lower under the tool than a 2 cm cube)
+                rise = max(kind.height - self.cell.cube.edge, 0.0) + max(
+                    (c.wall_height for c in self.containers), default=0.0)
+                opts = dataclasses.replace(opts, lift_straight=lift, clear_height=opts.clear_height + rise,
+                                           transfer_heights=tuple(h + rise for h in opts.transfer_heights))
+            pl = MotionPlanner(cell, opts)
+            pl.z_release += release_extra
+            self._planners[key] = pl
+        return self._planners[key]
+
+    def pick_planner(self, d: Detection) -> MotionPlanner:
+        """The planner of ``d``'s pick: its kind's, its grasp at ``d``'s measured top."""
+        kind = self.kind_of(d)
+        pl = self.planner(kind, None)
+        pl.z_grasp = self.top_of(d) - self.cell.tool.grasp_depth
+        return pl
+
+    def with_options(self, options: PlannerOptions) -> ObjectPlanning:
+        return ObjectPlanning(self.cell, options, self.rules, self.containers)
+
+    # ------------------------------------------------------------------ obstacles
+    def object_obstacles(self, dets: Sequence[Detection], margin: float) -> list[Obstacle]:
+        """The objects seen, each its kind's box at its measured height, inflated by ``margin`` [m]."""
+        out = []
+        for d in dets:
+            if d.table_xy is None:
+                continue
+            kind = self.kind_of(d)
+            bottom = self.top_of(d) - kind.height
+            s = plan_size(kind)
+            ob = Obstacle(f"{d.color} {d.shape} at ({d.table_xy[0]:.3f}, {d.table_xy[1]:.3f})",
+                          (d.table_xy[0], d.table_xy[1], bottom + kind.height / 2), (s, s, kind.height),
+                          math.radians(d.yaw_deg))
+            out.append(ob.inflated(margin))
+        return out
+
+    def wall_obstacles(self) -> list[Obstacle]:
+        """The walls of the containers on the table."""
+        out = []
+        for c in self.containers:
+            for i, (center, size) in enumerate(c.walls()):
+                out.append(Obstacle(f"{c.name} wall {i}", center, size))
+        return out
+
+
+def plan_size(kind: ObjectKind) -> float:
+    """The edge [m] of the square the planner models an object's footprint by: a cube's edge; a round object's
+    inscribed square (``d / sqrt 2``: two touching balls' squares never overlap, at any yaw), which the
+    planner's inflation of neighbours (10 mm) grows back over the ball's ``0.15 d`` bulge."""
+    return kind.size if kind.shape == "cube" else kind.size / math.sqrt(2)
+
+
+def top_first(dets: Sequence[Detection], top_of: Callable[[Detection], float]) -> list[Detection]:
+    """Highest top first (the largest apparent size for its kind: nothing lies on it), then image order."""
+    return sorted(dets, key=lambda d: -top_of(d))
+
+
+def camera_pose_of(calibration: Any, cell: Cell) -> CameraPose | None:
+    """The camera pose the calibration implies (its plane: the calibration cubes' top faces), or ``None`` when it
+    is not a homography with intrinsics (then heights are not measured: every object rests on the table)."""
+    from wsort.calibration.camera_pose import CameraPose
+    from wsort.errors import DetectionError
+
+    try:
+        return CameraPose.from_homography(calibration.model, cell.cube.edge)
+    except DetectionError:
+        return None
+
+
+__all__ = ["DROP_CLEARANCE", "ObjectPlanning", "Place", "camera_pose_of", "top_first"]
