@@ -384,6 +384,15 @@ def detect(
         rgb, source = read_image(image), str(image)
     report = detect_all(rgb, cfg, to_table)
     dets = list(report.detections)
+    if calib is not None:
+        from wsort.calibration import load_calibration
+        from wsort.sort.objects import camera_pose_of
+        from wsort.vision.sizes import measure
+
+        assert cell is not None
+        pose = camera_pose_of(load_calibration(calib), cell)
+        if pose is not None:
+            dets = measure(dets, pose, cell.kinds)
     say = err_console if as_json else console
     if is_verbose():
         _print_rejected(report.rejected, say)
@@ -401,10 +410,13 @@ def detect(
                                  calibration=None if calib is None else str(calib), roi=cfg.roi)
         typer.echo(json.dumps(doc))
         return
-    t = Table(title=f"{len(dets)} cube(s) in {source}")
-    for col in ("#", "colour", "u \\[px]", "v \\[px]", "area \\[px]", "yaw \\[deg]", "x \\[m]", "y \\[m]"):
+    t = Table(title=f"{len(dets)} object(s) in {source}")
+    for col in ("#", "colour", "shape", "u \\[px]", "v \\[px]", "area \\[px]", "size \\[px]", "yaw \\[deg]", "x \\[m]",
+                "y \\[m]", "size \\[m]", "top \\[m]"):
         t.add_column(col, justify="right")
     for i, d in enumerate(dets, start=1):
         xy = ("-", "-") if d.table_xy is None else (f"{d.table_xy[0]:.4f}", f"{d.table_xy[1]:.4f}")
-        t.add_row(str(i), d.color, f"{d.u:.2f}", f"{d.v:.2f}", f"{d.area_px:.0f}", f"{yaw_mod_90(d.yaw_deg, 1):.1f}", *xy)
+        t.add_row(str(i), d.color, d.shape, f"{d.u:.2f}", f"{d.v:.2f}", f"{d.area_px:.0f}", f"{d.size_px:.1f}",
+                  f"{yaw_mod_90(d.yaw_deg, 1):.1f}", *xy, "-" if d.size_m is None else f"{d.size_m:.4f}",
+                  "-" if d.height_m is None else f"{d.height_m:.4f}")
     console.print(t)

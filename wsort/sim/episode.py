@@ -185,7 +185,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             world, video_path, rerun_path, f"sort {scenario} seed {seed}",
             {"scenario": scenario, "seed": seed, "lighting": lighting, "robot": cell.robot.name}) as observers:
         from wsort.sim.pile import stacked
-        from wsort.sim.places import PileAudit, score_by_rules
+        from wsort.sim.places import PileAudit, score_by_rules, settle
 
         audit = ContactAudit(world)
         pile_audit = PileAudit(world, pile_box) if pile_box is not None else None
@@ -235,6 +235,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner, command_timeout_s=command_timeout_s),
                              on_state=event_hook, rules=rules, containers=containers, pick_area=area)
         outcome = ctl.run()  # on an exception, the observers end (fail or abort) as the with block exits
+        if rules is not None:
+            settle(world)  # objects dropped into bins may still roll: score them at rest
         scores = score(world) if rules is None else score_by_rules(world, rules)
         records = tuple(faulty.records) if faulty is not None else ()
         removed = list(faulty.removed) if faulty is not None else []

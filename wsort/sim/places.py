@@ -17,6 +17,8 @@ from wsort.sim.world import SimCube, SimWorld
 
 IN_PLACE_HEIGHTS = 3.0  # a sorted object's centre is below this many of its heights: in the place (maybe on
 # another object, inside a bin's walls), not held over it
+SETTLE_MAX_S = 3.0  # [s] simulated time objects may take to come to rest before they are scored
+SETTLE_CHECK_STEPS = 24  # physics steps between checks of rest
 HELD_GRACE_S = 0.5  # [s] an object dropped by the tool this recently is falling into place, not knocked
 
 
@@ -26,11 +28,19 @@ def place_of(world: SimWorld, cube: SimCube, rules: Rules) -> str | None:
     x, y, z = (float(v) for v in T[:3, 3])
     kind = world.object_kind(cube)
     if z > IN_PLACE_HEIGHTS * kind.height or world.cube_speed(cube) > REST_SPEED:
-        return None
+        return None  # held over it, or still rolling (see settle)
     for r in rules.rules:
         if r.place.contains(x, y):
             return f"{r.color}/{r.shape}"
     return None
+
+
+def settle(world: SimWorld, max_s: float = SETTLE_MAX_S) -> None:
+    """Step the world until every object is at rest (or ``max_s`` [s] of simulated time): before scoring."""
+    for _ in range(int(max_s / world.dt / SETTLE_CHECK_STEPS) + 1):
+        if all(world.cube_speed(c) < REST_SPEED for c in world.cubes):
+            return
+        world.step(SETTLE_CHECK_STEPS)
 
 
 def score_by_rules(world: SimWorld, rules: Rules) -> list[CubeScore]:

@@ -109,7 +109,10 @@ class SimSuction:
     """A suction cup on the world's robot: a lip held by bounded forces, a vacuum switch as its sensor.
 
     Seal. With the vacuum on, the cup seals on an object it touches (closest points within ``seal_distance``)
-    when the contact normal lies within the tilt tolerance of the cup's axis: the cup is flat on a face.
+    when the contact normal lies within the tilt tolerance of the cup's axis: the cup is flat on a face. On a
+    ball the normal at the closest point is the radius through it, so the tilt tolerance keeps the cup's axis
+    within ``R sin(tol)`` of the ball's centre (5 mm on a 60 mm ball), and the lip must flex round the sphere's
+    curvature: its sagitta under the rim at most ``lip_compliance`` (:meth:`SuctionCup.seals_on_sphere`).
 
     Hold. The vacuum presses the cup's lip on the face with at most ``F_max = area * vacuum``. The lip is
     modelled as :data:`LIP_POINTS` points spread on a circle of :data:`LIP_RADIUS_SHARE` of the cup's radius,
@@ -238,9 +241,14 @@ class SimSuction:
             return
         for body in w.object_bodies():
             near = self._closest(body)
-            if near is not None and float(np.dot(near[1], up)) >= self._cos_tol:  # flat on a face
-                self._seal(body, up)
+            if near is not None and float(np.dot(near[1], up)) >= self._cos_tol and self._lip_closes(body):
+                self._seal(body, up)  # flat on a face, or centred on a sphere the lip can flex round
                 return
+
+    def _lip_closes(self, body: int) -> bool:
+        """A flat face always; a ball's top when the lip flexes over its curvature (``seals_on_sphere``)."""
+        kind = next((c.kind for c in self.world.cubes if c.body == body), None)
+        return kind is None or kind.shape != "ball" or self.spec.seals_on_sphere(kind.radius)
 
     def reading(self, object_width: float) -> ToolReading:
         sealed = self.vacuum and self.sealed_body is not None

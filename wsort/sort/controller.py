@@ -397,10 +397,12 @@ class SortController:
                 assert target is not None
                 place = self.objects.place_for(target.color, target.shape)
                 assert place is not None  # (DETECT gave up objects without one)
+                under = self.objects.supports(target, queue)  # it lifts straight off them first
                 try:
-                    move = self._with_margins(state, queue, functools.partial(
-                        self.objects.planner(self.objects.kind_of(target), place).plan_place, iface.arm_q(),
-                        place.name))
+                    move = self._with_margins(state, [d for d in queue if not any(d is u for u in under)],
+                                              functools.partial(self.objects.planner(self.objects.kind_of(target),
+                                                                                     place).plan_place,
+                                                                iface.arm_q(), place.name))
                 except (UnreachableError, PlanningError) as exc:
                     self._event(state, f"cannot reach the {rec.color} pad: {exc}")
                     raise

@@ -26,7 +26,9 @@ from wsort.vision import Detection
 if TYPE_CHECKING:
     from wsort.calibration.camera_pose import CameraPose
 
-DROP_CLEARANCE = 0.02  # [m] an object released over a container: its bottom this far above the walls' top
+DROP_CLEARANCE = 0.02  # [m] an object released over a container: its bottom this far above the walls' top and
+# above the top of an object of its kind lying in there (the objects dropped in roll: the planner cannot model them)
+SUPPORT_GAP = 0.02  # [m] an object whose top is within this of another's bottom, and touching, supports it
 LIFT_CLEARANCE = 0.015  # [m] a held object out of a pile rises straight its own height and this much
 PLACE_KEY_SEP = "/"  # a rule's place as a pad name: "<colour>/<shape>"
 
@@ -112,8 +114,8 @@ class ObjectPlanning:
         release_extra = 0.0
         if place is not None:
             box = self.container_at(place.area)
-            if box is not None:
-                release_extra = box.wall_height + DROP_CLEARANCE - self.cell.pad_thickness
+            if box is not None:  # over the walls, and over an object as tall as this one already in there
+                release_extra = max(box.wall_height, kind.height) + DROP_CLEARANCE - self.cell.pad_thickness
         key = (kind.name, round(release_extra, 6))
         if key not in self._planners:
             cube = CubeSpec(plan_size(kind), kind.mass,
@@ -160,6 +162,26 @@ class ObjectPlanning:
                           (d.table_xy[0], d.table_xy[1], bottom + kind.height / 2), (s, s, kind.height),
                           math.radians(d.yaw_deg))
             out.append(ob.inflated(margin))
+        return out
+
+    def supports(self, d: Detection, others: Sequence[Detection]) -> list[Detection]:
+        """The objects ``d`` leans or rests on: lower (their top at least :data:`SUPPORT_GAP` below ``d``'s), their
+        footprints touching, their top above ``d``'s bottom. A held object lifts straight up off them
+        (``lift_straight``), away from each, so a place move need not avoid them."""
+        kind = self.kind_of(d)
+        top = self.top_of(d)
+        bottom = top - kind.height
+        if d.table_xy is None or bottom < SUPPORT_GAP:
+            return []
+        out = []
+        for e in others:
+            if e is d or e.table_xy is None:
+                continue
+            ke = self.kind_of(e)
+            reach = kind.footprint_radius + ke.footprint_radius + SUPPORT_GAP
+            near = math.hypot(e.table_xy[0] - d.table_xy[0], e.table_xy[1] - d.table_xy[1]) < reach
+            if near and bottom - SUPPORT_GAP < self.top_of(e) < top - SUPPORT_GAP:
+                out.append(e)
         return out
 
     def wall_obstacles(self) -> list[Obstacle]:

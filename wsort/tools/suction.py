@@ -1,7 +1,8 @@
 """The suction cup: any yaw, a seal that needs the cup flat on a face, a holding force that is bounded.
 
 A vacuum cup holds with at most ``F = area * vacuum`` (cup area [m^2] times the vacuum [Pa] below ambient).
-It seals only when its rim lies flat on a face, within ``tilt_tolerance_deg`` of the face's normal; its
+It seals only when its rim lies flat on a face, within ``tilt_tolerance_deg`` of the face's normal, or on a
+sphere's top when the rim can flex round it (:meth:`SuctionCup.seals_on_sphere`); its
 vacuum sensor (the published human-robot sorting work's grasp detector) says whether it is sealed. A held
 object whose load (weight plus inertia under the arm's acceleration) exceeds ``F`` breaks the seal and is
 lost, exactly as on a real cell; the simulation models that from contact and a bounded force, never a weld
@@ -30,6 +31,7 @@ class SuctionCup(FileModel):
         actuation_time: Time to build up or release the vacuum [s].
         grasp_depth: How far below the object's top face the tool frame is at a grasp [m] (cup compression).
         reach: How far past the tool frame the cup or a held object can reach [m] (collision lever bound).
+        lip_compliance: How far the lip's rim flexes out of its plane and still seals [m] (on a curved face).
     """
 
     kind: Literal["suction"] = "suction"
@@ -41,6 +43,7 @@ class SuctionCup(FileModel):
     actuation_time: float = Field(ge=0)
     grasp_depth: float = Field(0.001, ge=0)
     reach: float = Field(0.07, gt=0)
+    lip_compliance: float = Field(0.002, gt=0)
 
     @property
     def locked_joints(self) -> tuple[str, ...]:
@@ -62,3 +65,16 @@ class SuctionCup(FileModel):
     def yaw_period(self, object_shape: str) -> float | None:
         """A round cup grasps at any yaw."""
         return None
+
+    def sphere_sagitta(self, radius: float) -> float:
+        """How far [m] a sphere of ``radius`` [m] falls away from the lip's plane at the rim, the cup centred on its
+        top: ``h = R - sqrt(R^2 - a^2)`` with ``a`` the cup's radius (``inf`` when the cup is wider than the
+        sphere)."""
+        a = self.diameter / 2
+        return math.inf if a >= radius else radius - math.sqrt(radius**2 - a**2)
+
+    def seals_on_sphere(self, radius: float) -> bool:
+        """Whether the lip seals on the top of a sphere of ``radius`` [m]: its rim must flex by the sagitta
+        (:meth:`sphere_sagitta`) to close all round, at most ``lip_compliance``. A 18 mm cup on a 60 mm ball:
+        1.4 mm, it seals; on a 20 mm ball: 5.6 mm, it does not."""
+        return self.sphere_sagitta(radius) <= self.lip_compliance

@@ -318,11 +318,17 @@ def find_faces(image: np.ndarray, cfg: VisionConfig,
 
 def _discs(color: str, inside: np.ndarray, value: np.ndarray, offset: tuple[int, int],
            rejected: list[Rejection]) -> list[_Face]:
-    """The balls and cylinders of a colour component (its mask and V over its bounding box, the box's offset
-    in the image [px]); a component with round cores that are not discs adds one rejection."""
+    """The balls and cylinders of a colour component (its mask and V over its bounding box, the
+    box's offset in the image [px]); a component with round cores that are not discs adds one rejection.
+
+    The silhouette is searched (a ball's, or an upright cylinder's seen from nearly straight above: one seen
+    obliquely shows its side, its silhouette is no disc, and it is not detected; a ball's bright cap is a disc
+    too, so the flat top alone cannot tell a cylinder).
+    """
     discs, turned = find_discs(inside.astype(np.uint8), value)
-    out = [_Face(color, d.u + offset[0], d.v + offset[1], d.area_px, (1.0, 0.0), d.shape, d.radius_px)
-           for d in discs]
+    shapes = [d.shape for d in discs]
+    out = [_Face(color, d.u + offset[0], d.v + offset[1], d.area_px, (1.0, 0.0), shape, d.radius_px)
+           for d, shape in zip(discs, shapes, strict=True)]
     if turned and not out:
         ys, xs = np.nonzero(inside)
         rejected.append(Rejection(color, float(xs.mean() + offset[0]), float(ys.mean() + offset[1]),

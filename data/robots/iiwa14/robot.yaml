@@ -25,6 +25,7 @@ tool:
   vacuum_kpa: 60.0                 # kPa below ambient: a typical single-stage venturi ejector's working vacuum
   tilt_tolerance_deg: 10.0
   seal_distance: 0.002             # m, gap beyond which the seal is lost
+  lip_compliance: 0.002            # m, the bellows lip flexes this far out of plane and still seals (a 60 mm ball: 1.4 mm)
   actuation_time: 0.15             # s, to build up or release the vacuum in a small cup
   grasp_depth: 0.001               # m, cup compression at a grasp
   reach: 0.03                      # m, a held cube's farthest corner is 0.024 m past the tool frame
