@@ -3,7 +3,7 @@
 # image: simulation capture, scenario ABC, seed 0, neutral light (wsort capture --scenario ABC --seed 0 --lighting neutral)
 # ROI from the camera pose in /tmp/x.yaml; hue in degrees (0-360, hmin > hmax wraps through 0), S and V 0-255
 version: 1
-roi: {x: 0, y: 40, width: 640, height: 400}   # the whole pile container (it fills the iiwa's view), not the pads beside it
+roi: {x: 0, y: 20, width: 640, height: 440}   # the pile container (it fills the iiwa's view); the pads beside it too thin to count
 colors:
   red: {hmin_deg: 347.3, hmax_deg: 12.7, smin: 119, smax: 255, vmin: 41, vmax: 255}
   green: {hmin_deg: 116.67, hmax_deg: 142.08, smin: 114, smax: 255, vmin: 41, vmax: 255}

@@ -12,7 +12,7 @@ import math
 
 from wsort.config.objects import Container
 from wsort.config.rules import Rules
-from wsort.sim.scoring import REST_SPEED, CubeScore
+from wsort.sim.scoring import REST_SPEED, CubeScore  # (REST_SPEED: settle)
 from wsort.sim.world import SimCube, SimWorld
 
 IN_PLACE_HEIGHTS = 3.0  # a sorted object's centre is below this many of its heights: in the place (maybe on
@@ -27,8 +27,8 @@ def place_of(world: SimWorld, cube: SimCube, rules: Rules) -> str | None:
     T = world.body_pose(cube.body)
     x, y, z = (float(v) for v in T[:3, 3])
     kind = world.object_kind(cube)
-    if z > IN_PLACE_HEIGHTS * kind.height or world.cube_speed(cube) > REST_SPEED:
-        return None  # held over it, or still rolling (see settle)
+    if z > IN_PLACE_HEIGHTS * kind.height:
+        return None  # held over it
     for r in rules.rules:
         if r.place.contains(x, y):
             return f"{r.color}/{r.shape}"

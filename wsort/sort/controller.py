@@ -140,7 +140,7 @@ class SortController:
         """Skip a cube for the rest of the run and report it (once per cube)."""
         if self._skipped(d):
             return
-        self._event(state, f"{d.color} cube at {fmt_xy(d.table_xy)}: {reason}; skipped")
+        self._event(state, f"{d.color} {d.shape} at {fmt_xy(d.table_xy)}: {reason}; skipped")
         self.outcome.skipped.append(f"{d.color} at {fmt_xy(d.table_xy)}: {reason}")
         self.outcome.skips.append((d.color, xy_of(d), reason, (d.u, d.v)))
         self._skip.append((d.color, np.asarray(d.table_xy)))
@@ -299,6 +299,8 @@ class SortController:
                 for d in dets:
                     if d.table_xy is not None and d not in inside:
                         self._give_up(state, d, "outside the recognition area")
+                    elif d.table_xy is not None and self.objects.unknown_kind(d) is not None:
+                        self._give_up(state, d, str(self.objects.unknown_kind(d)))
                     elif d.table_xy is not None and self.objects.place_for(d.color, d.shape) is None:
                         self._give_up(state, d, self.objects.no_place_reason(d))
                 for d in seen_last:
@@ -400,9 +402,7 @@ class SortController:
                 under = self.objects.supports(target, queue)  # it lifts straight off them first
                 try:
                     move = self._with_margins(state, [d for d in queue if not any(d is u for u in under)],
-                                              functools.partial(self.objects.planner(self.objects.kind_of(target),
-                                                                                     place).plan_place,
-                                                                iface.arm_q(), place.name))
+                                              self.objects.place_plan(target, place, iface.arm_q()))
                 except (UnreachableError, PlanningError) as exc:
                     self._event(state, f"cannot reach the {rec.color} pad: {exc}")
                     raise

@@ -28,6 +28,9 @@ if TYPE_CHECKING:
 
 DROP_CLEARANCE = 0.02  # [m] an object released over a container: its bottom this far above the walls' top and
 # above the top of an object of its kind lying in there (the objects dropped in roll: the planner cannot model them)
+DROP_MARGIN = 0.008  # [m] a dropped object's footprint this far inside a container's walls at least
+KIND_SIZE_TOLERANCE = 0.3  # a detection looking this share smaller than a kind on the table is not of that kind
+MAX_PILE_LAYERS = 4.0  # ... nor one whose size, for that kind, puts its top higher than this many of its heights
 SUPPORT_GAP = 0.02  # [m] an object whose top is within this of another's bottom, and touching, supports it
 LIFT_CLEARANCE = 0.015  # [m] a held object out of a pile rises straight its own height and this much
 PLACE_KEY_SEP = "/"  # a rule's place as a pad name: "<colour>/<shape>"
@@ -64,16 +67,34 @@ class ObjectPlanning:
                 pads[key] = Pad(key, r.place)
         self.planning_cell = dataclasses.replace(cell, pads=pads)
         self._planners: dict[tuple[str, float], MotionPlanner] = {}
+        self._drops: dict[str, int] = {}  # objects dropped into each container place so far
 
     # ------------------------------------------------------------------ kinds and places
     def kind_of(self, d: Detection) -> ObjectKind:
-        """The cell's kind of ``d``'s shape nearest its measured size (the cube when it has none)."""
+        """The cell's kind of ``d``'s shape nearest its measured size (the cube when it has none): the kind
+        :func:`wsort.vision.sizes.measure` took for its height."""
         of_shape = [k for k in self.cell.kinds.values() if k.shape == d.shape]
         if not of_shape:
             return self.cell.kind("cube")
         if d.size_m is None:
             return of_shape[0]
         return min(of_shape, key=lambda k: abs(k.size - (d.size_m or 0.0)))
+
+    def unknown_kind(self, d: Detection) -> str | None:
+        """Why ``d`` is no object the cell sorts, else ``None``: no kind of its shape that could look as large as
+        it does. ``size_m`` assumes the object rests on the table, and one on a pile looks larger, so a kind
+        fits when ``size_m`` is at least ``1 - KIND_SIZE_TOLERANCE`` of its size and the height that its apparent
+        size then gives is at most :data:`MAX_PILE_LAYERS` of its heights."""
+        if d.size_m is None:
+            return None
+        of_shape = [k for k in self.cell.kinds.values() if k.shape == d.shape]
+        kind = self.kind_of(d)
+        fits = (kind in of_shape and d.size_m >= (1 - KIND_SIZE_TOLERANCE) * kind.size
+                and (d.height_m is None or d.height_m <= MAX_PILE_LAYERS * kind.height))
+        if fits:
+            return None
+        known = ", ".join(f"{k.name} {1000 * k.size:.0f} mm" for k in of_shape) or "none"
+        return f"no kind of the cell is a {d.shape} that looks {1000 * d.size_m:.0f} mm wide ({d.shape}s: {known})"
 
     def place_for(self, color: str, shape: str) -> Place | None:
         """Where an object of ``color`` and ``shape`` goes (``None``: no rule, or no pad of the colour)."""
@@ -138,6 +159,44 @@ class ObjectPlanning:
             self._planners[key] = pl
         return self._planners[key]
 
+    def drop_slots(self, kind: ObjectKind, place: Place) -> list[tuple[float, float]]:
+        """Where objects of ``kind`` are released over a container's place: spots along its longer side, a
+        ``kind.size`` apart, each at least the object's radius and :data:`DROP_MARGIN` inside the walls (the
+        planner's pad slots are for cubes: 3 cm off a 125 mm bin's centre, a ball would land on the wall)."""
+        (cx, cy), (sx, sy) = place.area.center, place.area.size
+        long_x = sx >= sy
+        half = (sx if long_x else sy) / 2 - kind.footprint_radius - DROP_MARGIN
+        n = max(1, int(2 * half // kind.size) + 1)
+        offsets = [0.0] if n == 1 else [-half + 2 * half * i / (n - 1) for i in range(n)]
+        return [(cx + o, cy) if long_x else (cx, cy + o) for o in offsets]
+
+    def place_plan(self, d: Detection, place: Place, q_start: Any) -> Callable[[list[Obstacle]], Any]:
+        """``plan(obstacles) -> Move`` of the place of ``d``: onto a pad as the planner chooses, or dropped into
+        a container at its next drop slot (the k-th object into it at slot k, the others tried in turn)."""
+        kind = self.kind_of(d)
+        planner = self.planner(kind, place)
+        if self.container_at(place.area) is None:
+            return lambda obs: planner.plan_place(q_start, place.name, obs)
+        slots = self.drop_slots(kind, place)
+        k = self._drops.get(place.name, 0)
+        order = slots[k % len(slots):] + slots[:k % len(slots)]
+
+        def plan(obs: list[Obstacle]) -> Any:
+            from wsort.errors import PlanningError, UnreachableError
+
+            for i, xy in enumerate(order):
+                try:
+                    move = planner.plan_place(q_start, place.name, obs, xy=xy)
+                except (PlanningError, UnreachableError):
+                    if i == len(order) - 1:
+                        raise
+                    continue
+                self._drops[place.name] = k + 1
+                return move
+            raise AssertionError("unreachable")
+
+        return plan
+
     def pick_planner(self, d: Detection) -> MotionPlanner:
         """The planner of ``d``'s pick: its kind's, its grasp at ``d``'s measured top."""
         kind = self.kind_of(d)
@@ -146,7 +205,9 @@ class ObjectPlanning:
         return pl
 
     def with_options(self, options: PlannerOptions) -> ObjectPlanning:
-        return ObjectPlanning(self.cell, options, self.rules, self.containers)
+        out = ObjectPlanning(self.cell, options, self.rules, self.containers)
+        out._drops = dict(self._drops)
+        return out
 
     # ------------------------------------------------------------------ obstacles
     def object_obstacles(self, dets: Sequence[Detection], margin: float) -> list[Obstacle]:
