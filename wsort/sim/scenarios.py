@@ -59,8 +59,8 @@ def pile_drop(cell: Cell, scenario: Scenario, seed: int, n: int, attempt: int = 
     """``n`` objects to drop in physics, one after another, over random points of a disc about one spot of the
     pile's area (:func:`wsort.sim.pile.drop_pile` drops each just above what lies under it).
 
-    The spot is drawn against the front or back wall of the container (or edge of the recognition area), where
-    the wall holds the bottom layer and the rest land on it; seeded by (``seed``, ``attempt``).
+    The spot is drawn near the middle of the container (or of the recognition area); the objects that land on
+    others stay there when the ones under them hold (rolling friction, the walls); seeded by (``seed``, ``attempt``).
     """
     rng = np.random.default_rng([seed, attempt, 15])
     if scenario.container is not None:
@@ -73,10 +73,9 @@ def pile_drop(cell: Cell, scenario: Scenario, seed: int, n: int, attempt: int = 
     r_max = max(k.footprint_radius for k in kinds)
     spread = PILE_CLUSTER_SHARE * r_max * math.sqrt(n) / 2
     hx, hy = sx / 2 - r_max, sy / 2 - r_max  # centres stay this far inside
-    # the spot: against the front or back wall, in the middle sixth across, so the bottom layer leans on the wall
-    # and the pile stays inside the wrist camera's view (it sees the iiwa's container just to its side walls)
-    side = float(rng.choice([-1.0, 1.0]))
-    spot = (cx + side * max(hx - spread * rng.uniform(0.5, 1.0), 0.0), cy + hy * rng.uniform(-1.0, 1.0) / 6)
+    # the spot: near the middle (within a quarter along x, a sixth across), where the wrist camera sees a pile to
+    # its top (it sees the iiwa's container just to its walls at the floor, less of it higher up)
+    spot = (cx + hx * rng.uniform(-1.0, 1.0) / 4, cy + hy * rng.uniform(-1.0, 1.0) / 6)
     # colours as even as they go (3, 3, 2 of three), in a random order: a bin per colour holds its share
     colors = [scenario.colors[i % len(scenario.colors)] for i in range(n)]
     rng.shuffle(colors)

@@ -400,9 +400,16 @@ class SortController:
                 place = self.objects.place_for(target.color, target.shape)
                 assert place is not None  # (DETECT gave up objects without one)
                 under = self.objects.supports(target, queue)  # it lifts straight off them first
+                plan = self.objects.place_plan(target, place, iface.arm_q())
                 try:
-                    move = self._with_margins(state, [d for d in queue if not any(d is u for u in under)],
-                                              self.objects.place_plan(target, place, iface.arm_q()))
+                    try:
+                        move = self._with_margins(state, [d for d in queue if not any(d is u for u in under)], plan)
+                    except PlanningError as exc:
+                        if not self._by_height(queue):
+                            raise
+                        # a pile's view is old by now and the lift clears the objects around: plan without them
+                        self._event(state, f"no path around the objects seen; planning without them ({str(exc)[:80]}...)")
+                        move = plan(self._obstacles([]))
                 except (UnreachableError, PlanningError) as exc:
                     self._event(state, f"cannot reach the {rec.color} pad: {exc}")
                     raise

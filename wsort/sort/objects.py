@@ -272,8 +272,11 @@ def camera_pose_of(calibration: Any, cell: Cell) -> CameraPose | None:
     from wsort.calibration.camera_pose import CameraPose
     from wsort.errors import DetectionError
 
+    model = getattr(calibration, "model", None)  # (a stand-in map without one: no pose either)
+    if model is None:
+        return None
     try:
-        return CameraPose.from_homography(calibration.model, cell.cube.edge)
+        return CameraPose.from_homography(model, cell.cube.edge)
     except DetectionError:
         return None
 

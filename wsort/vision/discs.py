@@ -12,8 +12,9 @@ fitted to their end points (Kasa's least squares) the centre; the rays are cast 
 A blob is a disc when most middle rays agree: their interquartile range is at most :data:`MAX_RAY_SPREAD` of
 the radius (a square's rays span 1 to 1.41 half edges: about 0.17; a disc's a few per cent).
 
-Ball or cylinder: under the renderer's shading a ball's bright cap is a small part of its disc, an upright
-cylinder's flat top fills its disc: :attr:`Disc.top_share` above :data:`CYLINDER_TOP_SHARE` is a cylinder.
+Ball or cylinder: a sphere's surface turns away from the light toward its limb, so its disc darkens from the
+centre out; an upright cylinder's flat top, the disc seen from above, is as bright at its rim as at its centre:
+:attr:`Disc.top_share` (rim over centre brightness) above :data:`CYLINDER_TOP_SHARE` is a cylinder.
 """
 
 from __future__ import annotations
@@ -30,8 +31,8 @@ V_JUMP = 28.0  # [grey levels] a rise of V over the ray's darkest value so far: 
 MIN_RAY_FRACTION = 0.35  # a V jump counts only past this share of the core's distance (texture near the centre)
 MAX_RAY_SPREAD = 0.12  # interquartile range of the middle rays / radius, at most, for a disc
 MIN_RADIUS_PX = 5.0  # [px] smaller discs are specks
-CYLINDER_TOP_SHARE = 0.72  # share of a disc's inner pixels at its bright level: above, a flat top (cylinder)
-TOP_FACE_FRACTION = 0.85  # a pixel at least this share of the disc's bright level (90th percentile of V) is "top"
+CYLINDER_TOP_SHARE = 0.85  # a disc whose rim is at least this share as bright as its centre is flat (a cylinder)
+RIM_BAND = (0.4, 0.7, 0.85)  # the centre: within 0.4 of the radius; the rim band: 0.7 to 0.85 of it
 
 
 @dataclass(frozen=True)
@@ -42,7 +43,8 @@ class Disc:
         u, v: Centre [px] (blob coordinates as given to :func:`find_discs`).
         radius_px: Apparent radius [px]: the mean of the middle 50 % of the rays.
         spread: Interquartile range of the middle rays / radius (0 for a perfect disc).
-        top_share: Share of the disc's inner pixels at its bright level (ball small, cylinder large).
+        top_share: Median V of the rim band over the centre's (:data:`RIM_BAND`): a flat top is as bright at its
+            rim as at its centre (about 1), a sphere darkens toward its limb (0.6-0.8 under the cell's lights).
         area_px: Mask pixels within the radius.
     """
 
@@ -125,13 +127,11 @@ def measure_disc(mask: np.ndarray, value: np.ndarray, cu: float, cv: float, core
     d2 = (gu - cu) ** 2 + (gv - cv) ** 2
     sub_mask = mask[v0:v1, u0:u1] > 0
     area = float(np.count_nonzero(sub_mask & (d2 <= radius**2)))
-    inner = sub_mask & (d2 <= (0.9 * radius) ** 2)
-    vals = value[v0:v1, u0:u1][inner].astype(np.float64)
-    top = 0.0
-    if len(vals):
-        bright = float(np.percentile(vals, 90))
-        top = float(np.count_nonzero(vals >= TOP_FACE_FRACTION * bright)) / len(vals)
-    return Disc(float(cu), float(cv), radius, spread, top, area)
+    vsub = value[v0:v1, u0:u1].astype(np.float64)
+    centre = vsub[sub_mask & (d2 <= (RIM_BAND[0] * radius) ** 2)]
+    rim = vsub[sub_mask & (d2 >= (RIM_BAND[1] * radius) ** 2) & (d2 <= (RIM_BAND[2] * radius) ** 2)]
+    flat = float(np.median(rim) / max(float(np.median(centre)), 1.0)) if len(centre) and len(rim) else 0.0
+    return Disc(float(cu), float(cv), radius, spread, flat, area)
 
 
 def find_discs(mask: np.ndarray, value: np.ndarray, min_radius_px: float = MIN_RADIUS_PX) -> tuple[list[Disc], int]:

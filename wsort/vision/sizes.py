@@ -3,7 +3,8 @@
 A detection's apparent size (a cube's top-face edge, a disc's radius [px]) is turned into metres by the camera
 pose the calibration implies (:class:`wsort.calibration.camera_pose.CameraPose`): as if the object rested on
 the table (``size_m``, what tells a 2 cm cube from a 4 cm one). Given the cell's object kinds, the kind of that
-shape nearest in size fixes the true size, and the apparent size then says how far the object is from the
+shape nearest in size fixes the true size (a disc whose reported shape no kind fits at a plausible height, while
+a kind of the other round shape does, takes that shape), and the apparent size then says how far the object is from the
 camera: ``height_m``, its top's height above the table, and ``table_xy`` on its own centre's ray at that height
 (a ball resting on others is off the calibration plane). Nothing here reads the simulator.
 """
@@ -22,6 +23,9 @@ if TYPE_CHECKING:
     from wsort.calibration.camera_pose import CameraPose
     from wsort.config.objects import ObjectKind
 
+ROUND = ("ball", "cylinder")
+SIZE_TOLERANCE = 0.3  # a round object may look this share of its size smaller than on the table (image noise)
+MAX_LAYERS = 4.0  # a round object's top is at most this many of its heights above the table (a pile)
 STACKED_SHARE = 0.5  # a cube whose top is this share of its edge above resting on the table lies on something
 
 
@@ -38,12 +42,38 @@ def _resting_face(pose: CameraPose, uv: tuple[float, float], edge_px: float) -> 
     return cz / (1.0 + k)
 
 
+def _fits(pose: CameraPose, d: Detection, kind: ObjectKind) -> bool:
+    """Whether a round object of ``kind`` can look as large as ``d`` does: not smaller than resting on the table
+    (less :data:`SIZE_TOLERANCE`), not so large it would be more than :data:`MAX_LAYERS` of its heights high."""
+    uv = (d.u, d.v)
+    if kind.shape == "ball":
+        zc = pose.sphere_height(uv, d.size_px, kind.radius)
+        return zc >= kind.radius - SIZE_TOLERANCE * kind.size and zc + kind.radius <= MAX_LAYERS * kind.height
+    top = pose.face_depth(uv, 2 * d.size_px, kind.size)
+    return kind.height - SIZE_TOLERANCE * kind.size <= top <= MAX_LAYERS * kind.height
+
+
+def _round_shape(d: Detection, pose: CameraPose, kinds: Mapping[str, ObjectKind]) -> Detection:
+    """A disc's shape, checked against the cell's round kinds: the image tells a ball from an upright cylinder
+    only by how its brightness falls toward the rim (:mod:`wsort.vision.discs`), a weak cue; when no kind of the
+    shape it reports can look as large as it does and a kind of the other round shape can, it is that one."""
+    mine = [k for k in kinds.values() if k.shape == d.shape]
+    if any(_fits(pose, d, k) for k in mine):
+        return d
+    other = "cylinder" if d.shape == "ball" else "ball"
+    if any(_fits(pose, d, k) for k in kinds.values() if k.shape == other):
+        return dataclasses.replace(d, shape=other)
+    return d
+
+
 def measure(dets: Sequence[Detection], pose: CameraPose, kinds: Mapping[str, ObjectKind] | None = None
             ) -> list[Detection]:
     """``dets`` with ``size_m`` and, given the cell's ``kinds``, ``height_m`` (and a ball's or cylinder's
     ``table_xy`` at its own height; a cube keeps the calibration's, exact for a cube on the table)."""
     out = []
     for d in dets:
+        if kinds and d.shape in ROUND:
+            d = _round_shape(d, pose, kinds)
         uv = (d.u, d.v)
         if d.shape == "ball":
             size_m = 2 * pose.resting_sphere_radius(uv, d.size_px)
