@@ -14,6 +14,7 @@ colors:                            # cube and pad colours (linear RGBA as render
   red:   {rgba: [0.80, 0.10, 0.10, 1.0]}
   green: {rgba: [0.10, 0.62, 0.18, 1.0]}
   blue:  {rgba: [0.10, 0.22, 0.80, 1.0]}
+  yellow: {rgba: [0.85, 0.72, 0.08, 1.0]}   # no pad: the colour wsort teach never teaches (issue 15's unknown colour)
 pads:                              # placement areas, 10 cm along x, 9 cm along y
   blue:  {center: [0.12, 0.245], size: [0.10, 0.09]}
   red:   {center: [0.12, -0.245], size: [0.10, 0.09]}

@@ -32,6 +32,14 @@ scenarios:
     colors: [red, green, blue]
     min_gap: 0.015               # m between cube footprints (bounding circles)
     border: 0.02                 # m kept clear inside the recognition area's edge
+  ABCY:
+    description: ABC and a yellow cube at D (a colour with no pad and, after wsort teach, no rule)
+    mode: all
+    cubes:
+      - {color: blue, at: A}
+      - {color: red, at: B}
+      - {color: green, at: C}
+      - {color: yellow, at: D}
   shapes:
     description: red cubes and red balls in the recognition area (sort by shape, e.g. data/rules/shapes.yaml)
     mode: random

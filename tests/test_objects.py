@@ -27,6 +27,7 @@ from wsort.sim.cell import SimCell
 from wsort.sim.pile import stacked
 from wsort.sim.scenarios import placements
 from wsort.sort.objects import ObjectPlanning, top_first
+from wsort.sort.placing import Placing
 from wsort.tools import SuctionCup
 from wsort.vision import Detection, detect, load_detections, load_vision, save_detections
 from wsort.vision.sizes import measure
@@ -195,7 +196,8 @@ def test_detections_files_keep_shape_and_size(tmp_path: Path) -> None:
 
 def test_a_rule_by_shape_sends_cubes_and_balls_to_their_bins(cell: Any) -> None:
     rules = load_rules(data_path("rules", "shapes.yaml"), tuple(cell.colors))
-    planning = ObjectPlanning(cell, rules=rules, containers=[cell.containers[n] for n in ("bin_a", "bin_b")])
+    planning = ObjectPlanning(cell, placing=Placing.of(cell, rules),
+                              containers=[cell.containers[n] for n in ("bin_a", "bin_b")])
     cube, ball = planning.place_for("red", "cube"), planning.place_for("red", "ball")
     assert cube is not None and ball is not None
     assert planning.container_at(cube.area) is cell.containers["bin_a"]

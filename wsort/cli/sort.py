@@ -44,12 +44,16 @@ def sort(
     bag: Annotated[Path | None, typer.Option("--bag", help="Write the executed motion as a ROS 2 bag folder.")] = None,
     fault: Annotated[str | None, typer.Option("--fault", help="Inject faults NAME[,NAME]: slip, bump, light, noise, occlude, missing, hang (see README).")] = None,
     command_timeout: Annotated[float, typer.Option("--command-timeout", min=0.1, max=86400.0, help="Real time [s] a cell command may take (plus 10x its own duration) before the cell is taken for hung.")] = 120.0,
+    rules: Annotated[Path | None, typer.Option("--rules", help="Sort by this rules.yaml ((colour, shape) -> box; wsort teach writes one) instead of the cell's pads.")] = None,
+    on_unknown: Annotated[str, typer.Option("--on-unknown", help="An object no rule covers: skip (reported) or stop the run.")] = "skip",
     cell_file: CellFile = None,
     robot: Robot = None,
 ) -> None:
-    """See, pick and place every cube on the pad of its colour until the recognition area is empty.
+    """See, pick and place every cube on the pad of its colour (or, with --rules, in its rule's box) until the
+    recognition area is empty.
 
-    Exit code 0 when every cube ended on its pad (measured in physics), 1 when any did not, 2 for bad input.
+    Exit code 0 when every cube ended on its pad or in its box (measured in physics), 1 when any did not, 2 for
+    bad input.
     """
     from wsort.config import atomic_write_text, dump_yaml, get_scenario, load_cell
     from wsort.robots.limits import check_limits
@@ -61,6 +65,16 @@ def sort(
     from wsort.sim.faults import parse_faults
 
     faults = parse_faults(fault)
+    from wsort.cli.app import fail
+    from wsort.sort.placing import ON_UNKNOWN
+
+    if on_unknown not in ON_UNKNOWN:
+        raise fail(f"--on-unknown: {on_unknown!r} is not one of: {', '.join(ON_UNKNOWN)}")
+    taught = None
+    if rules is not None:
+        from wsort.config.rules import load_rules
+
+        taught = load_rules(rules, colors=tuple(cell.colors))
     names = list(COURSE_TASKS) if scenario == "all" else [scenario]
     for n in names:
         get_scenario(cell, n)  # fail early, before anything runs
@@ -77,7 +91,7 @@ def sort(
         suffix = f"-{n}" if len(names) > 1 else ""
         return path.with_name(f"{path.stem}{suffix}{path.suffix}") if path else None
 
-    _check_paths(cell, names, out, log, video, vision, calib, cell_file, per_run)
+    _check_paths(cell, names, out, log, video, vision, calib, cell_file, per_run, rules)
     results = []
     written: list[Path] = []
     for n in names:
@@ -98,7 +112,8 @@ def sort(
             res = run_sort(cell, n, seed=seed, cubes=cubes, lighting=lighting, vision_path=vision, calibration_path=calib,
                            planner=opts, log_path=log_path, video_path=video_path, on_event=on_event,
                            wrap_cell=_recording(recorders) if any(ros_paths) else None, rerun_path=rerun_path,
-                           faults=faults, command_timeout_s=command_timeout)
+                           faults=faults, command_timeout_s=command_timeout, rules=taught, rules_path=rules,
+                           on_unknown=on_unknown)
         results.append(res)
         if recorders:
             from wsort.ros import export_program, run_metadata
@@ -133,7 +148,7 @@ def _recording(into: list[Any]) -> Any:
 
 
 def _check_paths(cell: Any, names: list[str], out: Path, log: Path | None, video: Path | None, vision: Path | None,
-                 calib: Path | None, cell_file: Path | None, per_run: Any) -> None:
+                 calib: Path | None, cell_file: Path | None, per_run: Any, rules: Path | None = None) -> None:
     """Every output writable, distinct and none an input, before any physics runs."""
     from wsort.config import check_outputs
     from wsort.resources import calib_path
@@ -144,7 +159,8 @@ def _check_paths(cell: Any, names: list[str], out: Path, log: Path | None, video
         outputs[f"--log{tag}"] = per_run(log, n)
         outputs[f"--video{tag}"] = per_run(video, n)
     inputs = {"--vision": vision if vision is not None else calib_path("vision.yaml"),
-              "--calib": calib if calib is not None else calib_path(cell.calibration_name), "--cell": cell_file}
+              "--calib": calib if calib is not None else calib_path(cell.calibration_name), "--cell": cell_file,
+              "--rules": rules}
     check_outputs(outputs, inputs)
 
 
@@ -171,17 +187,21 @@ class _Status:
 def _summary(res: Any, planner: str) -> None:
     t = Table(title=f"{res.scenario} (seed {res.seed}, {res.lighting} light, {planner}): "
                     f"{'[green]all sorted[/]' if res.success else '[red]NOT all sorted[/]'}")
-    for col in ("colour", "start (x, y) \\[m]", "final (x, y) \\[m]", "pad", "sorted"):
+    for col in ("colour", "start (x, y) \\[m]", "final (x, y) \\[m]", "pad" if res.rules is None else "box", "sorted"):
         t.add_column(col, justify="right")
+    unknown = {u.split(" ")[0] for u in res.unknown}
     for c in res.cubes:
+        verdict = "yes" if c.sorted else "[yellow]unknown[/]" if c.color in unknown else "[red]no[/]"
         t.add_row(c.color, f"({c.start[0]:.3f}, {c.start[1]:.3f})", f"({c.final[0]:.3f}, {c.final[1]:.3f})",
-                  c.pad or "-", "yes" if c.sorted else "[red]no[/]")
+                  c.pad or "-", verdict)
     console.print(t)
     console.print(f"task time [bold]{res.task_time_s:.2f} s[/], [bold]{res.ratio_best:.3f}[/] x the best bound "
                   f"{res.lower_bound_best_s:.2f} s ({res.ratio:.3f} x {res.lower_bound_s:.2f} s, the bound of its own "
                   f"stops), {res.picks} picks, {res.retries} retries, wall time {res.wall_time_s:.2f} s")
     for s in res.skipped:
         console.print(f"[yellow]skipped:[/] {s}")
+    for u in res.unknown:
+        console.print(f"[yellow]unknown ({res.on_unknown}):[/] {u}", highlight=False)
     for r in res.faults:
         console.print(f"[magenta]fault {r.name}[/] at t={r.t:.2f} s: {r.detail}", highlight=False)
     if res.stopped:

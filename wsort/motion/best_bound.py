@@ -124,9 +124,10 @@ class _Stops:
 
 
 def release_candidates(planner: MotionPlanner, pad: str, q_ref: np.ndarray) -> np.ndarray:
-    """Distinct release configurations (IK branches; yaw joint as solved) over a grid of the pad, (K, n)."""
+    """Distinct release configurations (IK branches; yaw joint as solved) over a grid of the place ``pad`` (a pad's
+    colour or another of the planner's places), (K, n)."""
     cell = planner.cell
-    area = cell.pads[pad].area
+    area = planner.places[pad]
     half = cell.cube.edge / 2
     xs = np.linspace(area.x[0] + half, area.x[1] - half, RELEASE_GRID)
     ys = np.linspace(area.y[0] + half, area.y[1] - half, RELEASE_GRID)

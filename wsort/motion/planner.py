@@ -40,13 +40,13 @@ import itertools
 import logging
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
 
-from wsort.config import Cell
+from wsort.config import Box2D, Cell
 from wsort.errors import PlanningError, UnreachableError
 from wsort.motion import constants as K
 from wsort.motion.collision import (
@@ -230,9 +230,13 @@ class MotionPlanner:
         options: Planner settings; ``None`` for the defaults.
     """
 
-    def __init__(self, cell: Cell, options: PlannerOptions | None = None) -> None:
+    def __init__(self, cell: Cell, options: PlannerOptions | None = None,
+                 places: Mapping[str, Box2D] | None = None) -> None:
         self.cell = cell
         self.options = options if options is not None else PlannerOptions()
+        # where objects go, by name: the cell's pads (by colour), or the boxes of a sorting rule (rules.yaml)
+        self.places: dict[str, Box2D] = ({n: pad.area for n, pad in cell.pads.items()} if places is None
+                                         else dict(places))
         o = self.options
         self.kin = arm_kinematics(cell.robot)
         self.facts = self.kin.facts
@@ -260,9 +264,12 @@ class MotionPlanner:
     # ------------------------------------------------------------------ scene helpers
     def obstacles(self, cubes: Sequence[tuple[str, float, float, float]] = (),
                   extra: Sequence[Obstacle] = ()) -> list[Obstacle]:
-        """The table, the pads, cubes (name, x [m], y [m], yaw [rad]) inflated by the margin, and ``extra``."""
+        """The table, the pads, the other places (a rule's boxes: flat mats, as thick as a pad), cubes (name, x [m],
+        y [m], yaw [rad]) inflated by the margin, and ``extra``."""
         edge, m = self.cell.cube.edge, self.options.inflation
-        return (cell_obstacles(self.cell) + [cube_obstacle(n, x, y, yaw, edge, m) for n, x, y, yaw in cubes]
+        flat = [Obstacle(f"place {n}", (*a.center, self.cell.pad_thickness / 2), (*a.size, self.cell.pad_thickness)
+                         ).inflated(K.TABLE_MARGIN) for n, a in self.places.items() if n not in self.cell.pads]
+        return (cell_obstacles(self.cell) + flat + [cube_obstacle(n, x, y, yaw, edge, m) for n, x, y, yaw in cubes]
                 + list(extra))
 
     def capture_configuration(self, q_near: np.ndarray | None = None) -> np.ndarray:
@@ -334,7 +341,8 @@ class MotionPlanner:
 
     def plan_place(self, q_start: np.ndarray, pad_color: str, obstacles: Sequence[Obstacle] | None = None,
                    carried: bool = True, xy: tuple[float, float] | None = None) -> Move:
-        """Plan from a grasp ``q_start`` to the release pose above pad ``pad_color``.
+        """Plan from a grasp ``q_start`` to the release pose above the place ``pad_color`` (a pad's colour, or the
+        name of another of :attr:`places`).
 
         Lifts straight up, moves over a free slot of the pad (the one reached fastest, unless ``xy``
         [m] is given), descends straight and stops with the cube ``RELEASE_CLEARANCE`` above the pad.
@@ -344,17 +352,19 @@ class MotionPlanner:
             PlanningError: Unknown pad, or no collision-free trajectory found.
         """
         t0 = time.perf_counter()
-        if pad_color not in self.cell.pads:
-            raise PlanningError(f"unknown pad {pad_color!r}; pads: {', '.join(self.cell.pads)}")
+        if pad_color not in self.places:
+            raise PlanningError(f"unknown place {pad_color!r}; places: {', '.join(self.places)}")
         q_start = np.asarray(q_start, dtype=float)
         obstacles = self.obstacles() if obstacles is None else list(obstacles)
         scene = CollisionScene(self.arm, obstacles, self._carried if carried else None)
-        pad = self.cell.pads[pad_color].area
+        pad = self.places[pad_color]
         if xy is not None:
             slots = [xy]
         else:
             slots = [(pad.center[0] + dx, pad.center[1] + dy) for dx in K.PAD_SLOT_OFFSETS
                      for dy in K.PAD_SLOT_OFFSETS]
+            # a small box: only the slots where the cube lies wholly on it (the centre always)
+            slots = [s for s in slots if pad.contains(*s, margin=self.cell.cube.edge / 2)] or slots[:1]
             # the waist usually dominates a transfer: solve IK only for the slots it reaches soonest
             az = self.kin.azimuth_of(q_start)
             slots.sort(key=lambda p: abs(_wrap(arm_azimuth(np.asarray(p), self.facts.azimuth_axis_xy) - az)))

@@ -66,6 +66,9 @@ class SortResult:
     pick_order: tuple[dict[str, Any], ...] = ()  # each pick: what was seen (shape, apparent radius, height)
     stacked_at_start: int | None = None  # a pile: objects resting on others at the start (ground truth)
     knocked_out: tuple[str, ...] = ()  # a pile: objects that left its container unheld (ground truth)
+    rules: str | None = None  # the rules.yaml sorted by (None: the cell's pads)
+    on_unknown: str = "skip"  # what the loop did with an object no rule covers
+    unknown: tuple[str, ...] = ()  # the objects no rule covers, as the loop saw them (colour, shape, table xy)
 
     @property
     def sorted_count(self) -> int:
@@ -106,6 +109,9 @@ class SortResult:
                        "pad": c.pad, "sorted": c.sorted, **_fate_yaml(f)}
                       for c, f in itertools.zip_longest(self.cubes, self.fates[:len(self.cubes)])],
             "skipped": list(self.skipped),
+            "rules": self.rules,
+            "on_unknown": self.on_unknown,
+            "unknown": list(self.unknown),
             "faults": [{"name": r.name, "t": r.t, "detail": r.detail} for r in self.faults],
             "stopped": self.stopped,
             "pick_order": list(self.pick_order),
@@ -131,7 +137,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
              vision: Any = None, calibration: Any = None, on_log: Callable[[Any], None] | None = None,
              wrap_cell: Callable[[Any], Any] | None = None, rerun_path: str | Path | None = None,
              keep_rerun: Callable[[SortResult], bool] | None = None, faults: str | Sequence[str] | None = None,
-             command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S, rules: Any = None) -> SortResult:
+             command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S, rules: Any = None,
+             rules_path: str | Path | None = None, on_unknown: str = "skip") -> SortResult:
     """Populate the cell with a scenario, run the sorting loop to the end and score it from physics.
 
     Args:
@@ -153,8 +160,11 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         faults: Faults to inject (``"slip,bump"`` or names, :data:`wsort.sim.faults.FAULTS`): the loop drives a
             :class:`~wsort.sim.faults.FaultyCell` around the simulated cell.
         command_timeout_s: Real time [s] a cell command may take before the loop stops the cell (``None``: none).
-        rules: The sorting rule (:class:`~wsort.config.rules.Rules` or a rules.yaml path): objects go to the places
-            of their (colour, shape) and are scored there; ``None``: each colour to its pad.
+        rules: The sorting rule (a loaded :class:`~wsort.config.rules.Rules` or a rules.yaml path): sort by it
+            instead of the cell's pads (each object into its rule's box or bin; success: every object a rule covers
+            rests inside its place).
+        rules_path: Where ``rules`` was read from (named in results.yaml).
+        on_unknown: ``skip`` (reported) or ``stop`` at an object no rule covers.
 
     Raises:
         InputError: An unknown fault name.
@@ -166,21 +176,28 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
     from wsort.sim.faults import FaultyCell, parse_faults
     from wsort.sim.scoring import score
     from wsort.sort.controller import SortController, SortOptions
+    from wsort.sort.placing import Placing
     from wsort.vision import load_vision
 
     t0 = time.perf_counter()
+    if rules is not None and not hasattr(rules, "target_for"):  # a rules.yaml path
+        from wsort.config.rules import load_rules
+
+        rules_path = rules_path if rules_path is not None else rules
+        rules = load_rules(rules, tuple(cell.colors))
+    placing = Placing.of(cell, rules, on_unknown)  # type: ignore[arg-type]
     fault_names = parse_faults(faults)
     scn = get_scenario(cell, scenario)
     if vision is None:
         vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
     cal_path = calibration_path if calibration_path is not None else calib_path(cell.calibration_name)
     cal = calibration if calibration is not None else load_calibration(cal_path)
-    if rules is not None and not hasattr(rules, "target_for"):
-        from wsort.config.rules import load_rules
-
-        rules = load_rules(rules, tuple(cell.colors))
     containers = tuple(cell.containers[n] for n in scn.containers)
     pile_box = cell.containers[scn.container] if scn.container is not None else None
+    # objects of other kinds, or containers: scored as resting inside their place (a ball in a bin); plain cubes
+    # as resting upright on their pad or rule's mat (wsort.sim.scoring)
+    by_kind = not placing.from_pads and (any(k != "cube" for k in scn.kinds) or bool(containers)
+                                         or any(c.kind != "cube" for c in scn.cubes))
     with SimWorld(cell, lighting, scn, seed=seed, cubes=cubes) as world, _observers(
             world, video_path, rerun_path, f"sort {scenario} seed {seed}",
             {"scenario": scenario, "seed": seed, "lighting": lighting, "robot": cell.robot.name}) as observers:
@@ -233,11 +250,12 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             (pile_box.center[0] - pile_box.size[0] / 2, pile_box.center[0] + pile_box.size[0] / 2),
             (pile_box.center[1] - pile_box.size[1] / 2, pile_box.center[1] + pile_box.size[1] / 2))
         ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner, command_timeout_s=command_timeout_s),
-                             on_state=event_hook, rules=rules, containers=containers, pick_area=area)
+                             on_state=event_hook, placing=placing, containers=containers, pick_area=area)
         outcome = ctl.run()  # on an exception, the observers end (fail or abort) as the with block exits
-        if rules is not None:
+        if by_kind:
             settle(world)  # objects dropped into bins may still roll: score them at rest
-        scores = score(world) if rules is None else score_by_rules(world, rules)
+        scores = score_by_rules(world, placing) if by_kind else score(world, placing)
+        shapes = [c.shape for c in world.cubes]
         records = tuple(faulty.records) if faulty is not None else ()
         removed = list(faulty.removed) if faulty is not None else []
         scores += [CubeScore(c.color, (c.placement.x, c.placement.y, cell.cube.edge / 2), last, None, False, None)
@@ -258,11 +276,15 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             on_log(sim.robot.log)
         v_ratio, a_ratio = _limit_ratios(sim.robot.log, cell)
     lb = ctl.lower_bound_s()
-    plain = rules is None and all(k == "cube" for k in scn.kinds) and scn.mode != "pile"
-    best = task_best_bound(cell, scn, seed, cubes, q_capture) if plain else math.nan
+    plain = not by_kind and scn.mode != "pile"
+    best = task_best_bound(cell, scn, seed, cubes, q_capture, placing) if plain else math.nan
     picks = len(outcome.picks)
+    # by rules: every object a rule covers sorted (the others are skipped and reported, or stopped the run)
+    shapes += ["cube"] * (len(scores) - len(shapes))  # (the sequential scenario's cubes never seen, the vanished)
+    scored = scores if placing.from_pads else [c for c, sh in zip(scores, shapes, strict=True)
+                                               if placing.target(c.color, sh) is not None]
     result = SortResult(
-        scenario=scenario, seed=seed, lighting=lighting, success=bool(scores) and all(c.sorted for c in scores),
+        scenario=scenario, seed=seed, lighting=lighting, success=bool(scored) and all(c.sorted for c in scored),
         task_time_s=outcome.task_time_s, lower_bound_s=lb, wall_time_s=time.perf_counter() - t0, sim_time_s=sim_time,
         velocity_limits=cell.limits.velocity, acceleration_limits=cell.limits.acceleration, picks=picks,
         retries=sum(1 for r in outcome.picks if r.attempt > 1),
@@ -270,7 +292,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         skipped=tuple(outcome.skipped), collisions=tuple(audit.summary), max_velocity_ratio=v_ratio,
         max_acceleration_ratio=a_ratio, events=tuple(outcome.events), lower_bound_best_s=best, fates=tuple(fates), faults=records,
         deferrals=outcome.deferrals,
-        stopped=outcome.stopped, pick_order=tuple(_pick_yaml(r) for r in outcome.picks),
+        stopped=outcome.stopped, rules=None if placing.from_pads else str(rules_path or "rules"),
+        on_unknown=on_unknown, unknown=tuple(outcome.unknown), pick_order=tuple(_pick_yaml(r) for r in outcome.picks),
         stacked_at_start=stacked_at_start, knocked_out=tuple(pile_audit.knocked) if pile_audit is not None else ())
     observers.finish(result, None if keep_rerun is None else lambda o, r: o.kind != "rerun" or keep_rerun(r))
     return result
@@ -296,7 +319,8 @@ def _observers(world: Any, video_path: str | Path | None, rerun_path: str | Path
     return out
 
 
-def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_capture: np.ndarray) -> float:
+def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_capture: np.ndarray,
+                    placing: Any = None) -> float:
     """The best lower bound [s] of a scenario's task (:mod:`wsort.motion.best_bound`) at the cell's competition
     limits, from the cubes where the scenario puts them (ground truth: scoring only); ``nan`` when some cube
     or pad cannot be reached at all."""
@@ -304,11 +328,14 @@ def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_c
     from wsort.motion.best_bound import Target, best_bound
     from wsort.motion.planner import MotionPlanner
     from wsort.sim.scenarios import placements
+    from wsort.sort.placing import Placing
 
-    targets = [Target(pl.x, pl.y, pl.yaw, pl.color) for pl in placements(cell, scenario, seed, cubes)
-               if pl.color in cell.pads]
+    placing = placing if placing is not None else Placing.of(cell)
+    targets = [Target(pl.x, pl.y, pl.yaw, place) for pl in placements(cell, scenario, seed, cubes)
+               if (place := placing.target(pl.color)) is not None]
     try:
-        return best_bound(MotionPlanner(cell), q_capture, targets, sequential=scenario.mode == "sequential").seconds
+        return best_bound(MotionPlanner(cell, places=placing.places), q_capture, targets,
+                          sequential=scenario.mode == "sequential").seconds
     except UnreachableError:
         return math.nan
 

@@ -11,9 +11,9 @@ from __future__ import annotations
 import math
 
 from wsort.config.objects import Container
-from wsort.config.rules import Rules
 from wsort.sim.scoring import REST_SPEED, CubeScore  # (REST_SPEED: settle)
 from wsort.sim.world import SimCube, SimWorld
+from wsort.sort.placing import Placing
 
 IN_PLACE_HEIGHTS = 3.0  # a sorted object's centre is below this many of its heights: in the place (maybe on
 # another object, inside a bin's walls), not held over it
@@ -22,16 +22,16 @@ SETTLE_CHECK_STEPS = 24  # physics steps between checks of rest
 HELD_GRACE_S = 0.5  # [s] an object dropped by the tool this recently is falling into place, not knocked
 
 
-def place_of(world: SimWorld, cube: SimCube, rules: Rules) -> str | None:
-    """Ground truth: the name (``<colour>/<shape>``) of the rule place the object rests in, else ``None``."""
+def place_of(world: SimWorld, cube: SimCube, placing: Placing) -> str | None:
+    """Ground truth: the name of the place (:meth:`Placing.places`) the object rests in, else ``None``."""
     T = world.body_pose(cube.body)
     x, y, z = (float(v) for v in T[:3, 3])
     kind = world.object_kind(cube)
     if z > IN_PLACE_HEIGHTS * kind.height:
         return None  # held over it
-    for r in rules.rules:
-        if r.place.contains(x, y):
-            return f"{r.color}/{r.shape}"
+    for name, area in placing.places.items():
+        if area.contains(x, y):
+            return name
     return None
 
 
@@ -43,22 +43,21 @@ def settle(world: SimWorld, max_s: float = SETTLE_MAX_S) -> None:
         world.step(SETTLE_CHECK_STEPS)
 
 
-def score_by_rules(world: SimWorld, rules: Rules) -> list[CubeScore]:
+def score_by_rules(world: SimWorld, placing: Placing) -> list[CubeScore]:
     """Every object's fate against the rule: sorted when it rests in the place of its colour and shape."""
     out = []
     for cube in world.cubes:
         T = world.body_pose(cube.body)
         x, y, z = (float(v) for v in T[:3, 3])
-        where = place_of(world, cube, rules)
-        want = rules.target_for(cube.color, cube.shape)
-        ok = where is not None and want is not None and where == f"{want.color}/{want.shape}"
+        where = place_of(world, cube, placing)
+        want = placing.target(cube.color, cube.shape)
         inset = None
-        if where is not None and want is not None:
-            a = want.place
+        if where is not None:
+            a = placing.places[where]
             inset = min(x - a.x[0], a.x[1] - x, y - a.y[0], a.y[1] - y)
         pl = cube.placement
         start = (pl.x, pl.y, world.object_kind(cube).height / 2 if pl.z is None else pl.z)
-        out.append(CubeScore(cube.color, start, (x, y, z), where, ok, inset))
+        out.append(CubeScore(cube.color, start, (x, y, z), where, where is not None and where == want, inset))
     return out
 
 
@@ -103,4 +102,4 @@ class PileAudit:
             self._inside[c.body] = now
 
 
-__all__ = ["PileAudit", "place_of", "score_by_rules"]
+__all__ = ["PileAudit", "place_of", "score_by_rules", "settle"]

@@ -10,8 +10,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wsort.config import Cell
+from wsort.config import Box2D, Cell
 from wsort.sim.world import SimCube, SimWorld
+from wsort.sort.placing import Placing
 
 RESTING_HEIGHT_TOLERANCE = 0.003  # [m] a cube's centre this close to half an edge above its support rests on it
 INSIDE_MARGIN = 0.01  # [m] how far inside every pad edge a placed cube's centre must be
@@ -38,21 +39,46 @@ class CubeScore:
     inset_m: float | None
 
 
-def score_cube(world: SimWorld, cube: SimCube) -> CubeScore:
+def score_cube(world: SimWorld, cube: SimCube, placing: Placing | None = None) -> CubeScore:
+    """One cube: on the pad of its colour, or (``placing`` by rules) resting inside its rule's box."""
     T = world.body_pose(cube.body)
     x, y, z = (float(v) for v in T[:3, 3])
-    pad = cube_on_pad(world, cube)
-    inset = None
-    if pad is not None:
-        a = world.cell.pads[pad].area
-        inset = min(x - a.x[0], a.x[1] - x, y - a.y[0], a.y[1] - y)
     pl = cube.placement
-    return CubeScore(cube.color, (pl.x, pl.y, world.cell.cube.edge / 2), (x, y, z), pad, pad == cube.color, inset)
+    start = (pl.x, pl.y, world.cell.cube.edge / 2)
+    if placing is not None and not placing.from_pads:
+        place = cube_in_place(world, cube, placing.places)
+        mine = placing.target(cube.color, "cube")
+        inset = None if place is None else _inset(placing.places[place], x, y)
+        return CubeScore(cube.color, start, (x, y, z), place, place is not None and place == mine, inset)
+    pad = cube_on_pad(world, cube)
+    inset = None if pad is None else _inset(world.cell.pads[pad].area, x, y)
+    return CubeScore(cube.color, start, (x, y, z), pad, pad == cube.color, inset)
 
 
-def score(world: SimWorld) -> list[CubeScore]:
-    """Every cube of the run, including those of a sequential scenario that never appeared (not sorted)."""
-    scores = [score_cube(world, c) for c in world.cubes]
+def _inset(a: Box2D, x: float, y: float) -> float:
+    """Distance [m] of (x, y) inside the nearest edge of ``a``."""
+    return min(x - a.x[0], a.x[1] - x, y - a.y[0], a.y[1] - y)
+
+
+def cube_in_place(world: SimWorld, cube: SimCube, places: dict[str, Box2D]) -> str | None:
+    """Ground truth: the name of the place (a rule's box) whose area contains the cube's centre, the cube resting
+    upright on the table or on a mat there (its centre half an edge above the table or a pad's top). Scoring only."""
+    T = world.body_pose(cube.body)
+    x, y, z = T[:3, 3]
+    cell = world.cell
+    rests = (cell.cube.edge / 2, cell.pad_thickness + cell.cube.edge / 2)
+    if min(abs(z - r) for r in rests) > RESTING_HEIGHT_TOLERANCE or not _upright(T[:3, :3]):
+        return None
+    for name, area in places.items():
+        if area.contains(x, y):
+            return name
+    return None
+
+
+def score(world: SimWorld, placing: Placing | None = None) -> list[CubeScore]:
+    """Every cube of the run, including those of a sequential scenario that never appeared (not sorted); by the
+    cell's pads, or by ``placing``'s rules."""
+    scores = [score_cube(world, c, placing) for c in world.cubes]
     for pl in world.pending_placements:
         start = (pl.x, pl.y, world.cell.cube.edge / 2)
         scores.append(CubeScore(pl.color, start, start, None, False, None))

@@ -25,7 +25,6 @@ from wsort.cell.interface import CellInterface, CellStopped
 from wsort.cell.watchdog import with_timeout
 from wsort.config import Box2D, Cell
 from wsort.config.objects import Container
-from wsort.config.rules import Rules
 from wsort.errors import PlanningError, UnreachableError
 from wsort.motion import constants as K
 from wsort.motion.best_bound import BoundSolver
@@ -34,6 +33,7 @@ from wsort.motion.limits import lower_bound
 from wsort.motion.planner import MotionPlanner, Move, PlannerOptions
 from wsort.sort.objects import ObjectPlanning, camera_pose_of, top_first
 from wsort.sort.outcome import SAME_CUBE_TOL, Event, PickRecord, SortOutcome, fmt_xy, same_object, xy_of
+from wsort.sort.placing import Placing, shape_of
 from wsort.vision import Detection, VisionConfig, detect
 from wsort.vision.sizes import measure
 
@@ -87,20 +87,23 @@ class SortController:
         calibration: Pixel -> table map valid at the capture pose.
         options: Loop options.
         on_state: Called with every event (for a progress display).
+        placing: Where each object goes (default: the pad of its colour) and what to do with one that has no
+            place (:mod:`wsort.sort.placing`).
     """
 
     def __init__(self, cell: Cell, iface: CellInterface, vision: VisionConfig, calibration: Calibration,
                  options: SortOptions | None = None, on_state: Callable[[Event], None] | None = None,
-                 rules: Rules | None = None, containers: Sequence[Container] = (), pick_area: Box2D | None = None
-                 ) -> None:
+                 placing: Placing | None = None, containers: Sequence[Container] = (),
+                 pick_area: Box2D | None = None) -> None:
         self.cell = cell
         self.options = options or SortOptions()
         self.iface = with_timeout(iface, self.options.command_timeout_s)
         self.vision = vision
         self.calibration = calibration
-        self.planner = MotionPlanner(cell, self.options.planner)
+        self.placing = placing if placing is not None else Placing.of(cell)
+        self.planner = MotionPlanner(cell, self.options.planner, self.placing.places)
         self._bounds = BoundSolver(self.planner)
-        self.objects = ObjectPlanning(cell, self.options.planner, rules, containers)
+        self.objects = ObjectPlanning(cell, self.options.planner, self.placing, containers)
         self.pick_area = pick_area if pick_area is not None else cell.recognition_area
         self.pose = camera_pose_of(calibration, cell)
         self.on_state = on_state
@@ -145,6 +148,20 @@ class SortController:
         self.outcome.skips.append((d.color, xy_of(d), reason, (d.u, d.v)))
         self._skip.append((d.color, np.asarray(d.table_xy)))
 
+    def _unknown(self, state: State, d: Detection) -> None:
+        """An object no rule covers: skipped and reported, or (``--on-unknown stop``) the run ends, reported."""
+        if self._skipped(d) or self.outcome.stopped is not None:
+            return
+        shape = shape_of(d)
+        reason = self.placing.unknown_reason(d.color, shape)
+        if not self.placing.from_pads:
+            self.outcome.unknown.append(f"{d.color} {shape} at {fmt_xy(d.table_xy)}")
+        if self.placing.on_unknown == "stop":
+            self._event(state, f"{d.color} {shape} at {fmt_xy(d.table_xy)}: {reason}; stopping (--on-unknown stop)")
+            self.outcome.stopped = f"an unknown object: {d.color} {shape} at {fmt_xy(d.table_xy)}"
+            return
+        self._give_up(state, d, reason)
+
     def _obstacles(self, others: Sequence[Detection], margin: float | None = None,
                    released: tuple[float, float, float] | None = None) -> list[Obstacle]:
         """Table, pads, the other cubes seen (inflated by ``margin`` [m], default the planner's) and the cubes
@@ -185,7 +202,8 @@ class SortController:
 
         idx, targets = [], []
         for i, d in enumerate(dets):
-            if d.color not in self.cell.pads:
+            place = self.placing.target(d.color, shape_of(d))
+            if place is None:
                 continue
             x, y = xy_of(d)
             try:
@@ -193,7 +211,7 @@ class SortController:
             except UnreachableError:
                 continue
             idx.append(i)
-            targets.append(Target(x, y, math.radians(d.yaw_deg), d.color))
+            targets.append(Target(x, y, math.radians(d.yaw_deg), place))
         order: tuple[int, ...] = ()
         if targets:
             try:
@@ -206,7 +224,7 @@ class SortController:
     def _by_height(self, dets: Sequence[Detection]) -> bool:
         """Pick the top first (a pile, other shapes, a rule's places) rather than in the best bound's order
         (cubes on the table to the cell's pads)."""
-        return self.objects.rules is not None or any(
+        return not self.placing.from_pads or any(
             d.shape != "cube" or self.objects.top_of(d) > self.objects.kind_of(d).height * 1.5 for d in dets)
 
     def _take_release(self) -> tuple[float, float, float] | None:
@@ -247,7 +265,7 @@ class SortController:
         if o.acceleration_scale <= CAREFUL_ACCEL_SCALE + 1e-12:
             return
         self.planner = MotionPlanner(self.cell, dataclasses.replace(o, acceleration_scale=o.acceleration_scale
-                                                                    * CAREFUL_ACCEL_SCALE))
+                                                                    * CAREFUL_ACCEL_SCALE), self.placing.places)
         self.objects = self.objects.with_options(self.planner.options)
         self._event(State.VERIFY_PLACE, f"planning at {CAREFUL_ACCEL_SCALE:.0%} of the acceleration limits from now "
                     "on (a held object was lost)")
@@ -301,8 +319,8 @@ class SortController:
                         self._give_up(state, d, "outside the recognition area")
                     elif d.table_xy is not None and self.objects.unknown_kind(d) is not None:
                         self._give_up(state, d, str(self.objects.unknown_kind(d)))
-                    elif d.table_xy is not None and self.objects.place_for(d.color, d.shape) is None:
-                        self._give_up(state, d, self.objects.no_place_reason(d))
+                    elif d.table_xy is not None and self.placing.target(d.color, shape_of(d)) is None:
+                        self._unknown(state, d)
                 for d in seen_last:
                     if not any(same_object(e, d) for e in dets) and not any(same_object(p, d) for p in self._picked):
                         self._event(state, f"{d.color} cube last seen at {fmt_xy(d.table_xy)} has disappeared")
@@ -312,6 +330,9 @@ class SortController:
                     if seen:
                         self._give_up(state, seen[0], f"lost on the way {opts.max_attempts} times")
                     self._lost_give_up.discard(color)
+                if o.stopped is not None:  # an unknown object, --on-unknown stop
+                    state = State.DONE
+                    continue
                 todo = [d for d in inside if not self._skipped(d)]
                 self._still_there = [d for d in dets if d.table_xy is not None and self._skipped(d)]
                 seen_last = inside
@@ -396,7 +417,7 @@ class SortController:
                 state = State.CAPTURE  # look again: the cube may have moved
             elif state is State.PLACE:
                 rec = o.picks[-1]
-                assert target is not None
+                assert target is not None  # the object held, picked in PICK
                 place = self.objects.place_for(target.color, target.shape)
                 assert place is not None  # (DETECT gave up objects without one)
                 under = self.objects.supports(target, queue)  # it lifts straight off them first
@@ -411,12 +432,13 @@ class SortController:
                         self._event(state, f"no path around the objects seen; planning without them ({str(exc)[:80]}...)")
                         move = plan(self._obstacles([]))
                 except (UnreachableError, PlanningError) as exc:
-                    self._event(state, f"cannot reach the {rec.color} pad: {exc}")
+                    self._event(state, f"cannot reach {self.placing.describe(place.name)}: {exc}")
                     raise
                 rec.place_move = move
                 tx, ty, _, tyaw = move.tool_target
                 self._pending_release = (f"{rec.color} cube released at ({tx:.3f}, {ty:.3f})", tx, ty, tyaw)
-                self._event(state, f"to the {rec.color} pad ({move.duration_s:.2f} s, bound {move.lower_bound_s:.2f} s)")
+                self._event(state, f"to {self.placing.describe(place.name)} ({move.duration_s:.2f} s, bound "
+                            f"{move.lower_bound_s:.2f} s)")
                 self._run_move(move)
                 state = State.VERIFY_PLACE
             elif state is State.VERIFY_PLACE:
@@ -428,11 +450,12 @@ class SortController:
                 rec.placed = still
                 if not still:
                     o.losses.append((rec.color, rec.xy, "lost on the way to the pad"))
-                if still and self.objects.container_at(self.objects.planning_cell.pads[rec.place or rec.color].area) is None:
+                if still and not self.objects.drops_into(rec.place):
                     name, tx, ty, tyaw = self._pending_release  # on a pad: it stays where it was let go
                     self._released.append(self._pending_release)
                     self._last_release = (tx, ty, tyaw)
-                self._event(state, "released over the pad" if still else "the cube was lost on the way")
+                self._event(state, f"released over {'the pad' if self.placing.from_pads else 'its box'}" if still
+                            else "the cube was lost on the way")
                 if not still:
                     self._carry_carefully()
                     tries = self._attempts.get(self._key(target), 1) if target is not None else 1

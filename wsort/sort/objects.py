@@ -3,9 +3,8 @@
 The planner models every object as a box (:mod:`wsort.motion.collision`); here each kind gets a planner whose
 "cube" is the kind's bounding box (a 60 mm ball: a 60 mm box), its grasp at the object's measured top less the
 tool's ``grasp_depth`` (a ball on a pile is grasped at its own top, from the camera's view), and its release
-over a container high enough that the object clears the walls and drops in. Places come from the sorting rule
-(:class:`~wsort.config.rules.Rules`, by colour and shape) or, without one, the cell's pad of the colour; a rule's
-place becomes a pad of a planning copy of the cell, so the planner's slots and pad checks apply unchanged.
+over a container high enough that the object clears the walls and drops in. Places come from the loop's
+:class:`~wsort.sort.placing.Placing` (the sorting rule by colour and shape, or the cell's pad of the colour).
 """
 
 from __future__ import annotations
@@ -15,12 +14,12 @@ import math
 from collections.abc import Callable, Iterable, Sequence
 from typing import TYPE_CHECKING, Any
 
-from wsort.config import Cell, Pad
+from wsort.config import Cell
 from wsort.config.cell import Box2D, CubeSpec
 from wsort.config.objects import Container, ObjectKind
-from wsort.config.rules import Rules
 from wsort.motion.collision import Obstacle
 from wsort.motion.planner import MotionPlanner, PlannerOptions
+from wsort.sort.placing import Placing
 from wsort.vision import Detection
 
 if TYPE_CHECKING:
@@ -33,7 +32,6 @@ KIND_SIZE_TOLERANCE = 0.3  # a detection looking this share smaller than a kind 
 MAX_PILE_LAYERS = 4.0  # ... nor one whose size, for that kind, puts its top higher than this many of its heights
 SUPPORT_GAP = 0.02  # [m] an object whose top is within this of another's bottom, and touching, supports it
 LIFT_CLEARANCE = 0.015  # [m] a held object out of a pile rises straight its own height and this much
-PLACE_KEY_SEP = "/"  # a rule's place as a pad name: "<colour>/<shape>"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -50,22 +48,17 @@ class ObjectPlanning:
     Args:
         cell: The cell (its kinds, pads, containers).
         options: Planner options of the run.
-        rules: The sorting rule (``None``: each colour to its pad).
+        placing: Where each (colour, shape) goes (:class:`~wsort.sort.placing.Placing`: the cell's pads, or a
+            sorting rule's places); default the pads.
         containers: The containers standing on the table (planning obstacles; a place inside one is dropped into).
     """
 
-    def __init__(self, cell: Cell, options: PlannerOptions | None = None, rules: Rules | None = None,
+    def __init__(self, cell: Cell, options: PlannerOptions | None = None, placing: Placing | None = None,
                  containers: Iterable[Container] = ()) -> None:
         self.cell = cell
         self.options = options or PlannerOptions()
-        self.rules = rules
+        self.placing = placing if placing is not None else Placing.of(cell)
         self.containers = tuple(containers)
-        pads = dict(cell.pads)
-        if rules is not None:
-            for r in rules.rules:
-                key = f"{r.color}{PLACE_KEY_SEP}{r.shape}"
-                pads[key] = Pad(key, r.place)
-        self.planning_cell = dataclasses.replace(cell, pads=pads)
         self._planners: dict[tuple[str, float], MotionPlanner] = {}
         self._drops: dict[str, int] = {}  # objects dropped into each container place so far
 
@@ -98,19 +91,13 @@ class ObjectPlanning:
 
     def place_for(self, color: str, shape: str) -> Place | None:
         """Where an object of ``color`` and ``shape`` goes (``None``: no rule, or no pad of the colour)."""
-        if self.rules is not None:
-            r = self.rules.target_for(color, shape)
-            if r is None:
-                return None
-            key = f"{r.color}{PLACE_KEY_SEP}{r.shape}"
-            return Place(key, r.place)
-        pad = self.cell.pads.get(color)
-        return None if pad is None else Place(color, pad.area)
+        name = self.placing.target(color, shape)
+        return None if name is None else Place(name, self.placing.places[name])
 
-    def no_place_reason(self, d: Detection) -> str:
-        if self.rules is not None:
-            return f"no rule for a {d.color} {d.shape} (rules for: {', '.join(self.rules.colors)})"
-        return f"no pad for the colour {d.color!r} (pads: {', '.join(self.cell.pads)})"
+    def drops_into(self, name: str | None) -> bool:
+        """Whether the place ``name`` lies in a container (objects are dropped in over its walls)."""
+        area = self.placing.places.get(name) if name is not None else None
+        return area is not None and self.container_at(area) is not None
 
     def container_at(self, area: Box2D) -> Container | None:
         """The container whose inside holds the centre of ``area`` (a place dropped into over its walls)."""
@@ -141,7 +128,7 @@ class ObjectPlanning:
         if key not in self._planners:
             cube = CubeSpec(plan_size(kind), kind.mass,
                             kind.lateral_friction, kind.rolling_friction, kind.spinning_friction)
-            cell = dataclasses.replace(self.planning_cell, cube=cube)
+            cell = dataclasses.replace(self.cell, cube=cube)
             opts = dataclasses.replace(self.options, grasp_height=kind.height - depth)
             if kind.shape != "cube" or self.containers:
                 # out of a pile or a container: straight up until the held object clears neighbours as tall
@@ -154,7 +141,7 @@ class ObjectPlanning:
                     (c.wall_height for c in self.containers), default=0.0)
                 opts = dataclasses.replace(opts, lift_straight=lift, clear_height=opts.clear_height + rise,
                                            transfer_heights=tuple(h + rise for h in opts.transfer_heights))
-            pl = MotionPlanner(cell, opts)
+            pl = MotionPlanner(cell, opts, self.placing.places)
             pl.z_release += release_extra
             self._planners[key] = pl
         return self._planners[key]
@@ -205,7 +192,7 @@ class ObjectPlanning:
         return pl
 
     def with_options(self, options: PlannerOptions) -> ObjectPlanning:
-        out = ObjectPlanning(self.cell, options, self.rules, self.containers)
+        out = ObjectPlanning(self.cell, options, self.placing, self.containers)
         out._drops = dict(self._drops)
         return out
 

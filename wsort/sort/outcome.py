@@ -52,6 +52,7 @@ class SortOutcome:
     picks: list[PickRecord] = field(default_factory=list)
     moves: list[Move] = field(default_factory=list)
     skipped: list[str] = field(default_factory=list)
+    unknown: list[str] = field(default_factory=list)  # objects no rule covers (also in skipped, unless it stopped)
     stops: list[np.ndarray] = field(default_factory=list)  # arm q at every gripper stop, from the first motion
     first_motion_t: float | None = None
     last_release_t: float | None = None
