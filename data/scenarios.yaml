@@ -52,6 +52,7 @@ scenarios:
     description: objects dropped on one another; the iiwa's 8 balls in the 380 x 230 mm container
     mode: pile
     count: 8
+    colors: [red, green, blue]   # a bin each (data/rules/pile.yaml)
     kinds: [cube]
     drop_height: 0.005
     robots:
