@@ -1,9 +1,9 @@
 """What the loop needs to know about each object it sees: its kind, where it goes, how the planner models it.
 
 The planner models every object as a box (:mod:`wsort.motion.collision`); here each kind gets a planner whose
-"cube" is the kind's bounding box (a 60 mm ball: a 60 mm box), its grasp at the object's measured top less the
-tool's ``grasp_depth`` (a ball on a pile is grasped at its own top, from the camera's view), and its release
-over a container high enough that the object clears the walls and drops in. Places come from the loop's
+"cube" is the kind's box (:func:`plan_size`: a cube's own, a ball's inscribed square), its grasp at the object's
+measured top less the tool's ``grasp_depth`` (a ball on a pile is grasped at its own top, from the camera's
+view), and its release over a container high enough that the object clears the walls and drops in. Places come from the loop's
 :class:`~wsort.sort.placing.Placing` (the sorting rule by colour and shape, or the cell's pad of the colour).
 """
 
@@ -36,7 +36,8 @@ LIFT_CLEARANCE = 0.015  # [m] a held object out of a pile rises straight its own
 
 @dataclasses.dataclass(frozen=True)
 class Place:
-    """Where an object goes: a pad name of the planning cell, and its box in the cell frame [m]."""
+    """Where an object goes: the place's name (:attr:`Placing.places`: a pad's colour, a rule's place) and its
+    box in the cell frame [m]."""
 
     name: str
     area: Box2D
