@@ -3,8 +3,9 @@
 The planner models every object as a box (:mod:`wsort.motion.collision`); here each kind gets a planner whose
 "cube" is the kind's box (:func:`plan_size`: a cube's own, a ball's inscribed square), its grasp at the object's
 measured top less the tool's ``grasp_depth`` (a ball on a pile is grasped at its own top, from the camera's
-view), and its release over a container high enough that the object clears the walls and drops in. Places come from the loop's
-:class:`~wsort.sort.placing.Placing` (the sorting rule by colour and shape, or the cell's pad of the colour).
+view), and its release over a container high enough that the object clears the walls and drops in. Places come
+from the loop's :class:`~wsort.sort.placing.Placing` (the sorting rule by colour and shape, or the cell's pad of
+the colour).
 """
 
 from __future__ import annotations
