@@ -1,13 +1,15 @@
 """A pile: objects dropped in physics so they touch and some rest on others (``mode: pile`` scenarios).
 
 Set-up only (the simulator's side): the drop is seeded, and drawn again (up to :data:`MAX_DROPS` times, each a
-new deterministic draw) until at least :data:`MIN_STACKED` objects rest on others and every one lies inside the
-pile's area, so every seed gives a pile. The loop never learns which ones are stacked: it sees the camera image.
+new deterministic draw) until at least :data:`MIN_STACKED` objects rest on others, every one lies inside the
+pile's area and the pile stays at rest (:data:`STAY_S`), so every seed gives a pile. The loop never learns which ones are stacked: it sees the camera image.
 """
 
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
+
+import numpy as np
 
 from wsort.config import Scenario
 from wsort.sim.scenarios import placements
@@ -22,6 +24,8 @@ SETTLE_MAX_S = 1.5  # [s] simulated time each drop may take to come to rest
 SETTLE_CHECK_STEPS = 24  # physics steps between checks of rest
 INSIDE_SLACK = 0.002  # [m] an object this close to a wall by its footprint touches it, not its top
 REST_SPEED = 0.003  # [m/s] every object slower than this: the pile is at rest
+STAY_S = 3.0  # [s] a pile at rest must stay so this long (simulated) ...
+STAY_TOLERANCE = 0.003  # [m] ... every object moving less than this
 
 
 def stacked(world: SimWorld) -> list[SimCube]:
@@ -45,6 +49,15 @@ def _inside(world: SimWorld, scenario: Scenario) -> bool:
         elif not world.cell.recognition_area.contains(x, y, margin):
             return False
     return True
+
+
+def _stays(world: SimWorld) -> bool:
+    """Whether the pile stays as it is for :data:`STAY_S` more (a tower leaning on a wall may creep and fall
+    later: it is not a pile at rest)."""
+    before = {c.body: world.body_pose(c.body)[:3, 3].copy() for c in world.cubes}
+    world.step(int(STAY_S / world.dt))
+    return all(float(np.linalg.norm(world.body_pose(c.body)[:3, 3] - before[c.body])) <= STAY_TOLERANCE
+               for c in world.cubes)
 
 
 def _settle(world: SimWorld) -> None:
@@ -80,7 +93,8 @@ def drop_pile(world: SimWorld, scenario: Scenario, seed: int, count: int | None 
             z = _drop_height(world, pl.x, pl.y, kind.footprint_radius) + scenario.drop_height + kind.height / 2
             world.spawn_cube(dataclasses.replace(pl, z=z))
             _settle(world)
-        if len(stacked(world)) >= min(MIN_STACKED, len(world.cubes) - 1) and _inside(world, scenario):
+        if (len(stacked(world)) >= min(MIN_STACKED, len(world.cubes) - 1) and _inside(world, scenario)
+                and _stays(world)):
             break
     world.pile_draw = attempt
     return attempt
