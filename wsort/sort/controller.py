@@ -426,7 +426,7 @@ class SortController:
                     try:
                         move = self._with_margins(state, [d for d in queue if not any(d is u for u in under)], plan)
                     except PlanningError as exc:
-                        if not self._by_height(queue):
+                        if not self._by_height([target, *queue]):
                             raise
                         # a pile's view is old by now and the lift clears the objects around: plan without them
                         self._event(state, f"no path around the objects seen; planning without them ({str(exc)[:80]}...)")
