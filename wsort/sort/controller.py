@@ -428,9 +428,9 @@ class SortController:
                     except PlanningError as exc:
                         if not self._by_height([target, *queue]):
                             raise
-                        # a pile's view is old by now and the lift clears the objects around: plan without them
+                        # a pile's view is old by now and the lift clears the objects (and a wall) it leans on
                         self._event(state, f"no path around the objects seen; planning without them ({str(exc)[:80]}...)")
-                        move = plan(self._obstacles([]))
+                        move = plan([ob for ob in self._obstacles([]) if not self.objects.leans_on(target, ob)])
                 except (UnreachableError, PlanningError) as exc:
                     self._event(state, f"cannot reach {self.placing.describe(place.name)}: {exc}")
                     raise

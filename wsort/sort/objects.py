@@ -234,6 +234,15 @@ class ObjectPlanning:
                 out.append(e)
         return out
 
+    def leans_on(self, d: Detection, ob: Obstacle) -> bool:
+        """Whether ``ob`` is a container's wall that ``d`` touches or leans over (its footprint within
+        :data:`SUPPORT_GAP` of the wall's): lifted straight up, a held object leaves it."""
+        if d.table_xy is None or not ob.name.startswith(tuple(f"{c.name} wall" for c in self.containers)):
+            return False
+        (cx, cy, _), (sx, sy, _) = ob.center, ob.size
+        gap = math.hypot(max(abs(d.table_xy[0] - cx) - sx / 2, 0.0), max(abs(d.table_xy[1] - cy) - sy / 2, 0.0))
+        return gap < self.kind_of(d).footprint_radius + SUPPORT_GAP
+
     def wall_obstacles(self) -> list[Obstacle]:
         """The walls of the containers on the table."""
         out = []
