@@ -64,6 +64,9 @@ class SortResult:
     fates: tuple[CubeFate, ...] = ()  # one per cube, in the order of ``cubes``
     faults: tuple[FaultRecord, ...] = ()  # the faults injected, as injected (scoring's view)
     stopped: str | None = None  # why the run ended early (the cell stopped or did not answer), else None
+    pick_order: tuple[dict[str, Any], ...] = ()  # each pick: what was seen (shape, apparent radius, height)
+    stacked_at_start: int | None = None  # a pile: objects resting on others at the start (ground truth)
+    knocked_out: tuple[str, ...] = ()  # a pile: objects that left its container unheld (ground truth)
     rules: str | None = None  # the rules.yaml sorted by (None: the cell's pads)
     on_unknown: str = "skip"  # what the loop did with an object no rule covers
     unknown: tuple[str, ...] = ()  # the objects no rule covers, as the loop saw them (colour, shape, table xy)
@@ -114,6 +117,9 @@ class SortResult:
             "unknown": list(self.unknown),
             "faults": [{"name": r.name, "t": r.t, "detail": r.detail} for r in self.faults],
             "stopped": self.stopped,
+            "pick_order": list(self.pick_order),
+            **({} if self.stacked_at_start is None else {"pile": {"stacked_at_start": self.stacked_at_start,
+                                                                    "knocked_out": list(self.knocked_out)}}),
             "collisions": list(self.collisions),
             # measured from the joint log (finite differences of measured positions), worst joint and sample
             "max_velocity_ratio": round(self.max_velocity_ratio, 4),
@@ -158,8 +164,9 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         faults: Faults to inject (``"slip,bump"`` or names, :data:`wsort.sim.faults.FAULTS`): the loop drives a
             :class:`~wsort.sim.faults.FaultyCell` around the simulated cell.
         command_timeout_s: Real time [s] a cell command may take before the loop stops the cell (``None``: none).
-        rules: A loaded :class:`~wsort.config.rules.Rules`: sort by it instead of the cell's pads (each object
-            into its rule's box; success: every object a rule covers rests inside its box).
+        rules: The sorting rule (a loaded :class:`~wsort.config.rules.Rules` or a rules.yaml path): sort by it
+            instead of the cell's pads (each object into its rule's box or bin; success: every object a rule covers
+            rests inside its place).
         rules_path: Where ``rules`` was read from (named in results.yaml).
         on_unknown: ``skip`` (reported) or ``stop`` at an object no rule covers.
         max_pushes: Singulation pushes the loop may make (0: none; blocked cubes are then skipped).
@@ -178,6 +185,12 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
     from wsort.vision import load_vision
 
     t0 = time.perf_counter()
+    if rules is not None and not hasattr(rules, "target_for"):  # a rules.yaml path
+        from wsort.config.rules import load_rules
+
+        rules_path = rules_path if rules_path is not None else rules
+        rules = load_rules(rules, tuple(cell.colors))
+    placing = Placing.of(cell, rules, on_unknown)  # type: ignore[arg-type]
     fault_names = parse_faults(faults)
     scn = get_scenario(cell, scenario)
     if scn.mode == "teach":  # a teaching scene: its containers instead of the pads, sorted by the taught rules
@@ -193,16 +206,29 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         vision = load_vision(vision_path if vision_path is not None else calib_path("vision.yaml"))
     cal_path = calibration_path if calibration_path is not None else calib_path(cell.calibration_name)
     cal = calibration if calibration is not None else load_calibration(cal_path)
+    containers = tuple(cell.containers[n] for n in scn.containers)
+    pile_box = cell.containers[scn.container] if scn.container is not None else None
+    # objects of other kinds, or containers: scored as resting inside their place (a ball in a bin); plain cubes
+    # as resting upright on their pad or rule's mat (wsort.sim.scoring)
+    by_kind = not placing.from_pads and (any(k != "cube" for k in scn.kinds) or bool(containers)
+                                         or any(c.kind != "cube" for c in scn.cubes))
     with SimWorld(cell, lighting, scn, seed=seed, cubes=cubes) as world, _observers(
             world, video_path, rerun_path, f"sort {scenario} seed {seed}",
             {"scenario": scenario, "seed": seed, "lighting": lighting, "robot": cell.robot.name}) as observers:
+        from wsort.sim.pile import stacked
+        from wsort.sim.places import PileAudit, score_by_rules, settle
+
         audit = ContactAudit(world)
+        pile_audit = PileAudit(world, pile_box) if pile_box is not None else None
+        stacked_at_start = len(stacked(world)) if scn.mode == "pile" else None
         faulty: FaultyCell | None = None
 
         def on_step(ev: Any) -> None:
             if faulty is not None:
                 faulty.on_step(ev)
             audit(ev)
+            if pile_audit is not None:
+                pile_audit(ev)
             for o in observers:
                 o.on_step(ev)
 
@@ -247,15 +273,23 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             iface = ObservedCell(iface, observers)
         if wrap_cell is not None:
             iface = wrap_cell(iface)
+        from wsort.config import Box2D
+
+        area = None if pile_box is None else Box2D(
+            (pile_box.center[0] - pile_box.size[0] / 2, pile_box.center[0] + pile_box.size[0] / 2),
+            (pile_box.center[1] - pile_box.size[1] / 2, pile_box.center[1] + pile_box.size[1] / 2))
         ctl = SortController(cell, iface, vision, cal, SortOptions(planner=planner, command_timeout_s=command_timeout_s,
                                                                    watch_xy=watch_point(scn), max_pushes=max_pushes),
-                             on_state=event_hook, placing=placing)
+                             on_state=event_hook, placing=placing, containers=containers, pick_area=area)
         outcome = ctl.run()  # on an exception, the observers end (fail or abort) as the with block exits
-        scores = score(world, placing)
+        if by_kind:
+            settle(world)  # objects dropped into bins may still roll: score them at rest
+        scores = score_by_rules(world, placing) if by_kind else score(world, placing)
         if world.layout is not None:  # in the container the demonstrator used for its colour, too
             from wsort.sim.scoring import in_taught_containers
 
             scores = in_taught_containers(world, scores)
+        shapes = [c.shape for c in world.cubes]
         records = tuple(faulty.records) if faulty is not None else ()
         removed = list(faulty.removed) if faulty is not None else []
         scores += [CubeScore(c.color, (c.placement.x, c.placement.y, cell.cube.edge / 2), last, None, False, None)
@@ -276,11 +310,14 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
             on_log(sim.robot.log)
         v_ratio, a_ratio = _limit_ratios(sim.robot.log, cell)
     lb = ctl.lower_bound_s()
+    plain = not by_kind and scn.mode != "pile"
     best = task_best_bound(cell, scn, seed, cubes, q_capture, placing, ctl.viewing_configurations(),
-                           _push_stops(outcome.pushes, pushed, starts, yaws))
+                           _push_stops(outcome.pushes, pushed, starts, yaws)) if plain else math.nan
     picks = len(outcome.picks)
     # by rules: every object a rule covers sorted (the others are skipped and reported, or stopped the run)
-    scored = scores if placing.from_pads else [c for c in scores if placing.target(c.color) is not None]
+    shapes += ["cube"] * (len(scores) - len(shapes))  # (the sequential scenario's cubes never seen, the vanished)
+    scored = scores if placing.from_pads else [c for c, sh in zip(scores, shapes, strict=True)
+                                               if placing.target(c.color, sh) is not None]
     result = SortResult(
         scenario=scenario, seed=seed, lighting=lighting, success=bool(scored) and all(c.sorted for c in scored),
         task_time_s=outcome.task_time_s, lower_bound_s=lb, wall_time_s=time.perf_counter() - t0, sim_time_s=sim_time,
@@ -291,7 +328,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         max_acceleration_ratio=a_ratio, events=tuple(outcome.events), lower_bound_best_s=best, fates=tuple(fates), faults=records,
         deferrals=outcome.deferrals, pushes=tuple(_push_yaml(r, t) for r, t in zip(outcome.pushes, pushed, strict=False)),
         stopped=outcome.stopped, rules=None if placing.from_pads else str(rules_path or "rules"),
-        on_unknown=on_unknown, unknown=tuple(outcome.unknown))
+        on_unknown=on_unknown, unknown=tuple(outcome.unknown), pick_order=tuple(_pick_yaml(r) for r in outcome.picks),
+        stacked_at_start=stacked_at_start, knocked_out=tuple(pile_audit.knocked) if pile_audit is not None else ())
     observers.finish(result, None if keep_rerun is None else lambda o, r: o.kind != "rerun" or keep_rerun(r))
     return result
 
@@ -393,6 +431,14 @@ def _push_stops(records: Sequence[Any], pushed: Sequence[tuple[Any, tuple[float,
         x0, y0 = starts[id(cube)][:2]
         out.append((np.array(rec.stops), (float(x0), float(y0)), end, yaws[id(cube)]))
     return out
+
+
+def _pick_yaml(r: Any) -> dict[str, Any]:
+    """One pick as results.yaml reports it: what the camera saw of the object and where it went."""
+    return {"color": r.color, "shape": r.shape, "xy": [round(v, 4) for v in r.xy],
+            "apparent_size_px": round(r.size_px, 2),
+            "height_m": None if r.height_m is None else round(r.height_m, 4),
+            "place": r.place, "attempt": r.attempt, "held": r.held, "placed": r.placed}
 
 
 def _fate_yaml(f: CubeFate | None) -> dict[str, Any]:

@@ -23,7 +23,8 @@ import numpy as np
 from wsort.calibration import Calibration
 from wsort.cell.interface import CellInterface, CellStopped
 from wsort.cell.watchdog import with_timeout
-from wsort.config import Cell
+from wsort.config import Box2D, Cell
+from wsort.config.objects import Container
 from wsort.errors import PlanningError, UnreachableError
 from wsort.motion import constants as K
 from wsort.motion.best_bound import BoundSolver
@@ -31,22 +32,27 @@ from wsort.motion.collision import Obstacle, cube_obstacle
 from wsort.motion.limits import lower_bound
 from wsort.motion.planner import MotionPlanner, Move
 from wsort.motion.viewing import ViewPose, best_view, describe_view, view_candidates
+from wsort.sort.objects import ObjectPlanning, camera_pose_of, top_first
 from wsort.sort.outcome import (
     DEFAULT_COMMAND_TIMEOUT_S,
     DEFAULT_MAX_PUSHES,
+    SAME_CUBE_TOL,
     Event,
     PickRecord,
     PushRecord,
     SortOptions,
     SortOutcome,
+    fmt_xy,
+    same_object,
+    xy_of,
 )
 from wsort.sort.placing import Placing, shape_of
 from wsort.sort.singulate import PushChoice, Singulator
 from wsort.vision import Detection, VisionConfig, detect
+from wsort.vision.sizes import measure
 
 log = logging.getLogger(__name__)
 
-SAME_CUBE_TOL = 0.015  # [m] two detections of one colour closer than this are the same cube
 CAREFUL_ACCEL_SCALE = 0.5  # share of the acceleration limits planned after a held object was lost on the way
 REPLAN_MARGINS = (0.005, 0.003)  # [m] smaller inflations of neighbour cubes tried when no pick path is found
 
@@ -79,7 +85,8 @@ class SortController:
 
     def __init__(self, cell: Cell, iface: CellInterface, vision: VisionConfig, calibration: Calibration,
                  options: SortOptions | None = None, on_state: Callable[[Event], None] | None = None,
-                 placing: Placing | None = None) -> None:
+                 placing: Placing | None = None, containers: Sequence[Container] = (),
+                 pick_area: Box2D | None = None) -> None:
         self.cell = cell
         self.options = options or SortOptions()
         self.iface = with_timeout(iface, self.options.command_timeout_s)
@@ -88,6 +95,9 @@ class SortController:
         self.placing = placing if placing is not None else Placing.of(cell)
         self.planner = MotionPlanner(cell, self.options.planner, self.placing.places)
         self._bounds = BoundSolver(self.planner)
+        self.objects = ObjectPlanning(cell, self.options.planner, self.placing, containers)
+        self.pick_area = pick_area if pick_area is not None else cell.recognition_area
+        self.pose = camera_pose_of(calibration, cell)
         self.on_state = on_state
         self.q_capture = np.array(calibration.capture_q) if calibration.capture_q else None
         self.outcome = SortOutcome()
@@ -130,9 +140,9 @@ class SortController:
         """Skip a cube for the rest of the run and report it (once per cube)."""
         if self._skipped(d):
             return
-        self._event(state, f"{d.color} cube at {_fmt(d.table_xy)}: {reason}; skipped")
-        self.outcome.skipped.append(f"{d.color} at {_fmt(d.table_xy)}: {reason}")
-        self.outcome.skips.append((d.color, _xy(d), reason, (d.u, d.v)))
+        self._event(state, f"{d.color} {d.shape} at {fmt_xy(d.table_xy)}: {reason}; skipped")
+        self.outcome.skipped.append(f"{d.color} at {fmt_xy(d.table_xy)}: {reason}")
+        self.outcome.skips.append((d.color, xy_of(d), reason, (d.u, d.v)))
         self._skip.append((d.color, np.asarray(d.table_xy)))
 
     def _unknown(self, state: State, d: Detection) -> None:
@@ -142,10 +152,10 @@ class SortController:
         shape = shape_of(d)
         reason = self.placing.unknown_reason(d.color, shape)
         if not self.placing.from_pads:
-            self.outcome.unknown.append(f"{d.color} {shape} at {_fmt(d.table_xy)}")
+            self.outcome.unknown.append(f"{d.color} {shape} at {fmt_xy(d.table_xy)}")
         if self.placing.on_unknown == "stop":
-            self._event(state, f"{d.color} {shape} at {_fmt(d.table_xy)}: {reason}; stopping (--on-unknown stop)")
-            self.outcome.stopped = f"an unknown object: {d.color} {shape} at {_fmt(d.table_xy)}"
+            self._event(state, f"{d.color} {shape} at {fmt_xy(d.table_xy)}: {reason}; stopping (--on-unknown stop)")
+            self.outcome.stopped = f"an unknown object: {d.color} {shape} at {fmt_xy(d.table_xy)}"
             return
         self._give_up(state, d, reason)
 
@@ -157,8 +167,8 @@ class SortController:
         edge = self.cell.cube.edge
         m = self.planner.options.inflation if margin is None else margin
         others = [*others, *(d for d in self._still_there if not any(d is e for e in others))]
-        cubes = [cube_obstacle(f"{d.color} cube at {_fmt(d.table_xy)}", d.table_xy[0], d.table_xy[1],
-                               math.radians(d.yaw_deg), edge, m) for d in others if d.table_xy is not None]
+        others = [d for d in others if not any(d is e for e in self._picked)]  # (taken off the table)
+        cubes = self.objects.object_obstacles(others, m) + self.objects.wall_obstacles()
         last = released if released is not None else self._last_release
         placed = [cube_obstacle(n, x, y, yaw, edge, K.PLACED_CUBE_MARGIN, z_bottom=self.cell.pad_thickness)
                   for n, x, y, yaw in self._released if last is None or (x, y, yaw) != last]  # not the one at the tool
@@ -192,7 +202,7 @@ class SortController:
             place = self.placing.target(d.color, shape_of(d))
             if place is None:
                 continue
-            x, y = _xy(d)
+            x, y = xy_of(d)
             try:
                 self.planner.grasp_goals(q, x, y, None, math.radians(d.yaw_deg))
             except UnreachableError:
@@ -208,6 +218,12 @@ class SortController:
         first = [dets[idx[k]] for k in order]
         return first + [d for d in dets if not any(d is f for f in first)]
 
+    def _by_height(self, dets: Sequence[Detection]) -> bool:
+        """Pick the top first (a pile, other shapes, a rule's places) rather than in the best bound's order
+        (cubes on the table to the cell's pads)."""
+        return not self.placing.from_pads or any(
+            d.shape != "cube" or self.objects.top_of(d) > self.objects.kind_of(d).height * 1.5 for d in dets)
+
     def _take_release(self) -> tuple[float, float, float] | None:
         """The cube just released between the open fingers (if the arm is still there), once."""
         r, self._last_release = self._last_release, None
@@ -215,9 +231,10 @@ class SortController:
 
     def _plan_pick(self, q: np.ndarray, target: Detection, others: Sequence[Detection]) -> Move:
         """A pick from where the arm is; straight from a pad, the arm first retreats off the released cube."""
-        x, y = _xy(target)
+        x, y = xy_of(target)
         released = self._take_release()
-        return self._with_margins(State.PICK, others, lambda obs: self.planner.plan_pick(
+        planner = self.objects.pick_planner(target)
+        return self._with_margins(State.PICK, others, lambda obs: planner.plan_pick(
             q, x, y, math.radians(target.yaw_deg), obs, released=released), released)
 
     def _with_margins(self, state: State, others: Sequence[Detection],
@@ -246,6 +263,7 @@ class SortController:
             return
         self.planner = MotionPlanner(self.cell, dataclasses.replace(o, acceleration_scale=o.acceleration_scale
                                                                     * CAREFUL_ACCEL_SCALE), self.placing.places)
+        self.objects = self.objects.with_options(self.planner.options)
         self._event(State.VERIFY_PLACE, f"planning at {CAREFUL_ACCEL_SCALE:.0%} of the acceleration limits from now "
                     "on (a held object was lost)")
 
@@ -264,14 +282,14 @@ class SortController:
             return None
         self._take_release()
         m, d = push.moves, push.target
-        self.outcome.pushes.append(PushRecord(d.color, _xy(d), m.cube_to, math.degrees(m.direction), m.distance))
+        self.outcome.pushes.append(PushRecord(d.color, xy_of(d), m.cube_to, math.degrees(m.direction), m.distance))
         return push
 
     def _run_push(self, push: PushChoice) -> None:
         """Push, stop at the stroke's end, go back to the capture pose (the next capture re-detects)."""
         rec, m = self.outcome.pushes[-1], push.moves
-        self._event(State.PUSH, f"{rec.color} cube at {_fmt(rec.xy)}: push {1000 * rec.distance_m:.0f} mm at "
-                    f"{rec.direction_deg:.0f} deg to {_fmt(rec.to_planned)} ({push.duration_s:.2f} s; frees "
+        self._event(State.PUSH, f"{rec.color} cube at {fmt_xy(rec.xy)}: push {1000 * rec.distance_m:.0f} mm at "
+                    f"{rec.direction_deg:.0f} deg to {fmt_xy(rec.to_planned)} ({push.duration_s:.2f} s; frees "
                     f"{push.frees} of the blocked cubes)")
         stops = []
         for move in (m.approach, m.stroke, push.leave):
@@ -288,10 +306,10 @@ class SortController:
         rec = self.outcome.pushes[-1]
         near = [d for d in dets if d.color == rec.color and d.table_xy is not None]
         if near:
-            best = min(near, key=lambda d: float(np.hypot(*np.subtract(_xy(d), rec.to_planned))))
-            rec.to_measured = _xy(best)
-            self._event(State.DETECT, f"the pushed {rec.color} cube is at {_fmt(rec.to_measured)} (planned "
-                        f"{_fmt(rec.to_planned)})")
+            best = min(near, key=lambda d: float(np.hypot(*np.subtract(xy_of(d), rec.to_planned))))
+            rec.to_measured = xy_of(best)
+            self._event(State.DETECT, f"the pushed {rec.color} cube is at {fmt_xy(rec.to_measured)} (planned "
+                        f"{fmt_xy(rec.to_planned)})")
 
     def _margin_mm(self, m: float | None) -> str:
         return f"{1000 * (self.planner.options.inflation if m is None else m):.0f}"
@@ -309,7 +327,7 @@ class SortController:
             return o
 
     def _run(self) -> SortOutcome:
-        o, opts, iface, area = self.outcome, self.options, self.iface, self.cell.recognition_area
+        o, opts, iface, area = self.outcome, self.options, self.iface, self.pick_area
         state = State.CAPTURE
         queue: list[Detection] = []
         seen_last: list[Detection] = []
@@ -342,17 +360,22 @@ class SortController:
                 vision, to_table = ((self.vision, self.calibration.pixel_to_table) if self._view is None
                                     else (self._view.vision, self._view.model.pixel_to_table))
                 dets = detect(frame.image, vision, to_table=to_table)
+                pose = self.pose if self._view is None else camera_pose_of(self._view, self.cell)  # (its model's)
+                if pose is not None:
+                    dets = measure(dets, pose, self.cell.kinds)
                 o.detections.append(dets)
                 inside = [d for d in dets if d.table_xy is not None and area.contains(*d.table_xy, margin=-0.01)]
                 for d in dets:
                     if d.table_xy is not None and d not in inside:
                         self._give_up(state, d, "outside the recognition area")
+                    elif d.table_xy is not None and self.objects.unknown_kind(d) is not None:
+                        self._give_up(state, d, str(self.objects.unknown_kind(d)))
                     elif d.table_xy is not None and self.placing.target(d.color, shape_of(d)) is None:
                         self._unknown(state, d)
                 for d in seen_last if self._view is None else ():  # a view sees only part of the area
-                    if not any(_same(e, d) for e in dets) and not any(_same(p, d) for p in self._picked):
-                        self._event(state, f"{d.color} cube last seen at {_fmt(d.table_xy)} has disappeared")
-                        o.losses.append((d.color, _xy(d), "disappeared between captures"))
+                    if not any(same_object(e, d) for e in dets) and not any(same_object(p, d) for p in self._picked):
+                        self._event(state, f"{d.color} cube last seen at {fmt_xy(d.table_xy)} has disappeared")
+                        o.losses.append((d.color, xy_of(d), "disappeared between captures"))
                 for color in sorted(self._lost_give_up):
                     seen = [d for d in inside if d.color == color and not self._skipped(d)]
                     if seen:
@@ -365,10 +388,10 @@ class SortController:
                 self._measure_push(dets)
                 given_up = [d for d in dets if d.table_xy is not None and self._skipped(d)]
                 self._still_there = given_up if self._view is None else self._still_there + [
-                    d for d in given_up if not any(_same(d, e) for e in self._still_there)]
+                    d for d in given_up if not any(same_object(d, e) for e in self._still_there)]
                 seen_last = inside
                 self._event(state, f"{len(dets)} cubes seen, {len(todo)} to sort: " +
-                            ", ".join(f"{d.color} {_fmt(d.table_xy)}" for d in todo))
+                            ", ".join(f"{d.color} {fmt_xy(d.table_xy)}" for d in todo))
                 if not todo and self._view is not None:  # only the capture pose sees the whole area: look there
                     state = State.CAPTURE
                     continue
@@ -384,8 +407,14 @@ class SortController:
                 state = State.CHOOSE
                 queue = todo
             elif state is State.CHOOSE:
-                queue = self._order(iface.arm_q(), queue)
-                self._event(state, "order: " + " -> ".join(d.color for d in queue))
+                if self._by_height(queue):
+                    queue = top_first(queue, self.objects.top_of)
+                    self._event(state, "order, top first: " + " -> ".join(
+                        f"{d.color} {d.shape} (r {d.size_px:.1f} px, top {1000 * self.objects.top_of(d):.0f} mm)"
+                        for d in queue))
+                else:
+                    queue = self._order(iface.arm_q(), queue)
+                    self._event(state, "order: " + " -> ".join(d.color for d in queue))
                 state = State.PICK
             elif state is State.PICK:
                 if not queue:
@@ -394,7 +423,7 @@ class SortController:
                 target = queue.pop(0)
                 key = self._key(target)
                 self._attempts[key] = max(self._attempts.get(key, 0), self._lost_attempts.pop(target.color, 0)) + 1
-                x, y = _xy(target)
+                x, y = xy_of(target)
                 try:
                     self._singulator.check_room(target, [*queue, *self._still_there])  # touching: no pick lifts it
                     move = self._plan_pick(iface.arm_q(), target, queue)
@@ -405,7 +434,7 @@ class SortController:
                         self.outcome.deferrals += 1
                         self.outcome.deferred.append((target.color, (x, y)))
                         queue.append(target)
-                        self._event(state, f"{target.color} cube at {_fmt(target.table_xy)}: no path now; deferred "
+                        self._event(state, f"{target.color} cube at {fmt_xy(target.table_xy)}: no path now; deferred "
                                     f"until the others are picked ({str(exc)[:80]}...)")
                         continue
                     push = self._plan_push([target, *queue])  # every cube left is blocked: push one apart
@@ -421,9 +450,12 @@ class SortController:
                     self._still_there.append(target)
                     continue
                 self._deferred.clear()  # a pick changes the neighbourhood of every deferred cube
-                rec = PickRecord(target.color, (x, y), target.yaw_deg, self._attempts[key], False, False, pick_move=move)
+                place = self.objects.place_for(target.color, target.shape)
+                rec = PickRecord(target.color, (x, y), target.yaw_deg, self._attempts[key], False, False, pick_move=move,
+                                 shape=target.shape, size_px=target.size_px, height_m=target.height_m,
+                                 place=None if place is None else place.name)
                 o.picks.append(rec)
-                self._event(state, f"{target.color} cube at {_fmt(target.table_xy)}, yaw {target.yaw_deg:.1f} deg "
+                self._event(state, f"{target.color} {target.shape} at {fmt_xy(target.table_xy)}, yaw {target.yaw_deg:.1f} deg "
                             f"(attempt {rec.attempt}, {move.duration_s:.2f} s, bound {move.lower_bound_s:.2f} s)")
                 self._run_move(move)
                 self._gripper_stop(close=True)
@@ -440,9 +472,9 @@ class SortController:
                 self._event(state, "grasp failed: nothing between the fingers")
                 self._gripper_stop(close=False)
                 # the open fingers straddle where the cube was believed to be: leave it like a released cube
-                self._last_release = (*_xy(target), math.radians(target.yaw_deg))
+                self._last_release = (*xy_of(target), math.radians(target.yaw_deg))
                 seen_last = [d for d in seen_last if d is not target]
-                o.losses.append((target.color, _xy(target), "grasp failed: nothing between the fingers"))
+                o.losses.append((target.color, xy_of(target), "grasp failed: nothing between the fingers"))
                 if self._attempts[self._key(target)] >= opts.max_attempts:
                     self._give_up(state, target, f"grasp failed {opts.max_attempts} times")
                 queue = []
@@ -450,24 +482,34 @@ class SortController:
             elif state is State.PLACE:
                 rec = o.picks[-1]
                 assert target is not None  # the object held, picked in PICK
-                place = self.placing.target(target.color, shape_of(target)) or rec.color
+                place = self.objects.place_for(target.color, target.shape)
+                assert place is not None  # (DETECT gave up objects without one)
+                under = self.objects.supports(target, queue)  # it lifts straight off them first
+                plan = self.objects.place_plan(target, place, iface.arm_q())
                 try:
-                    move = self._with_margins(state, queue, functools.partial(
-                        self.planner.plan_place, iface.arm_q(), place))
+                    try:
+                        move = self._with_margins(state, [d for d in queue if not any(d is u for u in under)], plan)
+                    except PlanningError as exc:
+                        if not self._by_height([target, *queue]):
+                            raise
+                        # a pile's view is old by now and the lift clears the objects (and a wall) it leans on
+                        self._event(state, f"no path around the objects seen; planning without them ({str(exc)[:80]}...)")
+                        move = plan([ob for ob in self._obstacles([]) if not self.objects.leans_on(target, ob)])
                 except (UnreachableError, PlanningError) as exc:  # (e.g. a full pad): put it back down, skip it
                     assert target is not None
-                    self._event(state, f"cannot reach {self.placing.describe(place)}: {exc}; the cube is put back down")
+                    self._event(state, f"cannot reach {self.placing.describe(place.name)}: {exc}; the object is put "
+                                "back down")
                     self._gripper_stop(close=False)
                     self._last_release = (*rec.xy, math.radians(rec.yaw_deg))  # between the open fingers
                     self._picked = [d for d in self._picked if d is not target]
-                    self._give_up(state, target, f"no place on {self.placing.describe(place)} ({str(exc)[:100]})")
+                    self._give_up(state, target, f"no place on {self.placing.describe(place.name)} ({str(exc)[:100]})")
                     self._still_there.append(target)
                     state = State.PICK
                     continue
                 rec.place_move = move
                 tx, ty, _, tyaw = move.tool_target
                 self._pending_release = (f"{rec.color} cube released at ({tx:.3f}, {ty:.3f})", tx, ty, tyaw)
-                self._event(state, f"to {self.placing.describe(place)} ({move.duration_s:.2f} s, bound "
+                self._event(state, f"to {self.placing.describe(place.name)} ({move.duration_s:.2f} s, bound "
                             f"{move.lower_bound_s:.2f} s)")
                 self._run_move(move)
                 state = State.VERIFY_PLACE
@@ -481,8 +523,8 @@ class SortController:
                 if not still:
                     o.losses.append((rec.color, rec.xy, "lost on the way to the pad"))
                 self._placed_since_capture = still
-                if still:
-                    name, tx, ty, tyaw = self._pending_release
+                if still and not self.objects.drops_into(rec.place):
+                    name, tx, ty, tyaw = self._pending_release  # on a pad: it stays where it was let go
                     self._released.append(self._pending_release)
                     self._last_release = (tx, ty, tyaw)
                 self._event(state, f"released over {'the pad' if self.placing.from_pads else 'its box'}" if still
@@ -494,7 +536,8 @@ class SortController:
                         self._lost_give_up.add(rec.color)
                     else:
                         self._lost_attempts[rec.color] = tries
-                state = State.PICK if queue and still else State.CAPTURE
+                # a pile changes with every pick (and a rule's places are any shape's): look again first
+                state = State.PICK if queue and still and not self._by_height(queue) else State.CAPTURE
                 if not still:
                     queue = []
             elif state is State.PUSH:
@@ -540,22 +583,6 @@ class SortController:
         vmax, amax = np.asarray(self.cell.limits.velocity), np.asarray(self.cell.limits.acceleration)
         moves = sum((lower_bound(a, b, vmax, amax) for a, b in itertools.pairwise(stops)), 0.0)
         return moves + actuations * self.cell.tool.actuation_time
-
-
-def _xy(d: Detection) -> tuple[float, float]:
-    """The table position of a detection (the loop only keeps detections that have one)."""
-    if d.table_xy is None:
-        raise ValueError(f"{d.color} detection at pixel ({d.u:.1f}, {d.v:.1f}) has no table position")
-    return d.table_xy
-
-
-def _same(a: Detection, b: Detection) -> bool:
-    """The same cube: one colour, within 2 SAME_CUBE_TOL on the table."""
-    return a.color == b.color and float(np.linalg.norm(np.subtract(_xy(a), _xy(b)))) < 2 * SAME_CUBE_TOL
-
-
-def _fmt(xy: Sequence[float] | None) -> str:
-    return "(?)" if xy is None else f"({xy[0]:.3f}, {xy[1]:.3f})"
 
 
 __all__ = ["CAREFUL_ACCEL_SCALE", "DEFAULT_COMMAND_TIMEOUT_S", "DEFAULT_MAX_PUSHES", "REPLAN_MARGINS", "SAME_CUBE_TOL",

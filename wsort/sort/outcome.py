@@ -1,8 +1,10 @@
-"""What the sorting loop is asked to do (its options) and what it reports (its events, picks, pushes and the
-outcome), as the loop itself sees them: no ground truth (scoring adds physics' verdict, :mod:`wsort.sim.episode`)."""
+"""What the sorting loop is asked to do (its options) and what it reports (its events, picks with each pick's
+apparent size and height, pushes and the outcome), as the loop itself sees them: no ground truth (scoring adds
+physics' verdict, :mod:`wsort.sim.episode`)."""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -12,6 +14,7 @@ from wsort.motion.planner import Move, PlannerOptions
 from wsort.vision import Detection
 
 DEFAULT_MAX_PUSHES = 6  # singulation pushes per run at most (then blocked cubes are skipped)
+SAME_CUBE_TOL = 0.015  # [m] two detections of one colour closer than this are the same object
 
 
 @dataclass(frozen=True)
@@ -77,6 +80,13 @@ class Event:
 
 @dataclass
 class PickRecord:
+    """One pick attempt: what was seen of the object, and what came of it.
+
+    Attributes:
+        shape: The detection's shape; ``size_px`` its apparent size (a disc's radius, a cube's edge) [px];
+            ``height_m`` its top's height from that size [m] (``None``: not measured); ``place`` where it went.
+    """
+
     color: str
     xy: tuple[float, float]  # detected table position [m]
     yaw_deg: float
@@ -85,6 +95,10 @@ class PickRecord:
     placed: bool
     pick_move: Move | None = None
     place_move: Move | None = None
+    shape: str = "cube"
+    size_px: float = 0.0
+    height_m: float | None = None
+    place: str | None = None
 
 
 @dataclass
@@ -119,5 +133,21 @@ class SortOutcome:
         return self.last_release_t - self.first_motion_t
 
 
-__all__ = ["DEFAULT_COMMAND_TIMEOUT_S", "DEFAULT_MAX_PUSHES", "Event", "PickRecord", "PushRecord", "SortOptions",
-           "SortOutcome"]
+def xy_of(d: Detection) -> tuple[float, float]:
+    """The table position of a detection (the loop only keeps detections that have one)."""
+    if d.table_xy is None:
+        raise ValueError(f"{d.color} detection at pixel ({d.u:.1f}, {d.v:.1f}) has no table position")
+    return d.table_xy
+
+
+def same_object(a: Detection, b: Detection) -> bool:
+    """The same cube: one colour, within 2 SAME_CUBE_TOL on the table."""
+    return a.color == b.color and float(np.linalg.norm(np.subtract(xy_of(a), xy_of(b)))) < 2 * SAME_CUBE_TOL
+
+
+def fmt_xy(xy: Sequence[float] | None) -> str:
+    return "(?)" if xy is None else f"({xy[0]:.3f}, {xy[1]:.3f})"
+
+
+__all__ = ["DEFAULT_COMMAND_TIMEOUT_S", "DEFAULT_MAX_PUSHES", "SAME_CUBE_TOL", "Event", "PickRecord", "PushRecord", "SortOptions",
+           "SortOutcome", "fmt_xy", "same_object", "xy_of"]
