@@ -17,3 +17,4 @@ cube:
   top_face_fraction: 0.85
   corner_fraction: 0.15
 morphology: {open_px: 3, close_px: 3}
+shapes: [cube, ball, cylinder]   # the cell sorts cubes, balls and cans (data/cell.yaml objects)

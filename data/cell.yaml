@@ -3,7 +3,7 @@
 version: 1
 robot: wx250s                      # the default robot: data/robots/<robot>/ (--robot chooses another)
 table:                             # wide enough for the bins beside the pile container (containers: below)
-  x: [-0.20, 0.45]
+  x: [-0.15, 0.45]
   y: [-0.45, 0.45]
   thickness: 0.02
   rgba: [0.78, 0.77, 0.74, 1.0]
@@ -44,8 +44,8 @@ objects:                           # object kinds besides the cube above (a scen
 containers:                        # boxes with walls that a scenario stands on the table (inner size along x, y)
   pile: {center: [0.22, 0.0], size: [0.23, 0.38], wall_height: 0.04}        # the published 380 x 230 mm container
   bin_a: {center: [0.125, 0.3725], size: [0.19, 0.125], wall_height: 0.06}  # the published 190 x 125 mm targets,
-  bin_b: {center: [0.125, -0.3725], size: [0.19, 0.125], wall_height: 0.06}  # as deep as a ball (a ball dropped on
-  bin_c: {center: [-0.085, 0.3725], size: [0.19, 0.125], wall_height: 0.06}  # another does not roll over a wall)
+  bin_b: {center: [0.14, -0.3725], size: [0.19, 0.125], wall_height: 0.06}   # as deep as a ball (a ball dropped on
+  bin_c: {center: [-0.05, -0.3725], size: [0.19, 0.125], wall_height: 0.06}  # another does not roll over a wall)
 points:                            # named points of the course task (x, y)
   A: [0.17, 0.10]
   B: [0.27, 0.10]

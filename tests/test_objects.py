@@ -251,3 +251,39 @@ def test_the_pile_is_dropped_in_physics_with_balls_on_others(cell: Any) -> None:
             assert box.contains(float(x), float(y), margin=0.028)
         colors = sorted(c.color for c in world.cubes)
         assert all(colors.count(col) in (2, 3) for col in ("red", "green", "blue"))
+
+
+def test_a_disc_is_a_round_object_only_where_the_vision_file_looks_for_them() -> None:
+    import cv2
+
+    from wsort.sim.capture import capture_sim
+
+    f = capture_sim(load_cell(), "ABC", 0, "neutral")
+    img = f.image.copy()
+    cv2.circle(img, (320, 300), 18, (200, 25, 25), -1)  # a red bottle cap, as wide as a cube
+    cubes_only = dataclasses.replace(load_vision(calib_path("vision.yaml")), shapes=("cube",))
+    assert [d.shape for d in detect(img, cubes_only)] == ["cube"] * 3  # rejected, as before there were balls
+    every = dataclasses.replace(cubes_only, shapes=("cube", "ball", "cylinder"))
+    cap = [d for d in detect(img, every) if d.shape != "cube"]
+    assert len(cap) == 1 and (cap[0].u, cap[0].v) == pytest.approx((320, 300), abs=0.5)
+    assert cap[0].size_px == pytest.approx(18.5, abs=1.0) and cap[0].shape == "cylinder"  # flat: no limb
+    balls = dataclasses.replace(cubes_only, shapes=("cube", "ball"))
+    assert [d.shape for d in detect(img, balls) if d.shape != "cube"] == ["ball"]
+
+
+def test_the_vision_file_names_the_shapes_it_looks_for(tmp_path: Path) -> None:
+    from wsort.vision import save_vision
+
+    doc = yaml.safe_load(calib_path("vision.yaml").read_text())
+    assert doc["shapes"] == ["cube", "ball", "cylinder"]
+    doc["shapes"] = ["cube", "pyramid"]
+    bad = tmp_path / "v.yaml"
+    bad.write_text(yaml.safe_dump(doc))
+    with pytest.raises(ConfigError, match="shapes: 'pyramid' is not one of: cube, ball, cylinder"):
+        load_vision(bad)
+    del doc["shapes"]
+    bad.write_text(yaml.safe_dump(doc))
+    cfg = load_vision(bad)
+    assert cfg.shapes == ("cube",)
+    again = load_vision(save_vision(dataclasses.replace(cfg, shapes=("cube", "ball")), tmp_path / "w.yaml"))
+    assert again.shapes == ("cube", "ball")

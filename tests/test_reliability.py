@@ -138,7 +138,7 @@ def test_non_utf8_file_names_do_not_crash_opencv(run_cli, capture_png: Path, tmp
     name = os.fsdecode(b"caf\xe9.png")
     img = _copy_capture(capture_png, tmp_path, name)
     r = run_cli("detect", img, "--out", tmp_path / "d.yaml")
-    assert r.exit_code == 0 and "3 cube(s)" in r.out, r.output
+    assert r.exit_code == 0 and "3 object(s)" in r.out, r.output
     r = run_cli("tune-hsv", img, "--auto", "--out", tmp_path / "v.yaml")
     assert r.exit_code == 0, r.output
     r = run_cli("capture", "--camera", img, "--out", tmp_path / "c.png")
@@ -251,7 +251,9 @@ def test_tune_hsv_without_calib_starts_from_the_shipped_file_and_creates_the_fol
     r = run_cli("tune-hsv", "--color", "red", "--smin", "90")  # an existing colour: only its S floor changes
     assert r.exit_code == 0, r.output
     doc = yaml.safe_load((tmp_path / "calib" / "vision.yaml").read_text())
-    assert set(doc["colors"]) == {"red", "green", "blue"} and doc["colors"]["red"]["smin"] == 90
+    shipped = yaml.safe_load(Path(__file__).resolve().parents[1].joinpath("calib", "vision.yaml").read_text())
+    assert set(doc["colors"]) == set(shipped["colors"]) and doc["colors"]["red"]["smin"] == 90  # (yellow too)
+    assert doc.get("shapes") == shipped.get("shapes")
 
 
 def test_calibrate_names_the_vision_file_it_used(run_cli, tmp_path: Path) -> None:

@@ -190,17 +190,12 @@ def test_detect_all_says_why_a_blob_is_not_a_cube() -> None:
     f = capture_sim(_cell(), "ABC", 0, "neutral")
     cfg = _tune(f)
     img = f.image.copy()
-    cv2.circle(img, (320, 300), 18, (200, 25, 25), -1)  # a red bottle cap, as wide as a cube: a round object
-    tri = np.array([[430, 280], [466, 280], [448, 312]], np.int32)
-    cv2.fillPoly(img, [tri], (200, 25, 25))  # a red triangle of a cube's size: neither a cube nor a disc
+    cv2.circle(img, (320, 300), 18, (200, 25, 25), -1)  # a red bottle cap, as wide as a cube
     cv2.line(img, (120, 380), (260, 390), (200, 25, 25), 7)  # a red pen
     rep = detect_all(img, cfg)
-    assert sorted(d.shape for d in rep.detections) == ["cube"] * 3 + ["cylinder"], rep.detections
-    cap = next(d for d in rep.detections if d.shape != "cube")
-    assert (cap.u, cap.v) == pytest.approx((320, 300), abs=0.5) and cap.size_px == pytest.approx(18.5, abs=1.0)
+    assert len(rep.detections) == 3
     reasons = [r.reason for r in rep.rejected]
     assert any("corners" in r for r in reasons) and any("sides" in r or "area" in r for r in reasons), reasons
-    assert any("not a disc" in r for r in reasons), reasons
     assert [d.color for d in rep.detections] == [d.color for d in detect(img, cfg)]
     assert isinstance(rep.rejected[0].u, float) and np.isfinite(rep.rejected[0].v)
 
@@ -208,11 +203,10 @@ def test_detect_all_says_why_a_blob_is_not_a_cube() -> None:
 @pytest.mark.parametrize("where", ["after", "before"])
 def test_cli_detect_verbose_lists_rejected_blobs(run_cli, tmp_path: Path, where: str) -> None:
     import cv2
-    import numpy as np
 
     f = capture_sim(_cell(), "ABC", 0, "neutral")
     img = f.image.copy()
-    cv2.fillPoly(img, [np.array([[302, 282], [338, 282], [320, 314]], np.int32)], (200, 25, 25))  # a triangle
+    cv2.circle(img, (320, 300), 18, (200, 25, 25), -1)
     png = tmp_path / "cap.png"
     f.__class__(img, f.camera, f.T_camera_to_base, f.T_tool_to_base, f.q).save(png)
     vision = tmp_path / "vision.yaml"

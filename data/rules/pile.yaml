@@ -6,8 +6,8 @@ rules:
     place: {center: [0.125, 0.3725], size: [0.19, 0.125]}
     learned: {how: manual, source: data/cell.yaml containers bin_a}
   - color: green
-    place: {center: [0.125, -0.3725], size: [0.19, 0.125]}
+    place: {center: [0.14, -0.3725], size: [0.19, 0.125]}
     learned: {how: manual, source: data/cell.yaml containers bin_b}
   - color: blue
-    place: {center: [-0.085, 0.3725], size: [0.19, 0.125]}
+    place: {center: [-0.05, -0.3725], size: [0.19, 0.125]}
     learned: {how: manual, source: data/cell.yaml containers bin_c}

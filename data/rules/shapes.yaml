@@ -8,5 +8,5 @@ rules:
     learned: {how: manual, source: data/cell.yaml containers bin_a}
   - color: red
     shape: ball
-    place: {center: [0.125, -0.3725], size: [0.19, 0.125]}
+    place: {center: [0.14, -0.3725], size: [0.19, 0.125]}
     learned: {how: manual, source: data/cell.yaml containers bin_b}

@@ -1,7 +1,7 @@
 """Object detection: cubes, balls and cylinders of every colour of a :class:`VisionConfig` in one pass over the ROI.
 
-Shapes: a colour component whose top face is a square is a cube (below); one without a square top face is
-searched for discs (:mod:`wsort.vision.discs`: distance-transform cores, ray-cast radius), which are balls or
+Shapes: a colour component whose top face is a square is a cube (below); one without a square top face is,
+when the configuration looks for balls or cylinders (``shapes``), searched for discs (:mod:`wsort.vision.discs`: distance-transform cores, ray-cast radius), which are balls or
 upright cylinders. Every detection carries its ``shape`` and apparent size ``size_px`` (a cube's top-face
 edge, a disc's radius); :mod:`wsort.vision.sizes` adds the size in metres and the height through the
 calibration.
@@ -305,9 +305,10 @@ def find_faces(image: np.ndarray, cfg: VisionConfig,
                     points[:, 1] = rows
                     points += (cx + bx0 + x0, cy + by0 + y0)
                     here.extend(_faces_in_blob(name, points, shape, turned_down if rejected is not None else None))
-                if not here:  # no square top face: round objects?
+                round_shapes = [sh for sh in cfg.shapes if sh != "cube"]
+                if not here and round_shapes:  # no square top face: round objects?
                     offset = (cx + bx0 + x0, cy + by0 + y0)
-                    here = _discs(name, inside, v_sub, offset, turned_down)
+                    here = _discs(name, inside, v_sub, offset, turned_down, round_shapes)
                     if here:
                         turned_down = []
                 found[ci].extend(here)
@@ -317,7 +318,7 @@ def find_faces(image: np.ndarray, cfg: VisionConfig,
 
 
 def _discs(color: str, inside: np.ndarray, value: np.ndarray, offset: tuple[int, int],
-           rejected: list[Rejection]) -> list[_Face]:
+           rejected: list[Rejection], shapes: list[str]) -> list[_Face]:
     """The balls and cylinders of a colour component (its mask and V over its bounding box, the
     box's offset in the image [px]); a component with round cores that are not discs adds one rejection.
 
@@ -326,9 +327,9 @@ def _discs(color: str, inside: np.ndarray, value: np.ndarray, offset: tuple[int,
     too, so the flat top alone cannot tell a cylinder).
     """
     discs, turned = find_discs(inside.astype(np.uint8), value)
-    shapes = [d.shape for d in discs]
+    kinds = [d.shape if len(shapes) > 1 else shapes[0] for d in discs]  # (one round shape looked for: that one)
     out = [_Face(color, d.u + offset[0], d.v + offset[1], d.area_px, (1.0, 0.0), shape, d.radius_px)
-           for d, shape in zip(discs, shapes, strict=True)]
+           for d, shape in zip(discs, kinds, strict=True)]
     if turned and not out:
         ys, xs = np.nonzero(inside)
         rejected.append(Rejection(color, float(xs.mean() + offset[0]), float(ys.mean() + offset[1]),

@@ -54,5 +54,6 @@ def merge_vision(existing: VisionConfig | None, new: VisionConfig, replace: bool
     added = [n for n in new.colors if n not in existing.colors]
     for name in added:
         colors[name] = new.colors[name]
-    cfg = dataclasses.replace(new, colors=colors, open_px=existing.open_px, close_px=existing.close_px)
+    cfg = dataclasses.replace(new, colors=colors, open_px=existing.open_px, close_px=existing.close_px,
+                              shapes=existing.shapes)
     return Merge(cfg, tuple(updated), tuple(added), tuple(kept), tuple(dropped))

@@ -20,6 +20,7 @@ The file, version 1::
       top_face_fraction: 0.85                           # top face: V >= this x the blob's bright level
       corner_fraction: 0.15                             # rectangle corner to blob, at most this x the edge
     morphology: {open_px: 3, close_px: 3}               # kernel sizes (0: off)
+    shapes: [cube, ball, cylinder]                      # what to look for (default [cube]: a disc is no object)
 """
 
 from __future__ import annotations
@@ -44,7 +45,9 @@ DEFAULT_CUBE_AREA_PX = 1024.0  # a 2 cm top face seen from the capture pose [px]
 HUE_STEP_DEG = HUE_FULL_DEG / 256  # hue resolution of detection (OpenCV's COLOR_RGB2HSV_FULL) [deg]
 
 # the keys a vision file may hold, per section (anything else is refused: a typo would be silently ignored)
-TOP_KEYS = ("version", "roi", "colors", "cube", "morphology")
+TOP_KEYS = ("version", "roi", "colors", "cube", "morphology", "shapes")
+SHAPES = ("cube", "ball", "cylinder")
+DEFAULT_SHAPES = ("cube",)  # a file without ``shapes``: cubes only, a round blob (a bottle cap) is rejected
 ROI_KEYS = ("x", "y", "width", "height")
 COLOR_KEYS = ("hmin_deg", "hmax_deg", "smin", "smax", "vmin", "vmax")
 CUBE_KEYS = ("area_px", "area_ratio", "max_aspect", "min_solidity", "top_face_fraction", "corner_fraction")
@@ -125,6 +128,9 @@ class VisionConfig:
         colors: Colour name -> HSV range, in detection order.
         cube: Expected top-face size and shape limits.
         open_px, close_px: Morphological opening and closing kernel sizes [px] (0: off).
+        shapes: The shapes detection looks for (``cube``, ``ball``, ``cylinder``); without ``ball`` and
+            ``cylinder`` a round blob is rejected (a bottle cap in a cube cell), with one of them only, every disc
+            is of that shape.
         source: File the configuration was read from, if any.
     """
 
@@ -134,6 +140,7 @@ class VisionConfig:
     open_px: int = 3
     close_px: int = 3
     source: Path | None = None
+    shapes: tuple[str, ...] = DEFAULT_SHAPES
 
     def with_color(self, name: str, rng: ColorRange) -> VisionConfig:
         """A copy with colour ``name`` set to ``rng`` (others kept, order kept, a new colour last)."""
@@ -299,7 +306,12 @@ def load_vision(path: str | Path) -> VisionConfig:
         m = n.node("morphology")
         _check_keys(m, MORPHOLOGY_KEYS)
         open_px, close_px = m.int("open_px", 3, lo=0, hi=31), m.int("close_px", 3, lo=0, hi=31)
-    return VisionConfig(roi=roi, colors=colors, cube=cube, open_px=open_px, close_px=close_px, source=Path(path))
+    shapes = n.strs("shapes", list(DEFAULT_SHAPES))
+    for shape in shapes:
+        if shape not in SHAPES:
+            raise n.error("shapes", f"{shape!r} is not one of: {', '.join(SHAPES)}")
+    return VisionConfig(roi=roi, colors=colors, cube=cube, open_px=open_px, close_px=close_px, source=Path(path),
+                        shapes=tuple(dict.fromkeys(shapes)))
 
 
 def vision_to_dict(cfg: VisionConfig) -> dict[str, object]:
@@ -316,6 +328,7 @@ def vision_to_dict(cfg: VisionConfig) -> dict[str, object]:
                  "top_face_fraction": float(cfg.cube.top_face_fraction),
                  "corner_fraction": float(cfg.cube.corner_fraction)},
         "morphology": {"open_px": int(cfg.open_px), "close_px": int(cfg.close_px)},
+        **({} if tuple(cfg.shapes) == DEFAULT_SHAPES else {"shapes": list(cfg.shapes)}),
     }
 
 
