@@ -62,7 +62,8 @@ def headline(aggregates: Sequence[Aggregate]) -> tuple[HeadlineRow, ...]:
 
 
 def bench_document(spec: BenchSpec, results: Sequence[TrialResult], aggregates: Sequence[Aggregate],
-                   wall: dict[str, Any], *, dry_run: bool = False, trial_timeout_s: float | None = None) -> dict[str, Any]:
+                   wall: dict[str, Any], *, dry_run: bool = False, trial_timeout_s: float | None = None,
+                   command_timeout_s: float | None = None) -> dict[str, Any]:
     """bench.yaml as plain data.
 
     Args:
@@ -76,7 +77,8 @@ def bench_document(spec: BenchSpec, results: Sequence[TrialResult], aggregates: 
     """
     return {
         "version": BENCH_VERSION,
-        "options": bench_options(spec, dry_run=dry_run, trial_timeout_s=trial_timeout_s),
+        "options": bench_options(spec, dry_run=dry_run, trial_timeout_s=trial_timeout_s,
+                                 command_timeout_s=command_timeout_s),
         "summary": {"trials": len(results), "failed": sum(r.failed for r in results),
                     "errors": sum(r.error is not None for r in results),
                     "timed_out": sum(r.error is not None and r.error.startswith(TIMEOUT_PREFIX) for r in results)},
@@ -86,9 +88,13 @@ def bench_document(spec: BenchSpec, results: Sequence[TrialResult], aggregates: 
     }
 
 
-def bench_options(spec: BenchSpec, *, dry_run: bool = False, trial_timeout_s: float | None = None) -> dict[str, Any]:
+def bench_options(spec: BenchSpec, *, dry_run: bool = False, trial_timeout_s: float | None = None,
+                  command_timeout_s: float | None = None) -> dict[str, Any]:
     """The ``options`` of bench.yaml: what decides the results (the journal's fingerprint holds them too)."""
-    return {**spec.to_yaml(), "dry_run": dry_run, "trial_timeout_s": trial_timeout_s}
+    doc = {**spec.to_yaml(), "dry_run": dry_run, "trial_timeout_s": trial_timeout_s}
+    if command_timeout_s is not None:
+        doc["command_timeout_s"] = command_timeout_s
+    return doc
 
 
 def strip_wall(doc: Any) -> Any:
@@ -157,6 +163,12 @@ def markdown_report(spec: BenchSpec, results: Sequence[TrialResult], aggregates:
                            _num(a.ratio.p95, 3), _num(a.ratio.worst, 3), _num(a.planning_ms_per_pick.median, 1),
                            _num(a.planning_ms_per_pick.p95, 1), _num(a.detection_error_mean_mm, 2),
                            _num(a.detection_error_max_mm, 2), _num(a.real_time_factor.mean, 1)]))
+    lines += ["", "## Cubes, deferrals and pushes", "",
+              _row(["scenario", "planner", "cubes", "sorted", "deferrals", "pushes", "fate lists complete"]),
+              _row(["---", "---"] + ["---:"] * 5)]
+    for a in aggregates:
+        lines.append(_row([a.scenario, a.planner, str(a.cubes), f"{a.sorted} ({_pct(a.sorted / a.cubes if a.cubes else math.nan)})",
+                           str(a.deferrals), str(a.pushes), f"{a.fates_complete}/{a.count}"]))
     lines += ["", "## Failed trials", ""]
     if not failed:
         lines.append("None.")
@@ -166,12 +178,42 @@ def markdown_report(spec: BenchSpec, results: Sequence[TrialResult], aggregates:
             why = r.error or ("not every cube sorted" + (f"; skipped: {'; '.join(r.skipped)}" if r.skipped else ""))
             lines.append(_row([r.trial.scenario, str(r.trial.seed), r.trial.lighting, r.trial.planner,
                                f"{r.sorted_count}/{r.cube_count}", f"`{why}`"]))
+    if spec.faults:
+        lines += ["", "## Faults", "",
+                  "Faults injected into the simulated cell (`--fault " + ",".join(spec.faults) + "`): per fault, the "
+                  "trials accounted for (a fate for every cube, or the error), the cubes sorted, and every cube's fate.",
+                  "", _row(list(FAULT_COLUMNS)), _row(["---"] + ["---:"] * 3 + ["---"])]
+        lines += [_row(list(r)) for r in fault_rows(results)]
     if plots:
         lines += ["", "## Plots", ""]
         for p in plots:
             link = p.relative_to(relative_to) if relative_to is not None and p.is_relative_to(relative_to) else p
             lines.append(f"![{p.stem}]({link.as_posix()})")
     return "\n".join(lines) + "\n"
+
+
+FAULT_COLUMNS = ("fault", "trials", "accounted for", "cubes sorted", "fates")
+
+
+def fault_rows(results: Sequence[TrialResult]) -> list[tuple[str, ...]]:
+    """One row per fault (``none`` for trials without): trials, trials accounted for, cubes sorted, fate counts.
+
+    A trial is accounted for when it has a fate for every cube, or an error that says why it has none.
+    """
+    import collections
+
+    groups: dict[str, list[TrialResult]] = collections.defaultdict(list)
+    for r in results:
+        groups["+".join(r.trial.faults) or "none"].append(r)
+    rows: list[tuple[str, ...]] = []
+    for name, rs in sorted(groups.items()):
+        ok = sum(1 for r in rs if r.error is not None or len(r.fates) == r.cube_count)
+        fates = collections.Counter(f.split(":")[0] for r in rs for f in r.fates)
+        errors = sum(r.error is not None for r in rs)
+        text = ", ".join(f"{k} {v}" for k, v in sorted(fates.items())) + (f", errors {errors}" if errors else "")
+        rows.append((name, str(len(rs)), f"{ok}/{len(rs)}",
+                     f"{sum(r.sorted_count for r in rs)}/{sum(r.cube_count for r in rs)}", text))
+    return rows
 
 
 def _row(cells: Sequence[str]) -> str:

@@ -46,6 +46,7 @@ class TrialSettings:
     calibration_for_any_robot: bool = False  # --calib was given: use it whatever the trial's robot
     rerun_dir: Path | None = None  # a Rerun recording of each trial into this folder (bench --rerun DIR)
     rerun_failed: bool = False  # keep only the failed trials' recordings (bench --rerun-failed)
+    command_timeout_s: float | None = None  # [s] real time a cell command may take (bench --command-timeout); None: the loop's
 
     @classmethod
     def from_files(cls, *, cell_path: Path | None = None, vision_path: Path | None = None,
@@ -91,6 +92,11 @@ class TrialResult:
         max_velocity_ratio: Worst measured |qd| / vmax over the joint log.
         max_acceleration_ratio: Worst measured |qdd| / amax over the joint log.
         error: ``"ExceptionType: message"`` if the trial crashed, else ``None``.
+        deferrals: Picks the loop put behind the others (no path then).
+        pushes: Singulation pushes the loop made.
+        fates: Per cube, its story (:attr:`~wsort.sim.fates.CubeFate.summary`: ``sorted``, ``pushed then
+            sorted``, ``skipped: <why>``, ...), one per cube of the scene.
+        faults_injected: The faults the simulated cell injected (``bench --fault``), ``"name: what was done"``.
         wall_time_s: Real time of the trial [s] (wall clock).
         planning_ms: Planning time of every move [ms] (wall clock).
         worker_pid: Process that ran the trial.
@@ -115,6 +121,10 @@ class TrialResult:
     max_velocity_ratio: float = 0.0  # 0 when the trial kept no joint log (synthetic)
     max_acceleration_ratio: float = 0.0
     error: str | None = None
+    deferrals: int = 0
+    pushes: int = 0
+    fates: tuple[str, ...] = ()
+    faults_injected: tuple[str, ...] = ()
     wall_time_s: float = field(default=0.0, compare=False)
     planning_ms: tuple[float, ...] = field(default=(), compare=False)
     worker_pid: int = field(default=0, compare=False)
@@ -171,7 +181,9 @@ class TrialResult:
                    retries=res.retries, detection_error_mm=tuple(float(e) for e in res.detection_error_mm),
                    sim_time_s=float(res.sim_time_s), skipped=tuple(res.skipped), collisions=tuple(res.collisions),
                    max_velocity_ratio=float(res.max_velocity_ratio),
-                   max_acceleration_ratio=float(res.max_acceleration_ratio), wall_time_s=float(res.wall_time_s),
+                   max_acceleration_ratio=float(res.max_acceleration_ratio), deferrals=res.deferrals,
+                   pushes=len(res.pushes), fates=tuple(f.summary for f in res.fates),
+                   faults_injected=tuple(f"{r.name}: {r.detail}" for r in res.faults), wall_time_s=float(res.wall_time_s),
                    planning_ms=tuple(float(t) for t in res.planning_ms))
 
     def to_yaml(self) -> dict[str, Any]:
@@ -186,6 +198,8 @@ class TrialResult:
             "sim_time_s": rounded(self.sim_time_s, 4), "skipped": list(self.skipped),
             "collisions": list(self.collisions), "max_velocity_ratio": rounded(self.max_velocity_ratio, 4),
             "max_acceleration_ratio": rounded(self.max_acceleration_ratio, 4), "error": self.error,
+            "deferrals": self.deferrals, "pushes": self.pushes, "fates": list(self.fates),
+            **({"faults": list(self.trial.faults), "faults_injected": list(self.faults_injected)} if self.trial.faults else {}),
             "wall": {"wall_time_s": rounded(self.wall_time_s, 3), "real_time_factor": rounded(self.real_time_factor, 3),
                      "planning_ms_per_pick": rounded(self.planning_ms_per_pick, 2),
                      "planning_ms_max": rounded(max(self.planning_ms), 2) if self.planning_ms else None},
@@ -215,12 +229,16 @@ def run_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
         if not settings.calibration_for_any_robot:
             calibration, calibration_path = None, None
     logs: list[str] = []
+    from wsort.cell.watchdog import DEFAULT_COMMAND_TIMEOUT_S
+
+    command_timeout_s = DEFAULT_COMMAND_TIMEOUT_S if settings.command_timeout_s is None else settings.command_timeout_s
     res = run_sort(cell, trial.scenario, seed=trial.seed, cubes=settings.cubes, lighting=trial.lighting,
                    vision=inputs.vision, calibration=calibration, calibration_path=calibration_path,
-                   planner=planner_options(trial.planner),
+                   planner=planner_options(trial.planner), faults=trial.faults or None,
                    on_log=(lambda log: logs.append(log.to_csv())) if settings.log_trial == trial else None,
                    rerun_path=None if settings.rerun_dir is None else settings.rerun_dir / rerun_name(trial),
-                   keep_rerun=(lambda r: not r.success) if settings.rerun_failed else None)
+                   keep_rerun=(lambda r: not r.success) if settings.rerun_failed else None,
+                   command_timeout_s=command_timeout_s)
     result = TrialResult.from_sort_result(trial, res)
     return dataclasses.replace(result, joint_log_csv=logs[0]) if logs else result
 
@@ -250,7 +268,7 @@ def synthetic_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
     return TrialResult(trial=trial, success=True, sorted_count=cubes, cube_count=cubes, task_time_s=task,
                        lower_bound_s=lb, lower_bound_best_s=0.95 * lb, picks=cubes, retries=0,
                        detection_error_mm=tuple(2.0 * unit("det", i, *_key(trial)) for i in range(cubes)),
-                       sim_time_s=task + 0.5, wall_time_s=0.01, planning_ms=(1.0,) * (2 * cubes))
+                       sim_time_s=task + 0.5, fates=("sorted",) * cubes, wall_time_s=0.01, planning_ms=(1.0,) * (2 * cubes))
 
 
 def _key(trial: Trial) -> tuple[object, ...]:

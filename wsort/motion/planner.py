@@ -329,9 +329,9 @@ class MotionPlanner:
         q_start = np.asarray(q_start, dtype=float)
         name = f"pick ({x:.3f}, {y:.3f}) yaw {math.degrees(yaw):.0f} deg"
         obstacles = self.obstacles() if obstacles is None else list(obstacles)
-        target = self._lowered(cube_obstacle("target cube", x, y, yaw, self.cell.cube.edge, -K.TARGET_SHRINK))
+        target = self.target_obstacle(x, y, yaw)
         if released is not None:
-            obstacles.append(self._released_obstacle(released))
+            obstacles.append(self.released_obstacle(released))
         scene = CollisionScene(self.arm, obstacles, None, target)
         cands = self._grasp_candidates(q_start, x, y, self.z_grasp, yaw, f"grasp of cube at ({x:.3f}, {y:.3f}) m")
         move = self._plan_best(name, q_start, cands, scene, x, y, self.z_grasp,
@@ -359,36 +359,46 @@ class MotionPlanner:
         scene = CollisionScene(self.arm, obstacles, self._carried if carried else None)
         pad = self.places[pad_color]
         if xy is not None:
-            slots = [xy]
+            slot_sets = [[xy]]
         else:
-            slots = [(pad.center[0] + dx, pad.center[1] + dy) for dx in K.PAD_SLOT_OFFSETS
-                     for dy in K.PAD_SLOT_OFFSETS]
-            # a small box: only the slots where the cube lies wholly on it (the centre always)
-            slots = [s for s in slots if pad.contains(*s, margin=self.cell.cube.edge / 2)] or slots[:1]
             # the waist usually dominates a transfer: solve IK only for the slots it reaches soonest
             az = self.kin.azimuth_of(q_start)
-            slots.sort(key=lambda p: abs(_wrap(arm_azimuth(np.asarray(p), self.facts.azimuth_axis_xy) - az)))
+
+            def by_waist(slots: list[tuple[float, float]]) -> list[tuple[float, float]]:
+                return sorted(slots, key=lambda p: abs(_wrap(arm_azimuth(np.asarray(p), self.facts.azimuth_axis_xy) - az)))
+
+            grid = [(pad.center[0] + dx, pad.center[1] + dy) for dx in K.PAD_SLOT_OFFSETS for dy in K.PAD_SLOT_OFFSETS]
+            # a small box (a taught container): only the slots where the cube lies wholly on it (the centre always)
+            grid = [g for g in grid if pad.contains(*g, margin=self.cell.cube.edge / 2)] or grid[:1]
+            # a pad whose grid is full (many cubes of one colour) still has room between them: a denser grid then
+            half = self.cell.cube.edge / 2 + K.DENSE_SLOT_INSET
+            dense = [(float(x), float(y)) for x in np.arange(pad.x[0] + half, pad.x[1] - half + 1e-9, K.DENSE_SLOT_STEP)
+                     for y in np.arange(pad.y[0] + half, pad.y[1] - half + 1e-9, K.DENSE_SLOT_STEP)]
+            slot_sets = [by_waist(grid), by_waist(dense)]
         cands: list[_Candidate] = []
-        n_free = 0
-        for sx, sy in slots:
-            if n_free >= K.PAD_SLOTS_SOLVED:
-                break
-            if carried and self._slot_blocked(sx, sy, obstacles):
-                continue  # every goal there collides: no IK, no goal checks
-            try:
-                got = self._candidates(q_start, sx, sy, self.z_release, None, f"{pad_color} pad at ({sx:.3f}, "
-                                       f"{sy:.3f}) m", self._free_wrists(q_start))
-            except UnreachableError:
-                continue
-            # a slot counts once one of its goals is collision-free; the goals after that one are checked
-            # only if the search is about to shape them (see _best_shaped), colliding ones before it are dropped
-            for c in got:
-                c.free = None
-            for i, c in enumerate(got):
-                if self._goal_free(c, scene):
-                    n_free += 1
-                    cands.extend(got[i:])
+        for slots in slot_sets:
+            n_free = 0
+            for sx, sy in slots:
+                if n_free >= K.PAD_SLOTS_SOLVED:
                     break
+                if carried and self._slot_blocked(sx, sy, obstacles):
+                    continue  # every goal there collides: no IK, no goal checks
+                try:
+                    got = self._candidates(q_start, sx, sy, self.z_release, None, f"{pad_color} pad at ({sx:.3f}, "
+                                           f"{sy:.3f}) m", self._free_wrists(q_start))
+                except UnreachableError:
+                    continue
+                # a slot counts once one of its goals is collision-free; the goals after that one are checked
+                # only if the search is about to shape them (see _best_shaped), colliding ones before it are dropped
+                for c in got:
+                    c.free = None
+                for i, c in enumerate(got):
+                    if self._goal_free(c, scene):
+                        n_free += 1
+                        cands.extend(got[i:])
+                        break
+            if cands:
+                break
         cands.sort(key=lambda c: c.lb)
         if not cands:
             raise UnreachableError(f"placing on the {pad_color} pad", "no free slot reachable inside the joint "
@@ -406,9 +416,30 @@ class MotionPlanner:
             self._amax_plan, self._jerk_plan = self.amax, math.inf
         return self._finish(move, t0, "release")
 
+    def plan_descent(self, q_start: np.ndarray, x: float, y: float, z: float, yaws: Sequence[float],
+                     obstacles: Sequence[Obstacle], target: Obstacle | None = None, name: str = "descent") -> Move:
+        """Plan from ``q_start`` to a top-down tool pose at (x, y, z) [m] with one of ``yaws`` [rad], ending in a
+        straight vertical descent of ``approach_straight`` (e.g. beside a cube to push it; no tool action).
+
+        Args:
+            target: An object beside the goal that the whole arm must clear, fingers included (e.g. the cube
+                about to be pushed), or ``None``.
+
+        Raises:
+            UnreachableError: No IK branch of the pose inside the joint limits.
+            PlanningError: No collision-free, limit-respecting trajectory found.
+        """
+        t0 = time.perf_counter()
+        q_start = np.asarray(q_start, dtype=float)
+        scene = CollisionScene(self.arm, list(obstacles), None, target)
+        cands = self._candidates(q_start, x, y, z, list(yaws), f"{name} at ({x:.3f}, {y:.3f}, {z:.3f}) m", None)
+        move = self._plan_best(name, q_start, cands, scene, x, y, z, straight_end=self.options.approach_straight,
+                               straight_start=self.options.retreat_straight if self._near_table(q_start) else None)
+        return self._finish(move, t0, None)
+
     def plan_to(self, q_start: np.ndarray, q_goal: np.ndarray, obstacles: Sequence[Obstacle] | None = None,
                 carried: bool = False, name: str = "move",
-                released: tuple[float, float, float] | None = None) -> Move:
+                released: tuple[float, float, float] | None = None, between: Obstacle | None = None) -> Move:
         """Plan from ``q_start`` to ``q_goal`` (e.g. the capture pose), retreating vertically first when
         ``q_start`` is a top-down pose near the table.
 
@@ -416,6 +447,8 @@ class MotionPlanner:
             released: The cube just released between the fingers at the start, (x [m], y [m], yaw [rad]):
                 modelled shrunk like a pick's target (the open fingers straddle it) instead of being in
                 ``obstacles``.
+            between: An object between the open fingers at the start, modelled as given (e.g. a cube just pushed,
+                shrunk: a finger rests on its face); instead of ``released``.
 
         Raises:
             PlanningError: No collision-free trajectory found.
@@ -423,7 +456,7 @@ class MotionPlanner:
         t0 = time.perf_counter()
         q_start, q_goal = np.asarray(q_start, dtype=float), np.asarray(q_goal, dtype=float)
         obstacles = self.obstacles() if obstacles is None else list(obstacles)
-        target = self._released_obstacle(released) if released is not None else None
+        target = between if between is not None else self.released_obstacle(released) if released is not None else None
         scene = CollisionScene(self.arm, obstacles, self._carried if carried else None, target)
         Tg = self.kin.T_tool_to_base(q_goal)
         cand = _Candidate(q_goal, lower_bound(q_start, q_goal, self.vmax, self.amax), self.kin.yaw_of(Tg))
@@ -432,7 +465,12 @@ class MotionPlanner:
                                straight_start=self.options.retreat_straight if near else None)
         return self._finish(move, t0, None)
 
-    def _released_obstacle(self, released: tuple[float, float, float]) -> Obstacle:
+    def target_obstacle(self, x: float, y: float, yaw: float) -> Obstacle:
+        """The cube to pick at (x, y) [m] with ``yaw`` [rad] as a pick models it: shrunk by ``TARGET_SHRINK`` (the
+        open fingers straddle it), its top lowered by the tool's press into it (:meth:`_lowered`)."""
+        return self._lowered(cube_obstacle("target cube", x, y, yaw, self.cell.cube.edge, -K.TARGET_SHRINK))
+
+    def released_obstacle(self, released: tuple[float, float, float]) -> Obstacle:
         """The cube just released between the open fingers: grown sideways by ``RELEASED_MARGIN`` (it may
         settle a little off where it was let go, and the fingers must not brush it as they leave), but
         shrunk at its top like a pick's target (the palm is a few millimetres above it)."""

@@ -1,6 +1,7 @@
 """The closed sorting loop: an explicit state machine over a :class:`~wsort.cell.interface.CellInterface`.
 
     CAPTURE -> DETECT -> CHOOSE -> PICK -> VERIFY_GRASP -> PLACE -> VERIFY_PLACE -> (PICK | CAPTURE) ... DONE
+                                    PICK -> PUSH -> CAPTURE  (every cube left blocked: :mod:`wsort.sort.singulate`)
 
 The controller decides from what the camera sees (detections mapped to the table by the calibration)
 and from the arm's and gripper's own readings. It never reads the simulator's ground truth; scoring
@@ -16,7 +17,6 @@ import itertools
 import logging
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -29,9 +29,19 @@ from wsort.motion import constants as K
 from wsort.motion.best_bound import BoundSolver
 from wsort.motion.collision import Obstacle, cube_obstacle
 from wsort.motion.limits import lower_bound
-from wsort.motion.planner import MotionPlanner, Move, PlannerOptions
-from wsort.sort.outcome import Event, PickRecord, SortOutcome
+from wsort.motion.planner import MotionPlanner, Move
+from wsort.motion.viewing import ViewPose, best_view, describe_view, view_candidates
+from wsort.sort.outcome import (
+    DEFAULT_COMMAND_TIMEOUT_S,
+    DEFAULT_MAX_PUSHES,
+    Event,
+    PickRecord,
+    PushRecord,
+    SortOptions,
+    SortOutcome,
+)
 from wsort.sort.placing import Placing, shape_of
+from wsort.sort.singulate import PushChoice, Singulator
 from wsort.vision import Detection, VisionConfig, detect
 
 log = logging.getLogger(__name__)
@@ -39,7 +49,6 @@ log = logging.getLogger(__name__)
 SAME_CUBE_TOL = 0.015  # [m] two detections of one colour closer than this are the same cube
 CAREFUL_ACCEL_SCALE = 0.5  # share of the acceleration limits planned after a held object was lost on the way
 REPLAN_MARGINS = (0.005, 0.003)  # [m] smaller inflations of neighbour cubes tried when no pick path is found
-DEFAULT_COMMAND_TIMEOUT_S = 120.0  # [s] real time: a loaded 2-core host runs physics at ~1/3 of real time at worst
 
 
 class State(enum.Enum):
@@ -50,29 +59,8 @@ class State(enum.Enum):
     VERIFY_GRASP = "verify_grasp"
     PLACE = "place"
     VERIFY_PLACE = "verify_place"
+    PUSH = "push"
     DONE = "done"
-
-
-@dataclass(frozen=True)
-class SortOptions:
-    """Options of the sorting loop.
-
-    Attributes:
-        max_attempts: Grasp attempts per cube before it is skipped.
-        empty_captures: Consecutive empty captures that end the run.
-        empty_wait_s: Simulated wait between empty captures [s].
-        max_cycles: Bound on state transitions (a safety net against a loop that never ends).
-        planner: Options of the motion planner.
-        command_timeout_s: Real time [s] a cell command may take beyond its own duration before the cell is
-            taken for hung: it is stopped and the run ends, reported (``None``: wait for ever).
-    """
-
-    max_attempts: int = 3
-    empty_captures: int = 2
-    empty_wait_s: float = 0.2
-    max_cycles: int = 400
-    planner: PlannerOptions | None = None
-    command_timeout_s: float | None = DEFAULT_COMMAND_TIMEOUT_S
 
 
 class SortController:
@@ -116,6 +104,10 @@ class SortController:
         self._picked: list[Detection] = []  # cubes taken off the table (they leave the view, as expected)
         self._released: list[tuple[str, float, float, float]] = []  # cubes put on pads: (name, x, y, yaw)
         self._last_release: tuple[float, float, float] | None = None
+        self._views: tuple[ViewPose, ...] | None = None  # viewing poses of options.watch_xy, found when first needed
+        self._view: ViewPose | None = None  # where the last image was taken (None: the capture pose)
+        self._placed_since_capture = False  # a release since the last image: only the watched point can have changed
+        self._singulator = Singulator(cell, lambda: self.planner, self._obstacles)
 
     # ------------------------------------------------------------------ helpers
     def _event(self, state: State, message: str) -> None:
@@ -131,7 +123,8 @@ class SortController:
 
     def _skipped(self, d: Detection) -> bool:
         assert d.table_xy is not None
-        return any(c == d.color and np.linalg.norm(xy - d.table_xy) < 2 * SAME_CUBE_TOL for c, xy in self._skip)
+        near = min(2 * SAME_CUBE_TOL, 0.9 * self.cell.cube.edge)  # two cubes are an edge apart at least (touching)
+        return any(c == d.color and np.linalg.norm(xy - d.table_xy) < near for c, xy in self._skip)
 
     def _give_up(self, state: State, d: Detection, reason: str) -> None:
         """Skip a cube for the rest of the run and report it (once per cube)."""
@@ -256,6 +249,50 @@ class SortController:
         self._event(State.VERIFY_PLACE, f"planning at {CAREFUL_ACCEL_SCALE:.0%} of the acceleration limits from now "
                     "on (a held object was lost)")
 
+    def _plan_push(self, blocked: list[Detection]) -> PushChoice | None:
+        """A singulation push among the ``blocked`` cubes (:mod:`wsort.sort.singulate`), or ``None``."""
+        if len(self.outcome.pushes) >= self.options.max_pushes or self.q_capture is None:
+            return None
+        everyone = [*blocked, *(d for d in self._still_there if not any(d is b for b in blocked))]
+        released = self._last_release
+        between = None if released is None else self.planner.released_obstacle(released)
+        push = self._singulator.plan(self.iface.arm_q(), self.q_capture, blocked, everyone,
+                                     [None, *REPLAN_MARGINS], between)
+        if push is None:
+            why = "no push separates them" if self._singulator.can_push else f"the {self.cell.tool.kind} tool does not push"
+            self._event(State.PUSH, f"{len(blocked)} cubes blocked: {why}")
+            return None
+        self._take_release()
+        m, d = push.moves, push.target
+        self.outcome.pushes.append(PushRecord(d.color, _xy(d), m.cube_to, math.degrees(m.direction), m.distance))
+        return push
+
+    def _run_push(self, push: PushChoice) -> None:
+        """Push, stop at the stroke's end, go back to the capture pose (the next capture re-detects)."""
+        rec, m = self.outcome.pushes[-1], push.moves
+        self._event(State.PUSH, f"{rec.color} cube at {_fmt(rec.xy)}: push {1000 * rec.distance_m:.0f} mm at "
+                    f"{rec.direction_deg:.0f} deg to {_fmt(rec.to_planned)} ({push.duration_s:.2f} s; frees "
+                    f"{push.frees} of the blocked cubes)")
+        stops = []
+        for move in (m.approach, m.stroke, push.leave):
+            self._run_move(move)
+            stops.append(self.iface.arm_q())
+        self.outcome.stops.extend(stops)
+        rec.moves, rec.stops = (m.approach, m.stroke, push.leave), tuple(stops)
+        self._deferred.clear()  # a push changes the neighbourhood of every blocked cube
+
+    def _measure_push(self, dets: Sequence[Detection]) -> None:
+        """Where the capture after a push sees the pushed cube: the nearest detection of its colour."""
+        if not self.outcome.pushes or self.outcome.pushes[-1].to_measured is not None:
+            return
+        rec = self.outcome.pushes[-1]
+        near = [d for d in dets if d.color == rec.color and d.table_xy is not None]
+        if near:
+            best = min(near, key=lambda d: float(np.hypot(*np.subtract(_xy(d), rec.to_planned))))
+            rec.to_measured = _xy(best)
+            self._event(State.DETECT, f"the pushed {rec.color} cube is at {_fmt(rec.to_measured)} (planned "
+                        f"{_fmt(rec.to_planned)})")
+
     def _margin_mm(self, m: float | None) -> str:
         return f"{1000 * (self.planner.options.inflation if m is None else m):.0f}"
 
@@ -277,6 +314,7 @@ class SortController:
         queue: list[Detection] = []
         seen_last: list[Detection] = []
         target: Detection | None = None
+        push: PushChoice | None = None
         empty = 0
         frame = None
         for _ in range(opts.max_cycles):
@@ -284,18 +322,26 @@ class SortController:
                 q = iface.arm_q()
                 if self.q_capture is None:
                     self.q_capture = self.planner.capture_configuration(q)
-                if np.max(np.abs(q - self.q_capture)) > 1e-3:
+                self._view = self._viewing_pose(q)
+                q_view = self.q_capture if self._view is None else self._view.q
+                if np.max(np.abs(q - q_view)) > 1e-3:
                     released = self._take_release()
                     move = self._with_margins(state, seen_last, functools.partial(
-                        self.planner.plan_to, q, self.q_capture, name="to capture", released=released), released)
-                    self._event(state, f"to the capture pose ({move.duration_s:.2f} s)")
+                        self.planner.plan_to, q, q_view, name="to capture", released=released), released)
+                    where = "the capture pose" if self._view is None else describe_view(self._view)
+                    self._event(state, f"to {where} ({move.duration_s:.2f} s)")
                     self._run_move(move)
+                self._placed_since_capture = False
+                if o.first_motion_t is not None:  # the arm stands still for an image: a stop of the bound too
+                    o.stops.append(iface.arm_q())
                 frame = iface.capture()
                 self._event(state, "image taken")
                 state = State.DETECT
             elif state is State.DETECT:
                 assert frame is not None
-                dets = detect(frame.image, self.vision, to_table=self.calibration.pixel_to_table)
+                vision, to_table = ((self.vision, self.calibration.pixel_to_table) if self._view is None
+                                    else (self._view.vision, self._view.model.pixel_to_table))
+                dets = detect(frame.image, vision, to_table=to_table)
                 o.detections.append(dets)
                 inside = [d for d in dets if d.table_xy is not None and area.contains(*d.table_xy, margin=-0.01)]
                 for d in dets:
@@ -303,7 +349,7 @@ class SortController:
                         self._give_up(state, d, "outside the recognition area")
                     elif d.table_xy is not None and self.placing.target(d.color, shape_of(d)) is None:
                         self._unknown(state, d)
-                for d in seen_last:
+                for d in seen_last if self._view is None else ():  # a view sees only part of the area
                     if not any(_same(e, d) for e in dets) and not any(_same(p, d) for p in self._picked):
                         self._event(state, f"{d.color} cube last seen at {_fmt(d.table_xy)} has disappeared")
                         o.losses.append((d.color, _xy(d), "disappeared between captures"))
@@ -316,10 +362,16 @@ class SortController:
                     state = State.DONE
                     continue
                 todo = [d for d in inside if not self._skipped(d)]
-                self._still_there = [d for d in dets if d.table_xy is not None and self._skipped(d)]
+                self._measure_push(dets)
+                given_up = [d for d in dets if d.table_xy is not None and self._skipped(d)]
+                self._still_there = given_up if self._view is None else self._still_there + [
+                    d for d in given_up if not any(_same(d, e) for e in self._still_there)]
                 seen_last = inside
                 self._event(state, f"{len(dets)} cubes seen, {len(todo)} to sort: " +
                             ", ".join(f"{d.color} {_fmt(d.table_xy)}" for d in todo))
+                if not todo and self._view is not None:  # only the capture pose sees the whole area: look there
+                    state = State.CAPTURE
+                    continue
                 if not todo:
                     empty += 1
                     if empty >= opts.empty_captures:
@@ -344,16 +396,23 @@ class SortController:
                 self._attempts[key] = max(self._attempts.get(key, 0), self._lost_attempts.pop(target.color, 0)) + 1
                 x, y = _xy(target)
                 try:
+                    self._singulator.check_room(target, [*queue, *self._still_there])  # touching: no pick lifts it
                     move = self._plan_pick(iface.arm_q(), target, queue)
                 except PlanningError as exc:
                     self._deferred.add(key)
+                    self._attempts[key] -= 1  # (no pick was made)
                     if any(self._key(d) not in self._deferred for d in queue):  # blocked now: the others first
-                        self._attempts[key] -= 1  # (no pick was made)
                         self.outcome.deferrals += 1
+                        self.outcome.deferred.append((target.color, (x, y)))
                         queue.append(target)
                         self._event(state, f"{target.color} cube at {_fmt(target.table_xy)}: no path now; deferred "
                                     f"until the others are picked ({str(exc)[:80]}...)")
                         continue
+                    push = self._plan_push([target, *queue])  # every cube left is blocked: push one apart
+                    if push is not None:
+                        state = State.PUSH
+                        continue
+                    self._attempts[key] += 1
                     self._give_up(state, target, str(exc))  # nothing left that could change its way
                     self._still_there.append(target)
                     continue
@@ -395,9 +454,16 @@ class SortController:
                 try:
                     move = self._with_margins(state, queue, functools.partial(
                         self.planner.plan_place, iface.arm_q(), place))
-                except (UnreachableError, PlanningError) as exc:
-                    self._event(state, f"cannot reach {self.placing.describe(place)}: {exc}")
-                    raise
+                except (UnreachableError, PlanningError) as exc:  # (e.g. a full pad): put it back down, skip it
+                    assert target is not None
+                    self._event(state, f"cannot reach {self.placing.describe(place)}: {exc}; the cube is put back down")
+                    self._gripper_stop(close=False)
+                    self._last_release = (*rec.xy, math.radians(rec.yaw_deg))  # between the open fingers
+                    self._picked = [d for d in self._picked if d is not target]
+                    self._give_up(state, target, f"no place on {self.placing.describe(place)} ({str(exc)[:100]})")
+                    self._still_there.append(target)
+                    state = State.PICK
+                    continue
                 rec.place_move = move
                 tx, ty, _, tyaw = move.tool_target
                 self._pending_release = (f"{rec.color} cube released at ({tx:.3f}, {ty:.3f})", tx, ty, tyaw)
@@ -414,6 +480,7 @@ class SortController:
                 rec.placed = still
                 if not still:
                     o.losses.append((rec.color, rec.xy, "lost on the way to the pad"))
+                self._placed_since_capture = still
                 if still:
                     name, tx, ty, tyaw = self._pending_release
                     self._released.append(self._pending_release)
@@ -430,6 +497,10 @@ class SortController:
                 state = State.PICK if queue and still else State.CAPTURE
                 if not still:
                     queue = []
+            elif state is State.PUSH:
+                assert push is not None
+                self._run_push(push)
+                queue, seen_last, state = [], [d for d in seen_last if d is not push.target], State.CAPTURE
             elif state is State.DONE:
                 break
         else:
@@ -437,9 +508,28 @@ class SortController:
         self._event(State.DONE, f"{sum(r.placed for r in o.picks)} cubes placed, {len(o.skipped)} skipped")
         return o
 
+    def viewing_configurations(self) -> np.ndarray:
+        """Every configuration [rad] the loop may take an image from between a release and the next grasp,
+        shape (k, n): the capture configuration, then the watched point's viewing poses (for the task's bound)."""
+        q_capture = self.q_capture if self.q_capture is not None else self.planner.capture_configuration()
+        if self.options.watch_xy is not None and self._views is None:
+            self._views = view_candidates(self.planner, self.calibration, self.vision, self.options.watch_xy, q_capture)
+        return np.array([q_capture, *(v.q for v in self._views or ())])
+
+    def _viewing_pose(self, q: np.ndarray) -> ViewPose | None:
+        """Where to take the next image from: a viewing pose of the watched point right after a release (the
+        only change then is a cube appearing there), else the capture pose (``None``)."""
+        watch = self.options.watch_xy
+        if watch is None or not self._placed_since_capture or self.q_capture is None:
+            return None
+        if self._views is None:
+            self._views = view_candidates(self.planner, self.calibration, self.vision, watch, self.q_capture)
+        return best_view(self.planner, self._views, q, watch) if self._views else None
+
     def lower_bound_s(self) -> float:
-        """Sum over moves between gripper stops of the slowest joint's bang-bang time, plus actuation times [s],
-        from the first motion to the last release (0 when nothing was released, as task_time_s)."""
+        """Sum over moves between stops (tool actuations, and images taken after the first motion) of the slowest
+        joint's bang-bang time, plus actuation times [s], from the first motion to the last release (0 when
+        nothing was released, as task_time_s)."""
         o = self.outcome
         # over the span of task_time_s: from the first motion to the last release (failed grasps after it,
         # on a cube then skipped, are not part of the task time and not of its bound either)
@@ -467,3 +557,6 @@ def _same(a: Detection, b: Detection) -> bool:
 def _fmt(xy: Sequence[float] | None) -> str:
     return "(?)" if xy is None else f"({xy[0]:.3f}, {xy[1]:.3f})"
 
+
+__all__ = ["CAREFUL_ACCEL_SCALE", "DEFAULT_COMMAND_TIMEOUT_S", "DEFAULT_MAX_PUSHES", "REPLAN_MARGINS", "SAME_CUBE_TOL",
+           "Event", "PickRecord", "PushRecord", "SortController", "SortOptions", "SortOutcome", "State"]
