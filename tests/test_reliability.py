@@ -251,7 +251,9 @@ def test_tune_hsv_without_calib_starts_from_the_shipped_file_and_creates_the_fol
     r = run_cli("tune-hsv", "--color", "red", "--smin", "90")  # an existing colour: only its S floor changes
     assert r.exit_code == 0, r.output
     doc = yaml.safe_load((tmp_path / "calib" / "vision.yaml").read_text())
-    assert set(doc["colors"]) == {"red", "green", "blue"} and doc["colors"]["red"]["smin"] == 90
+    shipped = yaml.safe_load((Path(__file__).parents[1] / "calib" / "vision.yaml").read_text())
+    assert list(doc["colors"]) == list(shipped["colors"]) and {"red", "green", "blue"} <= set(doc["colors"])
+    assert doc["colors"]["red"]["smin"] == 90
 
 
 def test_calibrate_names_the_vision_file_it_used(run_cli, tmp_path: Path) -> None:
