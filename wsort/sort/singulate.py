@@ -9,7 +9,9 @@ margin, and the fingers need more room than that. Such a cube is treated like on
 is deferred, and pushed once every cube left is blocked.
 
 **Which push.** For every blocked cube, each of its four face normals ``d`` as push direction (a flat pusher
-on a face pushes it straight) and each distance of :data:`PUSH_DISTANCES`, the end pose is kept when
+on a face pushes it straight) whose pushed face has :data:`REAR_DEPTH` of room behind it (no other cube there:
+a cube is never pushed from the side a neighbour touches), and each distance of :data:`PUSH_DISTANCES`, the
+end pose is kept when
 
 * it lies inside the recognition area, :data:`AREA_MARGIN` from its edges (free space the camera sees);
 * the cube's footprint, swept along the push, never comes closer to another cube than
@@ -21,7 +23,10 @@ on a face pushes it straight) and each distance of :data:`PUSH_DISTANCES`, the e
 Each (cube, direction) keeps its shortest such distance; they are ranked by how many of the blocked cubes
 would then have a free grasp goal (most first), then by distance, and planned in turn
 (:func:`wsort.motion.push.plan_push`, each of :data:`LATERAL_OFFSETS` along the face) until one plans:
-approach, stroke and the move back to the capture pose, all collision-checked and timed.
+approach, stroke and the move back to the capture pose, all collision-checked and timed. A push once made is
+not made again (the same cube, the same direction): if it did not separate the cubes, another is tried, and
+when none is left the loop skips the blocked cubes. A tool that does not push (a suction cup,
+:func:`wsort.motion.push.pusher_of`) plans none.
 """
 
 from __future__ import annotations
