@@ -11,9 +11,7 @@ and from the arm's and gripper's own readings. It never reads the simulator's gr
 from __future__ import annotations
 
 import dataclasses
-import enum
 import functools
-import itertools
 import logging
 import math
 from collections.abc import Callable, Sequence
@@ -29,47 +27,38 @@ from wsort.errors import PlanningError, UnreachableError
 from wsort.motion import constants as K
 from wsort.motion.best_bound import BoundSolver
 from wsort.motion.collision import Obstacle, cube_obstacle
-from wsort.motion.limits import lower_bound
 from wsort.motion.planner import MotionPlanner, Move
-from wsort.motion.viewing import ViewPose, best_view, describe_view, view_candidates
+from wsort.motion.viewing import ViewPose, describe_view
 from wsort.sort.objects import ObjectPlanning, camera_pose_of, top_first
+from wsort.sort.ordering import best_order
 from wsort.sort.outcome import (
     DEFAULT_COMMAND_TIMEOUT_S,
     DEFAULT_MAX_PUSHES,
+    REPLAN_MARGINS,
     SAME_CUBE_TOL,
     Event,
     PickRecord,
     PushRecord,
     SortOptions,
     SortOutcome,
+    State,
     fmt_xy,
     same_object,
     xy_of,
 )
 from wsort.sort.placing import Placing, shape_of
+from wsort.sort.push_steps import PushSteps
 from wsort.sort.singulate import PushChoice, Singulator
+from wsort.sort.viewpoints import Viewpoints
 from wsort.vision import Detection, VisionConfig, detect
 from wsort.vision.sizes import measure
 
 log = logging.getLogger(__name__)
 
 CAREFUL_ACCEL_SCALE = 0.5  # share of the acceleration limits planned after a held object was lost on the way
-REPLAN_MARGINS = (0.005, 0.003)  # [m] smaller inflations of neighbour cubes tried when no pick path is found
 
 
-class State(enum.Enum):
-    CAPTURE = "capture"
-    DETECT = "detect"
-    CHOOSE = "choose"
-    PICK = "pick"
-    VERIFY_GRASP = "verify_grasp"
-    PLACE = "place"
-    VERIFY_PLACE = "verify_place"
-    PUSH = "push"
-    DONE = "done"
-
-
-class SortController:
+class SortController(PushSteps):
     """Runs the loop on a cell.
 
     Args:
@@ -114,7 +103,7 @@ class SortController:
         self._picked: list[Detection] = []  # cubes taken off the table (they leave the view, as expected)
         self._released: list[tuple[str, float, float, float]] = []  # cubes put on pads: (name, x, y, yaw)
         self._last_release: tuple[float, float, float] | None = None
-        self._views: tuple[ViewPose, ...] | None = None  # viewing poses of options.watch_xy, found when first needed
+        self._viewpoints = Viewpoints(self.planner, calibration, vision, self.options.watch_xy)
         self._view: ViewPose | None = None  # where the last image was taken (None: the capture pose)
         self._placed_since_capture = False  # a release since the last image: only the watched point can have changed
         self._singulator = Singulator(cell, lambda: self.planner, self._obstacles)
@@ -190,34 +179,6 @@ class SortController:
         else:
             self.iface.release()
 
-    def _order(self, q: np.ndarray, dets: list[Detection]) -> list[Detection]:
-        """The pick order of the task's best lower bound from here (:mod:`wsort.motion.best_bound`, every order up
-        to its ``MAX_EXACT`` cubes): the order the bound the run is scored against would take, over the grasps,
-        places and release yaws the planner can use. Cubes no grasp reaches, or without a pad, go last (their
-        pick reports why)."""
-        from wsort.motion.best_bound import Target
-
-        idx, targets = [], []
-        for i, d in enumerate(dets):
-            place = self.placing.target(d.color, shape_of(d))
-            if place is None:
-                continue
-            x, y = xy_of(d)
-            try:
-                self.planner.grasp_goals(q, x, y, None, math.radians(d.yaw_deg))
-            except UnreachableError:
-                continue
-            idx.append(i)
-            targets.append(Target(x, y, math.radians(d.yaw_deg), place))
-        order: tuple[int, ...] = ()
-        if targets:
-            try:
-                order = self._bounds.best(q, targets).order
-            except UnreachableError:  # a pad out of reach: keep the detection order, the place reports it
-                order = tuple(range(len(targets)))
-        first = [dets[idx[k]] for k in order]
-        return first + [d for d in dets if not any(d is f for f in first)]
-
     def _by_height(self, dets: Sequence[Detection]) -> bool:
         """Pick the top first (a pile, other shapes, a rule's places) rather than in the best bound's order
         (cubes on the table to the cell's pads)."""
@@ -267,50 +228,6 @@ class SortController:
         self._event(State.VERIFY_PLACE, f"planning at {CAREFUL_ACCEL_SCALE:.0%} of the acceleration limits from now "
                     "on (a held object was lost)")
 
-    def _plan_push(self, blocked: list[Detection]) -> PushChoice | None:
-        """A singulation push among the ``blocked`` cubes (:mod:`wsort.sort.singulate`), or ``None``."""
-        if len(self.outcome.pushes) >= self.options.max_pushes or self.q_capture is None:
-            return None
-        everyone = [*blocked, *(d for d in self._still_there if not any(d is b for b in blocked))]
-        released = self._last_release
-        between = None if released is None else self.planner.released_obstacle(released)
-        push = self._singulator.plan(self.iface.arm_q(), self.q_capture, blocked, everyone,
-                                     [None, *REPLAN_MARGINS], between)
-        if push is None:
-            why = "no push separates them" if self._singulator.can_push else f"the {self.cell.tool.kind} tool does not push"
-            self._event(State.PUSH, f"{len(blocked)} cubes blocked: {why}")
-            return None
-        self._take_release()
-        m, d = push.moves, push.target
-        self.outcome.pushes.append(PushRecord(d.color, xy_of(d), m.cube_to, math.degrees(m.direction), m.distance))
-        return push
-
-    def _run_push(self, push: PushChoice) -> None:
-        """Push, stop at the stroke's end, go back to the capture pose (the next capture re-detects)."""
-        rec, m = self.outcome.pushes[-1], push.moves
-        self._event(State.PUSH, f"{rec.color} cube at {fmt_xy(rec.xy)}: push {1000 * rec.distance_m:.0f} mm at "
-                    f"{rec.direction_deg:.0f} deg to {fmt_xy(rec.to_planned)} ({push.duration_s:.2f} s; frees "
-                    f"{push.frees} of the blocked cubes)")
-        stops = []
-        for move in (m.approach, m.stroke, push.leave):
-            self._run_move(move)
-            stops.append(self.iface.arm_q())
-        self.outcome.stops.extend(stops)
-        rec.moves, rec.stops = (m.approach, m.stroke, push.leave), tuple(stops)
-        self._deferred.clear()  # a push changes the neighbourhood of every blocked cube
-
-    def _measure_push(self, dets: Sequence[Detection]) -> None:
-        """Where the capture after a push sees the pushed cube: the nearest detection of its colour."""
-        if not self.outcome.pushes or self.outcome.pushes[-1].to_measured is not None:
-            return
-        rec = self.outcome.pushes[-1]
-        near = [d for d in dets if d.color == rec.color and d.table_xy is not None]
-        if near:
-            best = min(near, key=lambda d: float(np.hypot(*np.subtract(xy_of(d), rec.to_planned))))
-            rec.to_measured = xy_of(best)
-            self._event(State.DETECT, f"the pushed {rec.color} cube is at {fmt_xy(rec.to_measured)} (planned "
-                        f"{fmt_xy(rec.to_planned)})")
-
     def _margin_mm(self, m: float | None) -> str:
         return f"{1000 * (self.planner.options.inflation if m is None else m):.0f}"
 
@@ -340,7 +257,7 @@ class SortController:
                 q = iface.arm_q()
                 if self.q_capture is None:
                     self.q_capture = self.planner.capture_configuration(q)
-                self._view = self._viewing_pose(q)
+                self._view = self._viewpoints.choose(q, self.q_capture, self._placed_since_capture)
                 q_view = self.q_capture if self._view is None else self._view.q
                 if np.max(np.abs(q - q_view)) > 1e-3:
                     released = self._take_release()
@@ -413,7 +330,7 @@ class SortController:
                         f"{d.color} {d.shape} (r {d.size_px:.1f} px, top {1000 * self.objects.top_of(d):.0f} mm)"
                         for d in queue))
                 else:
-                    queue = self._order(iface.arm_q(), queue)
+                    queue = best_order(self.planner, self._bounds, self.placing, iface.arm_q(), queue)
                     self._event(state, "order: " + " -> ".join(d.color for d in queue))
                 state = State.PICK
             elif state is State.PICK:
@@ -554,35 +471,13 @@ class SortController:
     def viewing_configurations(self) -> np.ndarray:
         """Every configuration [rad] the loop may take an image from between a release and the next grasp,
         shape (k, n): the capture configuration, then the watched point's viewing poses (for the task's bound)."""
-        q_capture = self.q_capture if self.q_capture is not None else self.planner.capture_configuration()
-        if self.options.watch_xy is not None and self._views is None:
-            self._views = view_candidates(self.planner, self.calibration, self.vision, self.options.watch_xy, q_capture)
-        return np.array([q_capture, *(v.q for v in self._views or ())])
-
-    def _viewing_pose(self, q: np.ndarray) -> ViewPose | None:
-        """Where to take the next image from: a viewing pose of the watched point right after a release (the
-        only change then is a cube appearing there), else the capture pose (``None``)."""
-        watch = self.options.watch_xy
-        if watch is None or not self._placed_since_capture or self.q_capture is None:
-            return None
-        if self._views is None:
-            self._views = view_candidates(self.planner, self.calibration, self.vision, watch, self.q_capture)
-        return best_view(self.planner, self._views, q, watch) if self._views else None
+        return self._viewpoints.configurations(self.q_capture if self.q_capture is not None
+                                               else self.planner.capture_configuration())
 
     def lower_bound_s(self) -> float:
-        """Sum over moves between stops (tool actuations, and images taken after the first motion) of the slowest
-        joint's bang-bang time, plus actuation times [s], from the first motion to the last release (0 when
-        nothing was released, as task_time_s)."""
-        o = self.outcome
-        # over the span of task_time_s: from the first motion to the last release (failed grasps after it,
-        # on a cube then skipped, are not part of the task time and not of its bound either)
-        stops = o.stops if o.span_stops is None else o.stops[:o.span_stops]
-        actuations = o.actuations if o.span_actuations is None else o.span_actuations
-        if o.last_release_t is None:
-            return 0.0
-        vmax, amax = np.asarray(self.cell.limits.velocity), np.asarray(self.cell.limits.acceleration)
-        moves = sum((lower_bound(a, b, vmax, amax) for a, b in itertools.pairwise(stops)), 0.0)
-        return moves + actuations * self.cell.tool.actuation_time
+        """The bound of the run's own stops [s] (:meth:`~wsort.sort.outcome.SortOutcome.lower_bound_s`)."""
+        return self.outcome.lower_bound_s(self.cell.limits.velocity, self.cell.limits.acceleration,
+                                          self.cell.tool.actuation_time)
 
 
 __all__ = ["CAREFUL_ACCEL_SCALE", "DEFAULT_COMMAND_TIMEOUT_S", "DEFAULT_MAX_PUSHES", "REPLAN_MARGINS", "SAME_CUBE_TOL",

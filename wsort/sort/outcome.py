@@ -4,6 +4,7 @@ physics' verdict, :mod:`wsort.sim.episode`)."""
 
 from __future__ import annotations
 
+import enum
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -14,7 +15,20 @@ from wsort.motion.planner import Move, PlannerOptions
 from wsort.vision import Detection
 
 DEFAULT_MAX_PUSHES = 6  # singulation pushes per run at most (then blocked cubes are skipped)
+REPLAN_MARGINS = (0.005, 0.003)  # [m] smaller inflations of neighbour cubes tried when no pick path is found
 SAME_CUBE_TOL = 0.015  # [m] two detections of one colour closer than this are the same object
+
+
+class State(enum.Enum):
+    CAPTURE = "capture"
+    DETECT = "detect"
+    CHOOSE = "choose"
+    PICK = "pick"
+    VERIFY_GRASP = "verify_grasp"
+    PLACE = "place"
+    VERIFY_PLACE = "verify_place"
+    PUSH = "push"
+    DONE = "done"
 
 
 @dataclass(frozen=True)
@@ -132,6 +146,23 @@ class SortOutcome:
             return 0.0
         return self.last_release_t - self.first_motion_t
 
+    def lower_bound_s(self, vmax: Sequence[float], amax: Sequence[float], actuation_s: float) -> float:
+        """Sum over moves between stops (tool actuations, and images taken after the first motion) of the slowest
+        joint's bang-bang time at ``vmax`` [rad/s] and ``amax`` [rad/s^2], plus ``actuation_s`` [s] per actuation,
+        from the first motion to the last release (0 when nothing was released, as task_time_s)."""
+        import itertools
+
+        from wsort.motion.limits import lower_bound
+
+        # over the span of task_time_s: from the first motion to the last release (failed grasps after it,
+        # on a cube then skipped, are not part of the task time and not of its bound either)
+        stops = self.stops if self.span_stops is None else self.stops[:self.span_stops]
+        actuations = self.actuations if self.span_actuations is None else self.span_actuations
+        if self.last_release_t is None:
+            return 0.0
+        v, a = np.asarray(vmax, dtype=float), np.asarray(amax, dtype=float)
+        return sum((lower_bound(p, q, v, a) for p, q in itertools.pairwise(stops)), 0.0) + actuations * actuation_s
+
 
 def xy_of(d: Detection) -> tuple[float, float]:
     """The table position of a detection (the loop only keeps detections that have one)."""
@@ -149,5 +180,5 @@ def fmt_xy(xy: Sequence[float] | None) -> str:
     return "(?)" if xy is None else f"({xy[0]:.3f}, {xy[1]:.3f})"
 
 
-__all__ = ["DEFAULT_COMMAND_TIMEOUT_S", "DEFAULT_MAX_PUSHES", "SAME_CUBE_TOL", "Event", "PickRecord", "PushRecord", "SortOptions",
-           "SortOutcome", "fmt_xy", "same_object", "xy_of"]
+__all__ = ["DEFAULT_COMMAND_TIMEOUT_S", "DEFAULT_MAX_PUSHES", "REPLAN_MARGINS", "SAME_CUBE_TOL", "Event", "PickRecord",
+           "PushRecord", "SortOptions", "SortOutcome", "State", "fmt_xy", "same_object", "xy_of"]
