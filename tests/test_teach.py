@@ -51,8 +51,16 @@ def test_teaching_layout_is_seeded_and_valid():
 def test_teach_then_sort_by_the_taught_rules(run_cli, tmp_path):
     rules = tmp_path / "rules.yaml"
     record = tmp_path / "teach.yaml"
-    res = run_cli("teach", "--seed", SEED, "--out", rules, "--results", record)
+    rrd = tmp_path / "teach.rrd"
+    res = run_cli("teach", "--seed", SEED, "--out", rules, "--results", record, "--rerun", rrd)
     assert res.exit_code == 0, res.output
+    from wsort.sim.rrd_summary import summarize
+
+    s = summarize(rrd)  # the recording, read back: every frame the learner saw and every event
+    frames = yaml.safe_load(record.read_text())["frames"]
+    assert s["scene_camera/image"].rows == frames >= 10
+    assert s["teach/events"].rows == len(yaml.safe_load(record.read_text())["events"])
+    assert len([e for e in s if e.startswith("world/learned/")]) == 3
     doc = yaml.safe_load(rules.read_text())
     assert sorted(r["color"] for r in doc["rules"]) == ["blue", "green", "red"]
     cell = load_cell()

@@ -21,6 +21,7 @@ def teach(
     out: Annotated[Path, typer.Option("--out", "-o", help="The rules.yaml to write (wsort sort --rules reads it).")] = Path("calib/rules.yaml"),
     results: Annotated[Path, typer.Option("--results", help="The session's record: every learning state and event, the learned drops and their scores (YAML).")] = Path("teach.yaml"),
     video: Annotated[Path | None, typer.Option("--video", help="The scene camera's view of the demonstration, with the learner's state (.mp4 or .avi).")] = None,
+    rerun: Annotated[Path | None, typer.Option("--rerun", help="A Rerun recording of the session (.rrd: the scene camera's frames, the learner's states and events, the learned boxes; needs wsort[viz]).")] = None,
     vision: Annotated[Path | None, typer.Option("--vision", help="HSV thresholds (default: calib/vision.yaml).")] = None,
     scene_calib: Annotated[Path | None, typer.Option("--scene-calib", help="The scene camera's calibration (default: calib/scene-calibration.yaml; -<robot> for another robot; wsort calibrate --camera scene writes it).")] = None,
     fps: Annotated[float, typer.Option("--fps", min=10.0, max=60.0, help="Scene-camera frames per second of simulated time while watching.")] = 10.0,
@@ -42,13 +43,17 @@ def teach(
     cell = load_cell(cell_file, robot)
     get_scenario(cell, scenario)  # fail early
     out.parent.mkdir(parents=True, exist_ok=True)
-    check_outputs({"--out": out, "--results": results, "--video": video}, {
+    if rerun is not None:
+        from wsort.sim.recording import import_rerun
+
+        import_rerun()  # fail before anything runs
+    check_outputs({"--out": out, "--results": results, "--video": video, "--rerun": rerun}, {
         "--vision": vision if vision is not None else calib_path("vision.yaml"),
         "--scene-calib": scene_calib if scene_calib is not None else calib_path(cell.scene_calibration_name),
         "--cell": cell_file})
     with console.status("watching the demonstration…") as status:
         res = run_teach(cell, scenario, seed=seed, lighting=lighting, vision_path=vision,
-                        scene_calibration_path=scene_calib, video_path=video, fps=fps,
+                        scene_calibration_path=scene_calib, video_path=video, fps=fps, rerun_path=rerun,
                         source=f"wsort teach --scenario {scenario} --seed {seed} --robot {cell.robot.name}",
                         on_event=lambda ev: status.update(f"{ev.t:6.2f} s  {ev.state}: {ev.message[:70]}"))
     path = save_rules(out, res.rules, header=f"wsort teach --scenario {scenario} --seed {seed} --robot "

@@ -79,7 +79,7 @@ class TeachResult:
 def run_teach(cell: Cell, scenario: str = "teach", *, seed: int = 0, lighting: str = "neutral",
               vision_path: str | Path | None = None, scene_calibration_path: str | Path | None = None,
               video_path: str | Path | None = None, fps: float = DEFAULT_FPS, source: str = "",
-              on_event: Callable[[Event], None] | None = None) -> TeachResult:
+              on_event: Callable[[Event], None] | None = None, rerun_path: str | Path | None = None) -> TeachResult:
     """Run the demonstration of ``scenario`` (mode ``teach``) and learn its rule.
 
     Raises:
@@ -112,6 +112,7 @@ def run_teach(cell: Cell, scenario: str = "teach", *, seed: int = 0, lighting: s
     learner = Learner(cell, vision, cal, source=source or f"wsort teach --scenario {scenario} --seed {seed}",
                       when=when, on_event=on_event)
     video: Any = None
+    recording: Any = None
     with SimWorld(cell, lighting, None, seed=seed) as world:
         for box in layout.containers:
             world.add_container(box, CONTAINER_RGBA)
@@ -125,12 +126,18 @@ def run_teach(cell: Cell, scenario: str = "teach", *, seed: int = 0, lighting: s
             from wsort.sim.teach_video import TeachVideo
 
             video = TeachVideo(video_path, cell.sim_rate_hz / every)
+        if rerun_path is not None:
+            from wsort.sim.teach_recording import TeachRecording
+
+            recording = TeachRecording(rerun_path, f"wsort teach --scenario {scenario} --seed {seed}")
 
         def look() -> None:
             frame = world.capture_scene()
             learner.see(frame.image, world.time)  # the image and the time: nothing else of the world
             if video is not None:
                 video.frame(frame.image, learner)
+            if recording is not None:
+                recording.frame(frame.image, learner, world.time)
 
         def on_step() -> None:
             steps[0] += 1
@@ -148,9 +155,13 @@ def run_teach(cell: Cell, scenario: str = "teach", *, seed: int = 0, lighting: s
         except BaseException:
             if video is not None:
                 video.abort()
+            if recording is not None:
+                recording.abort()
             raise
         if video is not None:
             video.finish()
+        if recording is not None:
+            recording.finish(learner)
     drops = []
     for rel in releases:  # scoring: ground truth
         got = [x for x in learner.learned if x.rule.color == rel.color]
