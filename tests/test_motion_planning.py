@@ -12,7 +12,8 @@ from wsort.errors import UnreachableError
 from wsort.motion.collision import CollisionScene, Obstacle, cube_obstacle
 from wsort.motion.constants import PLACE_WRIST_TURNS, PLACED_CUBE_MARGIN
 from wsort.motion.limits import check_limits
-from wsort.motion.planner import MotionPlanner, PlannerOptions, _wrap
+from wsort.motion.moves import wrap_angle
+from wsort.motion.planner import MotionPlanner, PlannerOptions
 
 
 @pytest.fixture(scope="module")
@@ -121,7 +122,7 @@ def test_a_slot_passed_over_as_blocked_has_no_free_goal(planner: MotionPlanner, 
                 free += 1
                 continue
             blocked += 1
-            wrists = [_wrap(q_grasp[5] + d) for d in PLACE_WRIST_TURNS]
+            wrists = [wrap_angle(q_grasp[5] + d) for d in PLACE_WRIST_TURNS]
             try:
                 goals = planner._candidates(q_grasp, sx, sy, planner.z_release, None, "slot", wrists)
             except UnreachableError:

@@ -162,16 +162,16 @@ def test_place_lifts_and_descends_straight_with_the_waist_still(planner: MotionP
 
 def test_a_contact_changes_the_route_where_it_was() -> None:
     from wsort.motion import constants as K
-    from wsort.motion.planner import _Route
+    from wsort.motion.shaped_search import Route
 
-    r = _Route(0.003, 0.003, 0.05)
+    r = Route(0.003, 0.003, 0.05)
     end = {(x.start, x.end, x.transfer_z, x.via_at) for x in r.successors("end", (0.08, 0.12))}
     assert end == {(0.003, K.STRAIGHT_HEIGHTS[0], 0.05, 0.5), (0.003, 0.003, 0.05, 0.6)}
     start = {(x.start, x.end, x.transfer_z, x.via_at) for x in r.successors("start", (0.08, 0.12))}
     assert start == {(K.STRAIGHT_HEIGHTS[0], 0.003, 0.05, 0.5), (0.003, 0.003, 0.05, 0.4)}
     (mid,) = r.successors("middle", (0.08, 0.12))
     assert (mid.transfer_z, mid.name) == (0.08, "straight start 3 mm, end 3 mm, over 0.08 m at 0.50")
-    free_end = _Route(0.003, None, 0.05)  # a move ending at the capture pose has no straight end
+    free_end = Route(0.003, None, 0.05)  # a move ending at the capture pose has no straight end
     assert [x.via_at for x in free_end.successors("end", (0.08,))] == [0.6]
-    last = _Route(0.003, 0.003, 0.12, changes=K.ROUTE_CHANGES)
+    last = Route(0.003, 0.003, 0.12, changes=K.ROUTE_CHANGES)
     assert last.successors("middle", (0.08, 0.12)) == []

@@ -1,0 +1,252 @@
+"""The shaped route search: the collision-free shaped path of least design time to one of the candidates.
+
+A part of :class:`~wsort.motion.planner.MotionPlanner` (its third layer, over
+:class:`~wsort.motion.polyline_routes.PolylineRoutes`). The search is best-first over (candidate,
+:class:`Route`): candidates are shaped (:mod:`wsort.motion.shaping`) in order of lower bound while they
+could still beat the best design time found, and checked for collisions in order of design time. A path
+that collides is re-shaped where the contact was: a longer straight part at that end
+(``STRAIGHT_HEIGHTS``), the via state moved toward it, or a higher transfer (``TRANSFER_HEIGHTS``). Only
+the winner is timed by TOPP-RA.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import heapq
+import itertools
+import logging
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from wsort.errors import PlanningError, UnreachableError
+from wsort.motion import constants as K
+from wsort.motion.collision import CollisionScene
+from wsort.motion.limits import check_limits
+from wsort.motion.moves import GoalCandidate, PathPlan, Timing, wrap_angle
+from wsort.motion.polyline_routes import PolylineRoutes
+from wsort.motion.shaping import ShapedPath, VerticalPart, ruckig_segment, vertical_part
+from wsort.motion.timing import time_geometric_path
+
+logger = logging.getLogger("wsort.motion.planner")
+
+
+@dataclass(frozen=True)
+class Route:
+    """How a shaped move gets past obstacles: its straight vertical parts [m] (``None``: that end is not a
+    stop near the table), the least tool height [m] of its transfer's via state and where in the transfer
+    (fraction of its time) that via state is."""
+
+    start: float | None
+    end: float | None
+    transfer_z: float
+    via_at: float = K.VIA_AT
+    changes: int = 0
+
+    @property
+    def name(self) -> str:
+        if self.changes == 0:
+            return "direct"
+        parts = [f"{k} {h * 1e3:.0f} mm" for k, h in (("start", self.start), ("end", self.end)) if h is not None]
+        return f"straight {', '.join(parts)}, over {self.transfer_z:.2f} m at {self.via_at:.2f}"
+
+    def successors(self, where: str, transfer_heights: Sequence[float]) -> list[Route]:
+        """The routes to try after a contact ``where`` ("start", "end", "middle") on this one: near an end,
+        a longer straight part there, or the via state moved toward that end (the transfer stays high for
+        longer); in the middle, a higher transfer. Empty when no change is left."""
+        if self.changes >= K.ROUTE_CHANGES:
+            return []
+        out = []
+        h = self.start if where == "start" else self.end if where == "end" else None
+        if h is not None:
+            longer = [x for x in K.STRAIGHT_HEIGHTS if x > h + 1e-9]
+            if longer:
+                out.append(dataclasses.replace(self, changes=self.changes + 1, **{where: longer[0]}))
+        if where in ("start", "end"):
+            step = -K.VIA_SHIFT if where == "start" else K.VIA_SHIFT
+            at = round(self.via_at + step, 6)
+            if K.VIA_RANGE[0] - 1e-9 <= at <= K.VIA_RANGE[1] + 1e-9:
+                out.append(dataclasses.replace(self, via_at=at, changes=self.changes + 1))
+        if not out:
+            higher = [x for x in transfer_heights if x > self.transfer_z + 1e-9]
+            if higher:
+                out.append(dataclasses.replace(self, transfer_z=higher[0], changes=self.changes + 1))
+        return out
+
+
+class ShapedSearch(PolylineRoutes):
+    """The shaped route search (see the module docstring)."""
+
+    def _best_shaped(self, q_start: np.ndarray, cands: list[GoalCandidate], scene: CollisionScene,
+                     straight_start: float | None, straight_end: float | None, contacts: list[str],
+                     skipped: list[str], group_wrists: bool = False) -> tuple[GoalCandidate, PathPlan] | None:
+        """Best-first search over (candidate, route): the collision-free shaped path of least design time.
+
+        Every candidate starts on the direct route (the default straight parts, the transfer at least
+        ``clear_height`` high in its middle). When its path collides, the route is changed where the contact
+        was: near the start (the first ``ROUTE_END_SHARE`` of the path) the start's straight part gets longer,
+        near the goal the goal's, in between the transfer goes higher (``STRAIGHT_HEIGHTS``,
+        ``transfer_heights``); a candidate that has run out of changes is dropped. A (candidate, route) is
+        shaped (IK of its vertical parts, ruckig) only while the candidate's lower bound is below the least
+        design time shaped but not yet checked (it could not be faster otherwise); shaped ones are
+        collision-checked in order of design time. So no candidate is given up for a slower one, yet
+        usually one or two are shaped and only the winner is timed by TOPP-RA.
+
+        Shortcuts: a contact inside the start's own vertical part rules out that start height for every
+        candidate; with ``group_wrists`` (a place), the wrist turns of one slot and branch are a family that
+        shares one shape's verdict per route; a changed route is first probed where its parent collided; a
+        goal not checked yet is checked only when it is about to be shaped (a colliding goal is never shaped,
+        and the entries it leaves in the queue until then change no other candidate's turn).
+        The search gives up after ``SHAPED_CHECKS`` collision checks or ``SHAPED_SHAPES`` shapes.
+        """
+        starts: dict[float, VerticalPart] = {}  # the start's vertical part per height, shared by candidates
+        seq = itertools.count()
+        first = Route(straight_start, straight_end, self.options.clear_height)
+        waiting = [(c.lb, next(seq), i, first) for i, c in enumerate(cands)]  # (lower bound, tie, cand, route)
+        heapq.heapify(waiting)
+        seen: set[tuple[int, Route]] = set()
+        shaped: list[tuple[float, float, int, int, Route, ShapedPath]] = []  # (time, wrist turn, tie, cand, ..)
+        # a place's wrist turns of one slot and branch are one family (see the rules below); a grasp's yaws are
+        # not: their wrist turns decide the move's time and where the fingers go beside the cube
+        families = ([tuple(row) for row in np.round(np.array([np.delete(c.q_goal, self._yj) for c in cands]), 6).tolist()]
+                    if group_wrists and cands else [(float(i),) for i in range(len(cands))])
+        collided: dict[tuple[tuple[float, ...], Route], tuple[float, float]] = {}  # family -> (where, design time)
+        pending: dict[tuple[tuple[float, ...], Route], float] = {}  # design time of a family's first shape
+        hints: dict[tuple[int, Route], float] = {}  # where (fraction of the path) the route it changes collided
+        checks = shapes = 0
+        bad_starts: set[float | None] = set()  # start heights whose own vertical part collides (for every goal)
+        while (waiting or shaped) and checks < K.SHAPED_CHECKS and shapes < K.SHAPED_SHAPES:
+            if waiting and (not shaped or waiting[0][0] < shaped[0][0]):
+                key, _t, i, route = heapq.heappop(waiting)
+                if route.start in bad_starts:
+                    continue
+                family = (families[i], route)
+                if family in collided:  # a sibling collided on this route: go on to its changed routes
+                    where, dur = collided[family]
+                    self._push_successors(i, route, where, max(dur, key), waiting, seen, seq, hints)
+                    continue
+                if family in pending and pending[family] > key:  # a sibling is shaped and not yet checked: its
+                    # time is this one's too when the wrist does not limit the move, so wait for its verdict
+                    heapq.heappush(waiting, (pending[family], next(seq), i, route))
+                    continue
+                if not self._goal_free(cands[i], scene):  # (checked only now: see the docstring)
+                    continue
+                shapes += 1
+                try:
+                    path = self._shape(q_start, cands[i], route, starts)
+                except (PlanningError, UnreachableError) as exc:
+                    skipped.append(f"{route.name}: {exc}")
+                    continue
+                pending.setdefault(family, round(path.duration, 6))
+                # equal times (a wrist turn that does not limit the move): the least turn, not rounding noise
+                heapq.heappush(shaped, (round(path.duration, 6), _wrist_turn(cands[i], q_start, self._yj), next(seq), i,
+                                        route, path))
+                continue
+            _dur, _sq, _t, i, route, path = heapq.heappop(shaped)
+            if route.start in bad_starts:
+                continue
+            family = (families[i], route)
+            if family in collided:  # a sibling (same slot and branch, another wrist turn) collided on this route:
+                where, dur = collided[family]  # it very likely does too; go on to its changed routes
+                self._push_successors(i, route, where, max(dur, path.duration), waiting, seen, seq, hints)
+                continue
+            checks += 1
+            h = hints.get((i, route))
+            probe = [] if h is None else [path.length * (h + d) for d in K.HINT_OFFSETS]
+            check = scene.check_path(path, path.length, hints=probe)
+            if not check.free:
+                contacts.append(f"{route.name}: {check.contact}")
+                if path.start is not None and check.s <= path.start.duration:
+                    bad_starts.add(route.start)  # the start's vertical part is the same for every candidate
+                collided[family] = (check.s / path.length, path.duration)
+                self._push_successors(i, route, check.s / path.length, path.duration, waiting, seen, seq, hints)
+                continue
+            try:
+                self._check_vertical_shaped(path)
+            except PlanningError as exc:
+                skipped.append(f"{route.name}: {exc}")
+                continue
+            timing: Timing = "toppra"
+            try:
+                traj = time_geometric_path(path, self.vmax, self._amax_plan, self.rate_hz)
+            except PlanningError as exc:  # the design is a timing too: use it, checked like TOPP-RA's
+                logger.debug("TOPP-RA failed on a shaped path (%s); timed by its design", exc)
+                traj = path.design_trajectory(self.rate_hz)
+                report = check_limits(traj, self.vmax, self._amax_plan)
+                if not report.ok:
+                    skipped.append(f"{route.name}: design timing off the limits ({report})")
+                    continue
+                timing = "design"
+            return cands[i], PathPlan(path.key_configurations(), (), path, traj, route.name, timing)
+        return None
+
+    def _push_successors(self, i: int, route: Route, where: float, duration: float,
+                         waiting: list[tuple[float, int, int, Route]], seen: set[tuple[int, Route]],
+                         seq: itertools.count, hints: dict[tuple[int, Route], float]) -> None:
+        """Queue candidate ``i`` on the routes that change ``route`` where it collided (``where``: fraction of
+        the path), each with that fraction as a hint to probe first (a changed route often collides where
+        the one it changes did). A changed route is rarely faster than the one it changes, so it is ranked
+        by that one's ``duration``."""
+        part = "start" if where < K.ROUTE_END_SHARE else "end" if where > 1 - K.ROUTE_END_SHARE else "middle"
+        for nxt in route.successors(part, self.options.transfer_heights):
+            hints.setdefault((i, nxt), where)
+            if (i, nxt) not in seen:
+                seen.add((i, nxt))
+                heapq.heappush(waiting, (duration, next(seq), i, nxt))
+
+    def _shape(self, q_start: np.ndarray, cand: GoalCandidate, route: Route, starts: dict[float, VerticalPart]
+               ) -> ShapedPath:
+        """The shaped path (see :mod:`wsort.motion.shaping`) from ``q_start`` to ``cand`` on ``route``: its
+        vertical parts, a ruckig transfer between their tops, raised through a via state (at the route's
+        fraction of the transfer's time) where the tool would be lower than the route's transfer height."""
+        start = end = None
+        via_z = route.transfer_z
+        if route.start is not None:
+            hs = round(route.start, 6)
+            if hs not in starts:
+                starts[hs] = self._vertical(q_start, hs)
+            start = starts[hs]
+        if route.end is not None:
+            end = self._vertical(cand.q_goal, round(route.end, 6))
+        zero = np.zeros_like(q_start)
+        p0, v0, a0 = (start.q_top, start.qd_top, start.qdd_top) if start is not None else (q_start, zero, zero)
+        p1, v1, a1 = (end.q_top, -end.qd_top, end.qdd_top) if end is not None else (cand.q_goal, zero, zero)
+        jerk = self._jerk_plan
+        seg = ruckig_segment(p0, v0, p1, v1, self.vmax, self._amax_plan, jerk, a0, a1)
+        q_via, qd_via = seg.state_at(seg.duration * route.via_at)
+        T = self.kin.T_tool_to_base(q_via)
+        if T[2, 3] >= via_z:
+            return ShapedPath([seg], start, end)
+        T[2, 3] = via_z  # the same state, with the tool raised (the joints keep their velocities there)
+        sol = self.kin.solve(T, q_via)
+        if sol is None:
+            raise PlanningError(f"no IK for the transfer's via point at {via_z:.3f} m")
+        return ShapedPath([ruckig_segment(p0, v0, sol.q, qd_via, self.vmax, self._amax_plan, jerk, a0, None),
+                           ruckig_segment(sol.q, qd_via, p1, v1, self.vmax, self._amax_plan, jerk, None, a1)], start, end)
+
+    def _vertical(self, q_stop: np.ndarray, height: float) -> VerticalPart:
+        """The straight vertical part of ``height`` [m] above the stop ``q_stop`` (IK at its middle and top)."""
+        q_mid, q_top = self._above_cached(q_stop, height / 2), self._above_cached(q_stop, height)
+        return vertical_part(q_stop, q_mid, q_top, height, self.vmax, self._amax_plan)
+
+    def _check_vertical_shaped(self, path: ShapedPath) -> None:
+        """Every point of each vertical part lies within VERTICAL_TOL of the vertical line through its stop
+        (``VERTICAL_CHECK_POINTS`` per part, the stop first; the path and FK evaluated at all of them at once)."""
+        intervals = path.vertical_intervals
+        if not intervals:
+            return
+        n = K.VERTICAL_CHECK_POINTS
+        ps = self.kin.tool_positions(path(np.concatenate([np.linspace(a, b, n) for a, b in intervals])))
+        for part in ps.reshape(len(intervals), n, 3):
+            p_stop = part[0]
+            for p in part[1:]:
+                dev = math.hypot(p[0] - p_stop[0], p[1] - p_stop[1])
+                if dev > K.VERTICAL_TOL:
+                    raise PlanningError(f"vertical part deviates {dev * 1e3:.2f} mm from its line at "
+                                        f"{(p[2] - p_stop[2]) * 1e3:.1f} mm above the stop")
+
+def _wrist_turn(cand: GoalCandidate, q_start: np.ndarray, yaw_joint: int) -> float:
+    """|yaw joint turn| [rad] of a candidate from the start: among equally fast moves the least turn wins."""
+    return abs(wrap_angle(float(cand.q_goal[yaw_joint] - q_start[yaw_joint])))
