@@ -51,7 +51,10 @@ CARRIED_SHRINK = 0.001  # [m] the carried cube is shrunk by this per side (it re
 RELEASE_CLEARANCE = 0.002  # [m] cube bottom above the pad top at the release
 LIFT_STRAIGHT = 0.003  # [m] straight vertical lift of a gripped cube: it leaves the table before moving sideways
 RELEASE_STRAIGHT = 0.003  # [m] straight vertical descent of a carried cube onto a pad
-RETREAT_STRAIGHT = 0.008  # [m] straight vertical retreat of open fingers from a released cube
+RETREAT_STRAIGHT = 0.004  # [m] straight vertical retreat of open fingers from a released cube (the fingers stand 1 cm
+# off its faces and the check keeps 3 mm to it; 8 mm until 2026-12-19: 4 mm is 1 % faster over 116 runs of four robots,
+# with no contact and no acceleration over 1.05x in any joint log; shortening the 12 mm descent onto a cube instead
+# made a finger touch it in 8 of 53 runs)
 STRAIGHT_HEIGHTS = (0.005, 0.008, 0.012, 0.016, 0.02, 0.03, 0.05)  # [m] longer straight vertical parts tried in turn on a collision
 VIA_AT = 0.5  # where in a shaped transfer (fraction of its time) the tool is raised to the transfer height
 VIA_SHIFT = 0.1  # step by which a contact near an end moves the via toward that end
