@@ -11,7 +11,7 @@ Each replay's worst cube displacement from where the run left it [mm], its task 
 physics steps, and whether every cube ended on its pad, as one table. Exit code 1 when any replay
 failed to sort a cube or a command failed.
 
-Run:  .venv/bin/python scripts/replay_eval.py [--random 10] [--dir DIR] [SCENARIO:SEED ...]
+Run:  .venv/bin/python scripts/replay_eval.py [--random 10] [--planner stop-and-go] [--dir DIR] [SCENARIO:SEED ...]
 """
 
 from __future__ import annotations
@@ -40,12 +40,12 @@ def _row(label: str, replay_yaml: Path) -> tuple[str, float, int, bool]:
     return label, float(r["worst_displacement_mm"]), steps, bool(r["success"])
 
 
-def evaluate(runs: list[tuple[str, int]], root: Path) -> list[tuple[str, str, float, int, bool]]:
+def evaluate(runs: list[tuple[str, int]], root: Path, planner: str = "wsort") -> list[tuple[str, str, float, int, bool]]:
     rows = []
     for scenario, seed in runs:
         d = root / f"{scenario}-{seed}"
         d.mkdir(parents=True, exist_ok=True)
-        _wsort("sort", "--scenario", scenario, "--seed", str(seed), "--out", str(d / "results.yaml"),
+        _wsort("sort", "--scenario", scenario, "--seed", str(seed), "--planner", planner, "--out", str(d / "results.yaml"),
                "--log", str(d / "joints.csv"), "--trajectory-out", str(d / "run.yaml"), "--bag", str(d / "run_bag"))
         _wsort("replay", str(d / "run.yaml"), "--out", str(d / "replay.yaml"))
         _wsort("replay", str(d / "run_bag"), "--out", str(d / "replay_bag.yaml"))
@@ -64,16 +64,17 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("runs", nargs="*", help="SCENARIO:SEED (default: ABC, BCD, E and the random seeds)")
     ap.add_argument("--random", type=int, default=10, metavar="N", help="random seeds 0..N-1 (default 10)")
+    ap.add_argument("--planner", default="wsort", help="the planner of the runs (e.g. stop-and-go)")
     ap.add_argument("--dir", type=Path, default=None, help="keep every file here (default: a temporary folder)")
     a = ap.parse_args()
     runs = ([(r.split(":")[0], int(r.split(":")[1]) if ":" in r else 0) for r in a.runs] if a.runs
             else [("ABC", 0), ("BCD", 0), ("E", 0)] + [("random", s) for s in range(a.random)])
     try:
         if a.dir is not None:
-            rows = evaluate(runs, a.dir)
+            rows = evaluate(runs, a.dir, a.planner)
         else:
             with tempfile.TemporaryDirectory() as tmp:
-                rows = evaluate(runs, Path(tmp))
+                rows = evaluate(runs, Path(tmp), a.planner)
     except RuntimeError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 1
