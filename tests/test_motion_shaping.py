@@ -13,7 +13,7 @@ from ruckig import Trajectory as RuckigTrajectory
 from wsort.config import load_cell
 from wsort.errors import PlanningError
 from wsort.motion.limits import check_limits
-from wsort.motion.planner import MotionPlanner
+from wsort.motion.planner import MotionPlanner, PlannerOptions
 from wsort.motion.shaping import ShapedPath, ruckig_segment, vertical_part
 from wsort.motion.timing import time_geometric_path
 
@@ -142,8 +142,10 @@ def test_gridpoints_are_linspaces_between_the_merged_knots(planner: MotionPlanne
         ref.append(np.linspace(a, b, k + 1)[1:])
     assert np.array_equal(g, np.concatenate(ref))
 
-def test_place_lifts_and_descends_straight_with_the_waist_still(planner: MotionPlanner) -> None:
-    """Measured on the timed samples: the lowest 3 mm at both ends stay on the vertical line (1 mm)."""
+def test_place_lifts_and_descends_straight_with_the_waist_still() -> None:
+    """Measured on the timed samples: the lowest 3 mm at both ends stay on the vertical line (1 mm), with the
+    straight parts vertical only (``straight_lean=0``)."""
+    planner = MotionPlanner(load_cell(), PlannerOptions(straight_lean=0.0))
     _q, place = _place_from(planner, "C")
     traj = place.trajectory
     kin = planner.kin
@@ -175,3 +177,46 @@ def test_a_contact_changes_the_route_where_it_was() -> None:
     assert [x.via_at for x in free_end.successors("end", (0.08,))] == [0.6]
     last = Route(0.003, 0.003, 0.12, changes=K.ROUTE_CHANGES)
     assert last.successors("middle", (0.08, 0.12)) == []
+
+
+def test_leaning_straight_parts_lie_on_their_line_toward_the_other_end(planner: MotionPlanner) -> None:
+    """Picks from a release near the table: when the search chose the leaning variant, every timed sample of
+    the retreat lies within 1 mm of the line through its stop that leans ``straight_lean`` toward the goal
+    (half the lean at least), and the descent onto the cube stays on the vertical line (it never leans)."""
+    from wsort.motion.constants import VERTICAL_TOL
+
+    kin, lean = planner.kin, planner.options.straight_lean
+    leaned = 0
+    for a, b in (("A", "C"), ("B", "D"), ("C", "E"), ("D", "A"), ("E", "B")):
+        _q, place = _place_from(planner, a)
+        bx, by = planner.cell.points[b]
+        released = (place.tool_target[0], place.tool_target[1], place.tool_target[3])
+        pick = planner.plan_pick(place.trajectory.end, bx, by, 0.0, released=released)
+        q = pick.trajectory.q
+        p_goal = kin.T_tool_to_base(q[-1])[:3, 3]
+        for samples, h, leans in ((q, planner.options.retreat_straight, "leaning" in pick.route),
+                                  (q[::-1], planner.options.approach_straight, False)):
+            ps = kin.tool_positions(samples)
+            up = ps[:, 2] - ps[0, 2]
+            part = ps[: int(np.argmax(up > h - 1e-6))]  # the stop up to the part's top
+            assert len(part) >= 3
+            side = part[-1, :2] - part[0, :2]
+            slope = float(np.linalg.norm(side)) / (part[-1, 2] - part[0, 2])
+            if not leans:
+                assert max(np.linalg.norm(p[:2] - part[0, :2]) for p in part) <= VERTICAL_TOL
+                continue
+            leaned += 1
+            assert 0.5 * lean <= slope <= lean + 0.1
+            direction = side / np.linalg.norm(side)
+            for p in part[1:]:  # on the line through the stop along side / rise
+                off = p[:2] - part[0, :2] - direction * slope * (p[2] - part[0, 2])
+                assert np.linalg.norm(off) <= VERTICAL_TOL
+            assert float(direction @ (p_goal[:2] - part[0, :2])) > 0.0  # toward the goal (within 90 deg)
+    assert leaned >= 1
+
+
+def test_no_lean_means_no_leaning_route() -> None:
+    planner = MotionPlanner(load_cell(), PlannerOptions(straight_lean=0.0))
+    for point in "ABCDE":
+        _q, place = _place_from(planner, point)
+        assert "leaning" not in place.route

@@ -37,7 +37,7 @@ class GoalSearch:
     rate_hz: float
     _pieces: int
     _rng: np.random.Generator
-    _above_memo: dict[tuple[tuple[float, ...], float], np.ndarray]
+    _above_memo: dict[tuple[tuple[float, ...], float, float, float], np.ndarray]
     _grasp_yaw_count: int | None
     _grasp_yaw_period: float | None
 
@@ -168,9 +168,12 @@ class GoalSearch:
                 return sol.q
         return self.kin.ik(T, q_near, target=what)
 
-    def _above(self, q: np.ndarray, height: float) -> np.ndarray:
-        """The configuration with the tool ``height`` [m] straight above its pose at ``q`` (seeded by q)."""
+    def _above(self, q: np.ndarray, height: float, lean: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
+        """The configuration with the tool ``height`` [m] above its pose at ``q`` (seeded by q), moved
+        ``lean`` x ``height`` sideways (x, y [m/m]; default: straight above)."""
         T = self.kin.T_tool_to_base(q)
+        T[0, 3] += lean[0] * height
+        T[1, 3] += lean[1] * height
         T[2, 3] += height
         sol = self.kin.solve(T, q)
         if sol is None:
@@ -178,15 +181,15 @@ class GoalSearch:
             return sol_q
         return sol.q
 
-    def _above_cached(self, q: np.ndarray, height: float) -> np.ndarray:
+    def _above_cached(self, q: np.ndarray, height: float, lean: tuple[float, float] = (0.0, 0.0)) -> np.ndarray:
         """:meth:`_above`, remembered. The yaw joint turns the tool about its vertical approach axis, so
         configurations differing only in it share one IK solve: the cache is keyed by the other joints and
         the result carries the yaw joint's offset."""
         yj = self._yj
-        key = (tuple(np.round(np.delete(q, yj), 10).tolist()), round(height, 6))
+        key = (tuple(np.round(np.delete(q, yj), 10).tolist()), round(height, 6), round(lean[0], 6), round(lean[1], 6))
         hit = self._above_memo.get(key)
         if hit is None:
-            hit = self._above(q, height).copy()
+            hit = self._above(q, height, lean).copy()
             hit[yj] -= q[yj]  # stored relative to the yaw joint of the stop
             if len(self._above_memo) >= K.ABOVE_CACHE_SIZE:
                 self._above_memo.pop(next(iter(self._above_memo)))

@@ -44,6 +44,8 @@ class PlannerOptions:
         transfer_heights: Tool heights [m] of the up-over-down detours, tried in turn.
         candidates_timed: Grasp / place candidates fully timed per attempt.
         rrt: Whether to fall back to RRT-Connect when every detour collides.
+        straight_lean: How far a pick's or a place's straight parts lean from the vertical toward where the arm
+            comes from or goes [m per m of height] (0: vertical; push and free moves are always vertical).
     """
 
     velocity_scale: float = 1.0
@@ -61,6 +63,7 @@ class PlannerOptions:
     transfer_heights: tuple[float, ...] = K.TRANSFER_HEIGHTS
     candidates_timed: int = K.CANDIDATES_TIMED
     rrt: bool = True
+    straight_lean: float = K.STRAIGHT_SLANT
 
 
 @dataclass(frozen=True)

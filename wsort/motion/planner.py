@@ -94,7 +94,7 @@ class MotionPlanner(ShapedSearch):
         self._grasp_yaw_count = None if period is None else max(1, round(2 * math.pi / period))
         self._grasp_yaw_period = period
         self._rng = np.random.default_rng(K.RRT_SEED)
-        self._above_memo: dict[tuple[tuple[float, ...], float], np.ndarray] = {}  # see _above_cached
+        self._above_memo: dict[tuple[tuple[float, ...], float, float, float], np.ndarray] = {}  # see _above_cached
         # IK waypoints per vertical part: the baseline stops only at the key waypoints
         self._pieces = 1 if o.stop_at_waypoints else K.VERTICAL_PIECES
 
@@ -165,7 +165,8 @@ class MotionPlanner(ShapedSearch):
         cands = self._grasp_candidates(q_start, x, y, self.z_grasp, yaw, f"grasp of cube at ({x:.3f}, {y:.3f}) m")
         move = self._plan_best(name, q_start, cands, scene, x, y, self.z_grasp,
                                straight_end=self.options.approach_straight,
-                               straight_start=self.options.retreat_straight if self._near_table(q_start) else None)
+                               straight_start=self.options.retreat_straight if self._near_table(q_start) else None,
+                               lean=(True, False))  # (the descent onto the cube stays vertical: see STRAIGHT_SLANT)
         return self._finish(move, t0, "grip")
 
     def plan_place(self, q_start: np.ndarray, pad_color: str, obstacles: Sequence[Obstacle] | None = None,
@@ -240,7 +241,7 @@ class MotionPlanner(ShapedSearch):
             move = self._plan_best(f"place on {pad_color}", q_start, cands, scene, None, None, self.z_release,
                                    straight_end=self.options.release_straight,
                                    straight_start=self.options.lift_straight if lift is not None else None,
-                                   group_wrists=True)
+                                   group_wrists=True, lean=(True, True))
         finally:
             self._amax_plan, self._jerk_plan = self.amax, math.inf
         return self._finish(move, t0, "release")
@@ -351,8 +352,10 @@ class MotionPlanner(ShapedSearch):
 
     def _plan_best(self, name: str, q_start: np.ndarray, cands: list[GoalCandidate], scene: CollisionScene,
                    x: float | None, y: float | None, z: float, straight_end: float | None,
-                   straight_start: float | None, group_wrists: bool = False) -> Move:
-        """The fastest collision-free move to one of ``cands`` (ranked by lower bound).
+                   straight_start: float | None, group_wrists: bool = False,
+                   lean: tuple[bool, bool] = (False, False)) -> Move:
+        """The fastest collision-free move to one of ``cands`` (ranked by lower bound); ``lean``: whether the
+        shaped paths' straight part at the start, at the goal, may lean by ``straight_lean``.
 
         The shaped search first; when it finds nothing within ``SHAPED_CHECKS``, the blended polyline routes
         (longer straight parts, up-over-down detours) and RRT-Connect (:meth:`_plan_best_blended`).
@@ -361,7 +364,7 @@ class MotionPlanner(ShapedSearch):
         skipped: list[str] = []
         if not self.options.stop_at_waypoints:
             found = self._best_shaped(q_start, cands, scene, straight_start, straight_end, contacts, skipped,
-                                      group_wrists)
+                                      group_wrists, self.options.straight_lean if any(lean) else 0.0, lean)
             if found is not None:
                 cand, plan = found
                 return self._move(name, q_start, cand, plan, len(cands))

@@ -6,7 +6,9 @@ A part of :class:`~wsort.motion.planner.MotionPlanner` (its third layer, over
 could still beat the best design time found, and checked for collisions in order of design time. A path
 that collides is re-shaped where the contact was: a longer straight part at that end
 (``STRAIGHT_HEIGHTS``), the via state moved toward it, or a higher transfer (``TRANSFER_HEIGHTS``). Only
-the winner is timed by TOPP-RA.
+the winner is timed by TOPP-RA. A pick's and a place's routes come in two variants, their straight parts
+vertical or leaning (``straight_lean``, :data:`~wsort.motion.constants.STRAIGHT_SLANT`) toward the other end
+of the move, a cone from the stop in which the waist already turns; the faster free design wins.
 """
 
 from __future__ import annotations
@@ -37,20 +39,23 @@ logger = logging.getLogger("wsort.motion.planner")
 class Route:
     """How a shaped move gets past obstacles: its straight vertical parts [m] (``None``: that end is not a
     stop near the table), the least tool height [m] of its transfer's via state and where in the transfer
-    (fraction of its time) that via state is."""
+    (fraction of its time) that via state is, and how far its straight parts lean toward the other end of
+    the move [m per m of height] (0: vertical)."""
 
     start: float | None
     end: float | None
     transfer_z: float
     via_at: float = K.VIA_AT
     changes: int = 0
+    lean: float = 0.0
 
     @property
     def name(self) -> str:
+        leaning = f", leaning {self.lean:.2f}" if self.lean else ""
         if self.changes == 0:
-            return "direct"
+            return "direct" + leaning
         parts = [f"{k} {h * 1e3:.0f} mm" for k, h in (("start", self.start), ("end", self.end)) if h is not None]
-        return f"straight {', '.join(parts)}, over {self.transfer_z:.2f} m at {self.via_at:.2f}"
+        return f"straight {', '.join(parts)}, over {self.transfer_z:.2f} m at {self.via_at:.2f}{leaning}"
 
     def successors(self, where: str, transfer_heights: Sequence[float]) -> list[Route]:
         """The routes to try after a contact ``where`` ("start", "end", "middle") on this one: near an end,
@@ -81,7 +86,8 @@ class ShapedSearch(PolylineRoutes):
 
     def _best_shaped(self, q_start: np.ndarray, cands: list[GoalCandidate], scene: CollisionScene,
                      straight_start: float | None, straight_end: float | None, contacts: list[str],
-                     skipped: list[str], group_wrists: bool = False) -> tuple[GoalCandidate, PathPlan] | None:
+                     skipped: list[str], group_wrists: bool = False, lean: float = 0.0,
+                     lean_ends: tuple[bool, bool] = (True, True)) -> tuple[GoalCandidate, PathPlan] | None:
         """Best-first search over (candidate, route): the collision-free shaped path of least design time.
 
         Every candidate starts on the direct route (the default straight parts, the transfer at least
@@ -99,12 +105,16 @@ class ShapedSearch(PolylineRoutes):
         shares one shape's verdict per route; a changed route is first probed where its parent collided; a
         goal not checked yet is checked only when it is about to be shaped (a colliding goal is never shaped,
         and the entries it leaves in the queue until then change no other candidate's turn).
-        The search gives up after ``SHAPED_CHECKS`` collision checks or ``SHAPED_SHAPES`` shapes.
+        The search gives up after ``SHAPED_CHECKS`` collision checks or ``SHAPED_SHAPES`` shapes. ``lean``
+        [m/m]: how far the straight parts lean toward the other end of the move in the leaning variant of each
+        route (:meth:`_lean`; 0: vertical only), at the start and at the goal as ``lean_ends`` says.
         """
-        starts: dict[float, VerticalPart] = {}  # the start's vertical part per height, shared by candidates
+        starts: dict[tuple[float, ...], VerticalPart] = {}  # the start's part per height and lean, shared by candidates
         seq = itertools.count()
-        first = Route(straight_start, straight_end, self.options.clear_height)
-        waiting = [(c.lb, next(seq), i, first) for i, c in enumerate(cands)]  # (lower bound, tie, cand, route)
+        firsts = [Route(straight_start, straight_end, self.options.clear_height, lean=x)
+                  for x in ((0.0, lean) if lean > 0 else (0.0,))]  # vertical, and leaning: the faster design wins
+        waiting = [(c.lb, next(seq), i, first) for i, c in enumerate(cands) for first in firsts]  # (lower bound, tie,
+        # cand, route)
         heapq.heapify(waiting)
         seen: set[tuple[int, Route]] = set()
         shaped: list[tuple[float, float, int, int, Route, ShapedPath]] = []  # (time, wrist turn, tie, cand, ..)
@@ -116,11 +126,11 @@ class ShapedSearch(PolylineRoutes):
         pending: dict[tuple[tuple[float, ...], Route], float] = {}  # design time of a family's first shape
         hints: dict[tuple[int, Route], float] = {}  # where (fraction of the path) the route it changes collided
         checks = shapes = 0
-        bad_starts: set[float | None] = set()  # start heights whose own vertical part collides (for every goal)
+        bad_starts: set[tuple[float | None, float]] = set()  # (start height, lean) whose own start part collides (for every goal)
         while (waiting or shaped) and checks < K.SHAPED_CHECKS and shapes < K.SHAPED_SHAPES:
             if waiting and (not shaped or waiting[0][0] < shaped[0][0]):
                 key, _t, i, route = heapq.heappop(waiting)
-                if route.start in bad_starts:
+                if (route.start, route.lean) in bad_starts:
                     continue
                 family = (families[i], route)
                 if family in collided:  # a sibling collided on this route: go on to its changed routes
@@ -135,7 +145,7 @@ class ShapedSearch(PolylineRoutes):
                     continue
                 shapes += 1
                 try:
-                    path = self._shape(q_start, cands[i], route, starts)
+                    path = self._shape(q_start, cands[i], route, starts, lean_ends)
                 except (PlanningError, UnreachableError) as exc:
                     skipped.append(f"{route.name}: {exc}")
                     continue
@@ -145,7 +155,7 @@ class ShapedSearch(PolylineRoutes):
                                         route, path))
                 continue
             _dur, _sq, _t, i, route, path = heapq.heappop(shaped)
-            if route.start in bad_starts:
+            if (route.start, route.lean) in bad_starts:
                 continue
             family = (families[i], route)
             if family in collided:  # a sibling (same slot and branch, another wrist turn) collided on this route:
@@ -159,7 +169,7 @@ class ShapedSearch(PolylineRoutes):
             if not check.free:
                 contacts.append(f"{route.name}: {check.contact}")
                 if path.start is not None and check.s <= path.start.duration:
-                    bad_starts.add(route.start)  # the start's vertical part is the same for every candidate
+                    bad_starts.add((route.start, route.lean))  # the start's part is the same for every candidate
                 collided[family] = (check.s / path.length, path.duration)
                 self._push_successors(i, route, check.s / path.length, path.duration, waiting, seen, seq, hints)
                 continue
@@ -196,20 +206,24 @@ class ShapedSearch(PolylineRoutes):
                 seen.add((i, nxt))
                 heapq.heappush(waiting, (duration, next(seq), i, nxt))
 
-    def _shape(self, q_start: np.ndarray, cand: GoalCandidate, route: Route, starts: dict[float, VerticalPart]
+    def _shape(self, q_start: np.ndarray, cand: GoalCandidate, route: Route,
+               starts: dict[tuple[float, ...], VerticalPart], lean_ends: tuple[bool, bool] = (True, True)
                ) -> ShapedPath:
         """The shaped path (see :mod:`wsort.motion.shaping`) from ``q_start`` to ``cand`` on ``route``: its
-        vertical parts, a ruckig transfer between their tops, raised through a via state (at the route's
-        fraction of the transfer's time) where the tool would be lower than the route's transfer height."""
+        straight parts (leaning ``route.lean`` [m/m] toward the other end where ``lean_ends`` allows), a ruckig transfer between their tops,
+        raised through a via state (at the route's fraction of the transfer's time) where the tool would be
+        lower than the route's transfer height."""
         start = end = None
         via_z = route.transfer_z
         if route.start is not None:
             hs = round(route.start, 6)
-            if hs not in starts:
-                starts[hs] = self._vertical(q_start, hs)
-            start = starts[hs]
+            ls = self._lean(q_start, cand.q_goal, route.lean if lean_ends[0] else 0.0)
+            key = (hs, *ls)
+            if key not in starts:
+                starts[key] = self._vertical(q_start, hs, ls)
+            start = starts[key]
         if route.end is not None:
-            end = self._vertical(cand.q_goal, round(route.end, 6))
+            end = self._vertical(cand.q_goal, round(route.end, 6), self._lean(cand.q_goal, q_start, route.lean if lean_ends[1] else 0.0))
         zero = np.zeros_like(q_start)
         p0, v0, a0 = (start.q_top, start.qd_top, start.qdd_top) if start is not None else (q_start, zero, zero)
         p1, v1, a1 = (end.q_top, -end.qd_top, end.qdd_top) if end is not None else (cand.q_goal, zero, zero)
@@ -226,23 +240,46 @@ class ShapedSearch(PolylineRoutes):
         return ShapedPath([ruckig_segment(p0, v0, sol.q, qd_via, self.vmax, self._amax_plan, jerk, a0, None),
                            ruckig_segment(sol.q, qd_via, p1, v1, self.vmax, self._amax_plan, jerk, None, a1)], start, end)
 
-    def _vertical(self, q_stop: np.ndarray, height: float) -> VerticalPart:
-        """The straight vertical part of ``height`` [m] above the stop ``q_stop`` (IK at its middle and top)."""
-        q_mid, q_top = self._above_cached(q_stop, height / 2), self._above_cached(q_stop, height)
-        return vertical_part(q_stop, q_mid, q_top, height, self.vmax, self._amax_plan)
+    def _vertical(self, q_stop: np.ndarray, height: float, lean: tuple[float, float] = (0.0, 0.0)) -> VerticalPart:
+        """The straight part of ``height`` [m] above the stop ``q_stop``, leaning ``lean`` (x, y [m/m]; default
+        vertical), through IK at its middle and top."""
+        q_mid, q_top = self._above_cached(q_stop, height / 2, lean), self._above_cached(q_stop, height, lean)
+        return vertical_part(q_stop, q_mid, q_top, height, self.vmax, self._amax_plan, lean)
+
+    def _lean(self, q_stop: np.ndarray, q_other: np.ndarray, lean: float) -> tuple[float, float]:
+        """The lean (x, y [m/m]) of a straight part at ``q_stop``: ``lean`` toward the horizontal direction in
+        which the tool would start to move on the joint-space line to ``q_other`` (the yaw joint left out: it
+        turns the tool about its approach axis), rounded to 1e-3; none for a move without one."""
+        if lean <= 0.0:
+            return (0.0, 0.0)
+        dq = np.asarray(q_other, dtype=float) - q_stop
+        dq[self._yj] = 0.0
+        big = float(np.max(np.abs(dq)))
+        if big < 1e-6:
+            return (0.0, 0.0)
+        p0, p1 = self.kin.tool_positions(np.stack([q_stop, q_stop + dq * (1e-4 / big)]))
+        d = p1[:2] - p0[:2]
+        n = float(np.hypot(d[0], d[1]))
+        if n < 1e-9:
+            return (0.0, 0.0)
+        return (round(lean * float(d[0]) / n, 3), round(lean * float(d[1]) / n, 3))
 
     def _check_vertical_shaped(self, path: ShapedPath) -> None:
-        """Every point of each vertical part lies within VERTICAL_TOL of the vertical line through its stop
-        (``VERTICAL_CHECK_POINTS`` per part, the stop first; the path and FK evaluated at all of them at once)."""
+        """Every point of each straight part lies within VERTICAL_TOL of its line through its stop (vertical, or
+        leaning by its ``lean``; ``VERTICAL_CHECK_POINTS`` per part, the stop first; the path and FK evaluated at
+        all of them at once)."""
         intervals = path.vertical_intervals
         if not intervals:
             return
         n = K.VERTICAL_CHECK_POINTS
         ps = self.kin.tool_positions(path(np.concatenate([np.linspace(a, b, n) for a, b in intervals])))
-        for part in ps.reshape(len(intervals), n, 3):
+        parts = [p for p in (path.start, path.end) if p is not None]  # in the order of vertical_intervals
+        for part, vp in zip(ps.reshape(len(intervals), n, 3), parts, strict=True):
             p_stop = part[0]
+            lx, ly = vp.lean
             for p in part[1:]:
-                dev = math.hypot(p[0] - p_stop[0], p[1] - p_stop[1])
+                up = p[2] - p_stop[2]  # on its line the tool is lean x up sideways from the stop
+                dev = math.hypot(p[0] - p_stop[0] - lx * up, p[1] - p_stop[1] - ly * up)
                 if dev > K.VERTICAL_TOL:
                     raise PlanningError(f"vertical part deviates {dev * 1e3:.2f} mm from its line at "
                                         f"{(p[2] - p_stop[2]) * 1e3:.1f} mm above the stop")

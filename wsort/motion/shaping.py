@@ -55,6 +55,7 @@ class VerticalPart:
     c: np.ndarray
     height: float
     accel: float
+    lean: tuple[float, float] = (0.0, 0.0)  # horizontal offset of the line per metre of height [m/m] (0: vertical)
 
     @property
     def duration(self) -> float:
@@ -97,7 +98,7 @@ class VerticalPart:
 
 
 def vertical_part(q_stop: np.ndarray, q_mid: np.ndarray, q_top: np.ndarray, height: float,
-                  vmax: np.ndarray, amax: np.ndarray) -> VerticalPart:
+                  vmax: np.ndarray, amax: np.ndarray, lean: tuple[float, float] = (0.0, 0.0)) -> VerticalPart:
     """The vertical part through ``q_stop`` (z = 0), ``q_mid`` (z = h/2) and ``q_top`` (z = h), timed at
     the largest constant vertical acceleration within the joint limits.
 
@@ -120,7 +121,7 @@ def vertical_part(q_stop: np.ndarray, q_mid: np.ndarray, q_top: np.ndarray, heig
     vel_moving = vel_need > 1e-12
     if np.any(vel_moving):  # top speed sqrt(2 a h) within every joint's velocity limit
         a = min(a, float(np.min((vmax[vel_moving] / vel_need[vel_moving]) ** 2)) / (2.0 * h))
-    return VerticalPart(q0, b, c, h, a)
+    return VerticalPart(q0, b, c, h, a, lean)
 
 
 _Tables = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]  # knots, starts, P, V, A, J
