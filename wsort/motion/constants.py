@@ -58,10 +58,10 @@ RETREAT_STRAIGHT = 0.004  # [m] straight vertical retreat of open fingers from a
 STRAIGHT_HEIGHTS = (0.005, 0.008, 0.012, 0.016, 0.02, 0.03, 0.05)  # [m] longer straight vertical parts tried in turn on a collision
 STRAIGHT_SLANT = 0.25  # [m per m] the lean of the leaning variant of a move's straight parts: toward where the arm
 # comes from or goes, a cone from the stop, so the waist turns while the tool is still near the table. The shaped
-# search tries both, vertical and leaning, and keeps the faster collision-free design. It leans a place's lift and
-# descent (a gripped cube) and a pick's retreat from a released cube, never the descent onto a cube to grasp: there
-# the Panda's fingers (6 mm off the faces) touched the cube in 1 of 63 runs, and a 6 mm vertical descent instead of
-# 12 mm made the wx250s's touch it in 8 of 53, though the collision check passed both
+# search's winner is shaped again leaning, and the leaning design is kept when it is faster and free. It leans a
+# place's lift and descent (a gripped cube) and a pick's retreat from a released cube, never the descent onto a cube
+# to grasp: there the Panda's fingers (6 mm off the faces) touched the cube in 1 of 63 runs, and a 6 mm vertical
+# descent instead of 12 mm made the wx250s's touch it in 8 of 53, though the collision check passed both
 VIA_AT = 0.5  # where in a shaped transfer (fraction of its time) the tool is raised to the transfer height
 VIA_SHIFT = 0.1  # step by which a contact near an end moves the via toward that end
 VIA_RANGE = (0.2, 0.8)  # fractions the via may move to

@@ -6,9 +6,9 @@ A part of :class:`~wsort.motion.planner.MotionPlanner` (its third layer, over
 could still beat the best design time found, and checked for collisions in order of design time. A path
 that collides is re-shaped where the contact was: a longer straight part at that end
 (``STRAIGHT_HEIGHTS``), the via state moved toward it, or a higher transfer (``TRANSFER_HEIGHTS``). Only
-the winner is timed by TOPP-RA. A pick's and a place's routes come in two variants, their straight parts
-vertical or leaning (``straight_lean``, :data:`~wsort.motion.constants.STRAIGHT_SLANT`) toward the other end
-of the move, a cone from the stop in which the waist already turns; the faster free design wins.
+the winner is timed by TOPP-RA. The winner's route is also shaped with its straight parts leaning
+(``straight_lean``, :data:`~wsort.motion.constants.STRAIGHT_SLANT`) toward the other end of the move, a cone
+from the stop in which the waist already turns; the leaning design is kept when it is faster and free.
 """
 
 from __future__ import annotations
@@ -106,15 +106,15 @@ class ShapedSearch(PolylineRoutes):
         goal not checked yet is checked only when it is about to be shaped (a colliding goal is never shaped,
         and the entries it leaves in the queue until then change no other candidate's turn).
         The search gives up after ``SHAPED_CHECKS`` collision checks or ``SHAPED_SHAPES`` shapes. ``lean``
-        [m/m]: how far the straight parts lean toward the other end of the move in the leaning variant of each
-        route (:meth:`_lean`; 0: vertical only), at the start and at the goal as ``lean_ends`` says.
+        [m/m]: how far the straight parts lean toward the other end of the move in the leaning variant of the
+        winner (:meth:`_leaning`, :meth:`_lean`; 0: vertical only), at the start and at the goal as ``lean_ends``
+        says.
         """
         starts: dict[tuple[float, ...], VerticalPart] = {}  # the start's part per height and lean, shared by candidates
         seq = itertools.count()
-        firsts = [Route(straight_start, straight_end, self.options.clear_height, lean=x)
-                  for x in ((0.0, lean) if lean > 0 else (0.0,))]  # vertical, and leaning: the faster design wins
-        waiting = [(c.lb, next(seq), i, first) for i, c in enumerate(cands) for first in firsts]  # (lower bound, tie,
-        # cand, route)
+        leans = lean > 0 and ((straight_start is not None and lean_ends[0]) or (straight_end is not None and lean_ends[1]))
+        first = Route(straight_start, straight_end, self.options.clear_height)
+        waiting = [(c.lb, next(seq), i, first) for i, c in enumerate(cands)]  # (lower bound, tie, cand, route)
         heapq.heapify(waiting)
         seen: set[tuple[int, Route]] = set()
         shaped: list[tuple[float, float, int, int, Route, ShapedPath]] = []  # (time, wrist turn, tie, cand, ..)
@@ -178,6 +178,8 @@ class ShapedSearch(PolylineRoutes):
             except PlanningError as exc:
                 skipped.append(f"{route.name}: {exc}")
                 continue
+            if leans:  # the winner's route, its straight parts leaning: kept when its design is faster and free
+                route, path = self._leaning(q_start, cands[i], route, path, lean, lean_ends, scene, starts)
             timing: Timing = "toppra"
             try:
                 traj = time_geometric_path(path, self.vmax, self._amax_plan, self.rate_hz)
@@ -191,6 +193,24 @@ class ShapedSearch(PolylineRoutes):
                 timing = "design"
             return cands[i], PathPlan(path.key_configurations(), (), path, traj, route.name, timing)
         return None
+
+    def _leaning(self, q_start: np.ndarray, cand: GoalCandidate, route: Route, path: ShapedPath, lean: float,
+                 lean_ends: tuple[bool, bool], scene: CollisionScene, starts: dict[tuple[float, ...], VerticalPart]
+                 ) -> tuple[Route, ShapedPath]:
+        """The winning ``route`` and ``path``, or the same route with its straight parts leaning ``lean`` toward
+        the other end when that design is faster, collision-free and straight (one more shape and check)."""
+        leaning = dataclasses.replace(route, lean=lean)
+        try:
+            other = self._shape(q_start, cand, leaning, starts, lean_ends)
+        except (PlanningError, UnreachableError):
+            return route, path
+        if other.duration >= path.duration - 1e-6 or not scene.check_path(other, other.length).free:
+            return route, path
+        try:
+            self._check_vertical_shaped(other)
+        except PlanningError:
+            return route, path
+        return leaning, other
 
     def _push_successors(self, i: int, route: Route, where: float, duration: float,
                          waiting: list[tuple[float, int, int, Route]], seen: set[tuple[int, Route]],
