@@ -364,7 +364,7 @@ class MotionPlanner(ShapedSearch):
         skipped: list[str] = []
         if not self.options.stop_at_waypoints:
             found = self._best_shaped(q_start, cands, scene, straight_start, straight_end, contacts, skipped,
-                                      group_wrists, self.options.straight_lean if any(lean) else 0.0, lean)
+                                      group_wrists, lean)
             if found is not None:
                 cand, plan = found
                 return self._move(name, q_start, cand, plan, len(cands))

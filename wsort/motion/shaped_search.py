@@ -86,8 +86,8 @@ class ShapedSearch(PolylineRoutes):
 
     def _best_shaped(self, q_start: np.ndarray, cands: list[GoalCandidate], scene: CollisionScene,
                      straight_start: float | None, straight_end: float | None, contacts: list[str],
-                     skipped: list[str], group_wrists: bool = False, lean: float = 0.0,
-                     lean_ends: tuple[bool, bool] = (True, True)) -> tuple[GoalCandidate, PathPlan] | None:
+                     skipped: list[str], group_wrists: bool = False,
+                     lean_ends: tuple[bool, bool] = (False, False)) -> tuple[GoalCandidate, PathPlan] | None:
         """Best-first search over (candidate, route): the collision-free shaped path of least design time.
 
         Every candidate starts on the direct route (the default straight parts, the transfer at least
@@ -105,13 +105,13 @@ class ShapedSearch(PolylineRoutes):
         shares one shape's verdict per route; a changed route is first probed where its parent collided; a
         goal not checked yet is checked only when it is about to be shaped (a colliding goal is never shaped,
         and the entries it leaves in the queue until then change no other candidate's turn).
-        The search gives up after ``SHAPED_CHECKS`` collision checks or ``SHAPED_SHAPES`` shapes. ``lean``
-        [m/m]: how far the straight parts lean toward the other end of the move in the leaning variant of the
-        winner (:meth:`_leaning`, :meth:`_lean`; 0: vertical only), at the start and at the goal as ``lean_ends``
-        says.
+        The search gives up after ``SHAPED_CHECKS`` collision checks or ``SHAPED_SHAPES`` shapes.
+        ``lean_ends``: whether the winner's straight part at the start, at the goal, is also tried leaning by
+        ``straight_lean`` toward the other end of the move (:meth:`_leaning`, :meth:`_lean`).
         """
         starts: dict[tuple[float, ...], VerticalPart] = {}  # the start's part per height and lean, shared by candidates
         seq = itertools.count()
+        lean = self.options.straight_lean
         leans = lean > 0 and ((straight_start is not None and lean_ends[0]) or (straight_end is not None and lean_ends[1]))
         first = Route(straight_start, straight_end, self.options.clear_height)
         waiting = [(c.lb, next(seq), i, first) for i, c in enumerate(cands)]  # (lower bound, tie, cand, route)
@@ -145,7 +145,7 @@ class ShapedSearch(PolylineRoutes):
                     continue
                 shapes += 1
                 try:
-                    path = self._shape(q_start, cands[i], route, starts, lean_ends)
+                    path = self._shape(q_start, cands[i], route, starts)
                 except (PlanningError, UnreachableError) as exc:
                     skipped.append(f"{route.name}: {exc}")
                     continue
