@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import logging
 import math
-import uuid
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -42,11 +41,11 @@ import numpy as np
 
 from wsort.camera import Frame
 from wsort.cell.results import ExecutionResult, StepEvent, ToolReading
-from wsort.config.atomic_output import AtomicOutput
 from wsort.errors import InputError
 from wsort.motion.trajectory import Trajectory
 from wsort.sim._pybullet import p
 from wsort.sim.observer import RunObserver
+from wsort.sim.rrd import RrdFile
 from wsort.sim.world import SimWorld
 
 log = logging.getLogger(__name__)
@@ -125,7 +124,7 @@ class _CubeTruth:
     gone_t: float | None = None
 
 
-class RerunRecorder(RunObserver):
+class RerunRecorder(RrdFile, RunObserver):
     """Records a run to ``path`` (written atomically when the run ends).
 
     Args:
@@ -145,14 +144,9 @@ class RerunRecorder(RunObserver):
                  vision: Any = None) -> None:
         rr = import_rerun()
         self.rr = rr
-        self._out = AtomicOutput(path, "--rerun", (".rrd",))
-        self.path = self._out.path
         self.world = world
         self.vision = vision
-        self.rec = rr.RecordingStream("wsort", recording_id=str(uuid.uuid4()))
-        self.rec.save(str(self._out.tmp), default_blueprint=_blueprint())
-        self.rec.send_recording_name(title)
-        self._closed = False
+        self._open_rrd(rr, path, title, _blueprint())
         self._t_last = 0.0  # [s] the latest time anything was logged at
         self._every = max(1, round(world.cell.sim_rate_hz / POSE_RATE_HZ))
         self._T_base = world.cell.robot.T_base_to_cell()
@@ -471,8 +465,7 @@ class RerunRecorder(RunObserver):
         except BaseException:
             self.abort()
             raise
-        self._closed = True
-        self._out.commit()
+        self._commit()
 
     def fail(self, error: BaseException) -> None:
         """The run raised ``error``: keep the recording up to there (the most useful one to look at), with the
@@ -480,14 +473,5 @@ class RerunRecorder(RunObserver):
         t = max(self._t_last, self._steps_t[-1] if self._steps_t else 0.0)
         self.log_message("error", f"{type(error).__name__}: {error}", t, level="ERROR")
         self.finish()
-
-    def abort(self) -> None:
-        if not self._closed:
-            self._closed = True
-            try:
-                self.rec.disconnect()
-            finally:
-                self._out.abort()
-
 
 __all__ = ["INSTALL_HINT", "TIMELINE", "RerunRecorder", "import_rerun"]

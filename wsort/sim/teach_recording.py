@@ -9,30 +9,24 @@ the end). Written atomically like every output (``.rrd``); needs ``wsort[viz]``.
 
 from __future__ import annotations
 
-import uuid
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from wsort.config.atomic_output import AtomicOutput
 from wsort.sim.recording import TIMELINE, import_rerun
+from wsort.sim.rrd import RrdFile
 
 
-class TeachRecording:
+class TeachRecording(RrdFile):
     """Records a teaching session to ``path``; :meth:`frame` per scene-camera frame, then :meth:`finish`."""
 
     def __init__(self, path: str | Path, title: str = "wsort teach") -> None:
         rr = import_rerun()
         self.rr = rr
-        self._out = AtomicOutput(path, "--rerun", (".rrd",))
-        self.path = self._out.path
-        self.rec = rr.RecordingStream("wsort", recording_id=str(uuid.uuid4()))
-        self.rec.save(str(self._out.tmp))
-        self.rec.send_recording_name(title)
+        self._open_rrd(rr, path, title)
         self._events = 0  # learner events logged so far
         self._state = ""
-        self._closed = False
         self.counts = {"frames": 0, "events": 0}
 
     def frame(self, image: np.ndarray, learner: Any, t: float) -> None:
@@ -80,16 +74,7 @@ class TeachRecording:
         except BaseException:
             self.abort()
             raise
-        self._closed = True
-        self._out.commit()
-
-    def abort(self) -> None:
-        if not self._closed:
-            self._closed = True
-            try:
-                self.rec.disconnect()
-            finally:
-                self._out.abort()
+        self._commit()
 
 
 __all__ = ["TeachRecording"]
