@@ -101,8 +101,9 @@ def test_tune_in_the_browser(browser: Any, tmp_path: Path, cell: Cell, run_cli: 
         for color in ("red", "green", "blue"):
             _, u, v = next(t for t in truth if t[0] == color)
             x, y = int(u), int(v)
+            before = text("#pixel-readout")  # the previous click's readout until this click's arrives
             ActionChains(browser).move_to_element_with_offset(canvas, *canvas_offset(x, y)).click().perform()
-            readout = until_text("#pixel-readout", lambda t: t.startswith("("))
+            readout = until_text("#pixel-readout", lambda t, b=before: t.startswith("(") and t != b)
             px, py = (int(s) for s in readout[1:readout.index(")")].split(","))
             assert abs(px - x) <= 1 and abs(py - y) <= 1, readout
             assert " H " in readout and " S " in readout and " V " in readout
