@@ -25,13 +25,14 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from wsort.vision.discs import find_discs
-from wsort.vision.masks import check_image, clean_mask, color_mask, crop, hue_lut, to_hsv
+from wsort.vision.masks import check_image, crop, hue_lut, to_hsv
+from wsort.vision.mosaic import candidate, groups, layers
 from wsort.vision.split import split_squares
 from wsort.vision.thresholds import ColorRange, CubeShape, VisionConfig
 
@@ -147,13 +148,21 @@ def shape_problem(points: np.ndarray, shape: CubeShape, sides: tuple[float, floa
     """
     import cv2
 
-    pts = points.astype(np.float32)
-    hull = cv2.convexHull(_row_extremes(pts))
+    hull = cv2.convexHull(_row_extremes(points.astype(np.float32)))
+    return hull_problem(hull, len(points), shape, sides)
+
+
+def hull_problem(hull: np.ndarray, n_pixels: int, shape: CubeShape, sides: tuple[float, float] = SIDE_TOLERANCE
+                 ) -> tuple[str | None, tuple[float, float]]:
+    """:func:`shape_problem` of a pixel set given by its convex hull (``cv2.convexHull`` of the pixel centres,
+    float32) and its pixel count."""
+    import cv2
+
     rect = cv2.minAreaRect(hull)
     box = cv2.boxPoints(rect)
-    e = box[1] - box[0]
-    norm = float(np.hypot(e[0], e[1]))
-    edge = (float(e[0] / norm), float(e[1] / norm)) if norm > 0 else (1.0, 0.0)
+    (ax, ay), (bx, by) = box[:2].tolist()
+    norm = math.hypot(bx - ax, by - ay)
+    edge = ((bx - ax) / norm, (by - ay) / norm) if norm > 0 else (1.0, 0.0)
     # pixel centres span one pixel less than the face: add it back before comparing sides
     w, h = rect[1][0] + 1.0, rect[1][1] + 1.0
     side = math.sqrt(shape.area_px)
@@ -163,18 +172,43 @@ def shape_problem(points: np.ndarray, shape: CubeShape, sides: tuple[float, floa
     aspect = max(w, h) / min(w, h)
     if aspect > shape.max_aspect:
         return f"aspect {aspect:.2f} above {shape.max_aspect:g}", edge
-    hv = hull.reshape(-1, 2)
-    gaps = np.sqrt(np.min(np.sum((hv[None, :, :] - box[:, None, :]) ** 2, axis=2), axis=1))  # (4,) [px]
+    # each box corner's squared distance to its nearest hull vertex, (4, 1)
+    nearest, _ = cv2.batchDistance(box, hull.reshape(-1, 2), cv2.CV_32F, normType=cv2.NORM_L2SQR, K=1)
+    gaps = np.sqrt(nearest.ravel())  # (4,) [px]
     limit = shape.corner_fraction * side + CORNER_SLACK_PX
     empty = int(np.count_nonzero(gaps > limit))
     if empty:
         return (f"corners: {empty} of 4 empty (up to {float(gaps.max()):.1f} px from the blob, limit {limit:.1f}; "
                 f"round or cut?)"), edge
     # Pick's theorem: a lattice polygon of area A and perimeter P holds about A + P/2 + 1 pixel centres
-    solidity = len(pts) / (cv2.contourArea(hull) + cv2.arcLength(hull, True) / 2 + 1.0)
+    solidity = n_pixels / (cv2.contourArea(hull) + cv2.arcLength(hull, True) / 2 + 1.0)
     if solidity < shape.min_solidity:
         return f"solidity {solidity:.2f} below {shape.min_solidity:g}", edge
     return None, edge
+
+
+def _is_one_face(area_px: float, shape: CubeShape) -> bool:
+    """Whether :func:`_faces_in_blob` takes a blob of this area for one face (no split, no area rejection)."""
+    lo, hi = shape.area_ratio
+    ratio = area_px / shape.area_px
+    return lo <= ratio <= hi and max(1, int(round(ratio))) == 1
+
+
+def _one_face(color: str, contour: np.ndarray, area: int, centroid: tuple[float, float], shape: CubeShape,
+              rejected: list[Rejection] | None) -> list[_Face]:
+    """:func:`_faces_in_blob` of a blob of one face's area, without the list of its pixels: the hull from its
+    outer contour (the hull of the pixel centres has its corners on it), the centre from its pixel moments.
+    ``contour`` and ``centroid`` are in image coordinates [px]."""
+    import cv2
+
+    hull = cv2.convexHull(contour.astype(np.float32))
+    problem, edge = hull_problem(hull, area, shape)
+    u, v = centroid
+    if problem is None:
+        return [_Face(color, u, v, float(area), edge, "cube", math.sqrt(area))]
+    if rejected is not None:
+        rejected.append(Rejection(color, u, v, float(area), problem))
+    return []
 
 
 def _faces_in_blob(color: str, points: np.ndarray, shape: CubeShape,
@@ -221,6 +255,63 @@ def _faces_in_blob(color: str, points: np.ndarray, shape: CubeShape,
     return faces
 
 
+@dataclass(frozen=True)
+class _Component:
+    """One 8-connected component of a binary mask: its bounding box (x, y, w, h) [px], pixel count, its pixels
+    over the box (bool), and, when it came without a labelling, its outer contour in mask coordinates."""
+
+    box: tuple[int, int, int, int]
+    area: int
+    inside: np.ndarray
+    contour: np.ndarray | None = None
+
+
+def _components(mask: np.ndarray, min_area: float) -> list[_Component]:
+    """The 8-connected components of a 0/nonzero uint8 mask of at least ``min_area`` pixels.
+
+    Traced rather than labelled where that is exact: the top level of ``RETR_CCOMP`` holds one outer border
+    per component, and when no two of their bounding boxes overlap, every nonzero pixel in a box is its own
+    component's. That is the common case (cubes apart from each other), and several times cheaper than
+    ``connectedComponentsWithStats``, which runs otherwise.
+    """
+    import cv2
+
+    contours, hierarchy = cv2.findContours(mask, cv2.RETR_CCOMP, cv2.CHAIN_APPROX_SIMPLE)
+    if not contours:
+        return []
+    outer = [c for c, link in zip(contours, hierarchy[0], strict=True) if link[3] < 0]
+    boxes = [cv2.boundingRect(c) for c in outer]
+    if not _any_overlap(boxes):
+        out = []
+        for c, (x, y, w, h) in zip(outer, boxes, strict=True):
+            pixels = mask[y:y + h, x:x + w]
+            area = cv2.countNonZero(pixels) if len(outer) > 1 else cv2.countNonZero(mask)
+            if area >= min_area:
+                out.append(_Component((x, y, w, h), area, pixels > 0, c))
+        return out
+    n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
+    out = []
+    for i in range(1, n):
+        x, y, w, h, area = stats[i].tolist()
+        if area >= min_area:
+            out.append(_Component((x, y, w, h), area, labels[y:y + h, x:x + w] == i))
+    return out
+
+
+def _any_overlap(boxes: Sequence[Sequence[int]]) -> bool:
+    """Whether any two boxes (x, y, w, h) [px] share a pixel (a sweep along x)."""
+    if len(boxes) < 2:
+        return False
+    order = sorted(tuple(b) for b in boxes)
+    for i, (x, y, w, h) in enumerate(order):
+        for x2, y2, _, h2 in order[i + 1:]:
+            if x2 >= x + w:
+                break
+            if y2 < y + h and y < y2 + h2:
+                return True
+    return False
+
+
 @functools.lru_cache(maxsize=64)
 def _cached_lut(rng: ColorRange) -> np.ndarray:
     """:func:`hue_lut`, built once per range (a frozen, hashable dataclass)."""
@@ -235,14 +326,50 @@ def _bright_level(values: np.ndarray) -> float:
     return float(np.partition(values, k)[k])
 
 
+def _faces_in_component(color: str, inside: np.ndarray, value: np.ndarray, offset: tuple[int, int],
+                        shape: CubeShape, min_top: float, report: bool) -> tuple[list[_Face], list[Rejection]]:
+    """The cube faces of one colour component (its pixels over its bounding box, bool; V over the same box;
+    the box's position in the image [px]) and the top-face blobs it turned down (``report``: else none).
+
+    The top face: the pixels whose V is at least ``top_face_fraction`` of the component's bright level; each
+    of its blobs of at least ``min_top`` pixels is one face, several touching ones, or none.
+    """
+    import cv2
+
+    bright = _bright_level(value[inside])
+    top = (inside & (value >= shape.top_face_fraction * bright)).view(np.uint8)
+    faces: list[_Face] = []
+    turned_down: list[Rejection] = []
+    rejected = turned_down if report else None
+    for blob in _components(top, min_top):
+        fx, fy = blob.box[0] + offset[0], blob.box[1] + offset[1]
+        if _is_one_face(float(blob.area), shape):
+            pixels = blob.inside.view(np.uint8)
+            if blob.contour is not None:  # traced over the whole component's box
+                contour = blob.contour + offset
+            else:
+                contour = np.concatenate(cv2.findContours(pixels, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)[0]) + (fx, fy)
+            m = cv2.moments(pixels, binaryImage=True)
+            centroid = (m["m10"] / m["m00"] + fx, m["m01"] / m["m00"] + fy)
+            faces.extend(_one_face(color, contour, blob.area, centroid, shape, rejected))
+            continue
+        rows, cols = np.nonzero(blob.inside)
+        points = np.empty((len(rows), 2))
+        points[:, 0] = cols
+        points[:, 1] = rows
+        points += (fx, fy)
+        faces.extend(_faces_in_blob(color, points, shape, rejected))
+    return faces, turned_down
+
+
 def find_faces(image: np.ndarray, cfg: VisionConfig,
                rejected: list[Rejection] | None = None) -> list[_Face]:
     """Top faces of every colour, in configuration order, each colour's sorted by (v, u).
 
     The full ROI is thresholded once with the loosest S/V bounds of all colours and traced (outer
-    contours); the per-colour thresholds, morphology, labelling and the top-face selection then run on each
-    candidate's bounding box alone, which keeps a 640x480 frame at a few ms. Blobs turned down are
-    appended to ``rejected`` when it is given.
+    contours); the per-colour thresholds, morphology and labelling then run on each candidate's padded box
+    alone, all boxes at once in a mosaic (:mod:`wsort.vision.mosaic`), and the top-face selection on each
+    colour component's box. Blobs turned down are appended to ``rejected`` when it is given.
     """
     import cv2
 
@@ -259,59 +386,30 @@ def find_faces(image: np.ndarray, cfg: VisionConfig,
     contours, _ = cv2.findContours(loose, cv2.RETR_EXTERNAL, cv2.CHAIN_APPROX_SIMPLE)
     min_component = MIN_COMPONENT_FRACTION * shape.area_px * shape.area_ratio[0]
     min_face = shape.area_px * shape.area_ratio[0]
-    min_reported = REPORT_FRACTION * shape.area_px
+    min_top = min_face if rejected is None else min(min_face, REPORT_FRACTION * shape.area_px)
     pad = max(cfg.open_px, cfg.close_px, 1)
-    found: list[list[_Face]] = [[] for _ in colors]
+    candidates = []
     for cnt in contours:
-        bx, by, bw, bh = cv2.boundingRect(cnt)
-        if bw * bh < min_component:
-            continue
-        bx0, by0 = max(bx - pad, 0), max(by - pad, 0)
-        bx1, by1 = min(bx + bw + pad, w), min(by + bh + pad, h)
-        # this candidate alone: another one may reach into its padded box
-        region = np.zeros((by1 - by0, bx1 - bx0), np.uint8)
-        cv2.drawContours(region, [cnt], -1, 255, cv2.FILLED, offset=(-bx0, -by0))
-        hsv_box = hsv[by0:by1, bx0:bx1]
-        hue_box = np.ascontiguousarray(hsv_box[..., 0])
-        v_box = hsv_box[..., 2]
-        # the candidate's hue histogram: a colour with too few pixels of its hues here is not looked for
-        hist = cv2.calcHist([hue_box], [0], region, [256], [0, 256]).ravel()
-        for ci, (name, rng) in enumerate(colors):
-            if float(hist @ luts[ci]) < min_component * 255.0:
-                continue
-            mask = cv2.bitwise_and(color_mask(hsv_box, rng, luts[ci], hue_box), region)
-            if cv2.countNonZero(mask) < min_component:
-                continue
-            mask = clean_mask(mask, cfg.open_px, cfg.close_px)
-            n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
-            for i in range(1, n):
-                if stats[i, cv2.CC_STAT_AREA] < min_component:
-                    continue
-                cx, cy, cw, ch = (int(stats[i, j]) for j in range(4))
-                inside = labels[cy:cy + ch, cx:cx + cw] == i
-                v_sub = v_box[cy:cy + ch, cx:cx + cw]
-                bright = _bright_level(v_sub[inside])
-                top = (inside & (v_sub >= shape.top_face_fraction * bright)).astype(np.uint8)
-                m, top_labels, top_stats, _ = cv2.connectedComponentsWithStats(top, connectivity=8)
-                here: list[_Face] = []
-                turned_down: list[Rejection] = []
-                for t in range(1, m):
-                    area = top_stats[t, cv2.CC_STAT_AREA]
-                    if area < min_face and (rejected is None or area < min_reported):
-                        continue
-                    rows, cols = np.nonzero(top_labels == t)
-                    points = np.empty((len(rows), 2))
-                    points[:, 0] = cols
-                    points[:, 1] = rows
-                    points += (cx + bx0 + x0, cy + by0 + y0)
-                    here.extend(_faces_in_blob(name, points, shape, turned_down if rejected is not None else None))
-                round_shapes = [sh for sh in cfg.shapes if sh != "cube"]
+        box = cv2.boundingRect(cnt)
+        if box[2] * box[3] >= min_component:
+            candidates.append(candidate(cnt, box, pad, (w, h)))
+    round_shapes = [sh for sh in cfg.shapes if sh != "cube"]
+    found: list[list[_Face]] = [[] for _ in colors]
+    for group in groups(candidates, shape.area_px):
+        for layer in layers(hsv, group, [rng for _, rng in colors], luts, cfg.open_px, cfg.close_px, min_component):
+            name = colors[layer.color_index][0]
+            for comp in _components(layer.mask, min_component):
+                cx, cy, cw, ch = comp.box
+                dx, dy = layer.to_roi(cx)
+                offset = (cx + dx + x0, cy + dy + y0)
+                v_sub = layer.value[cy:cy + ch, cx:cx + cw]
+                here, turned_down = _faces_in_component(name, comp.inside, v_sub, offset, shape, min_top,
+                                                        rejected is not None)
                 if not here and round_shapes:  # no square top face: round objects?
-                    offset = (cx + bx0 + x0, cy + by0 + y0)
-                    here = _discs(name, inside, v_sub, offset, turned_down, round_shapes)
+                    here = _discs(name, comp.inside, v_sub, offset, turned_down, round_shapes)
                     if here:
                         turned_down = []
-                found[ci].extend(here)
+                found[layer.color_index].extend(here)
                 if rejected is not None:
                     rejected.extend(turned_down)
     return [f for per_color in found for f in sorted(per_color, key=lambda f: (f.v, f.u))]

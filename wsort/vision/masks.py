@@ -7,6 +7,8 @@ a range wrapping through 0 at no cost.
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from wsort.errors import InputError
@@ -56,7 +58,9 @@ def to_hsv(rgb: np.ndarray) -> np.ndarray:
     """HSV of an RGB uint8 image: H 0-255 over 360 deg, S and V 0-255; shape (H, W, 3) uint8."""
     import cv2
 
-    return cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2HSV_FULL)
+    # a crop of a contiguous image is read in place (OpenCV takes a row stride); anything else is copied first
+    src = rgb if rgb.strides[1:] == (3, 1) else np.ascontiguousarray(rgb)
+    return cv2.cvtColor(src, cv2.COLOR_RGB2HSV_FULL)
 
 
 def hue_deg(hsv: np.ndarray) -> np.ndarray:
@@ -98,7 +102,14 @@ def clean_mask(mask: np.ndarray, open_px: int, close_px: int) -> np.ndarray:
 
     out = mask
     if open_px > 1:
-        out = cv2.morphologyEx(out, cv2.MORPH_OPEN, np.ones((open_px, open_px), np.uint8))
+        out = cv2.morphologyEx(out, cv2.MORPH_OPEN, _square_kernel(open_px))
     if close_px > 1:
-        out = cv2.morphologyEx(out, cv2.MORPH_CLOSE, np.ones((close_px, close_px), np.uint8))
+        out = cv2.morphologyEx(out, cv2.MORPH_CLOSE, _square_kernel(close_px))
     return out
+
+
+@functools.lru_cache(maxsize=16)
+def _square_kernel(size_px: int) -> np.ndarray:
+    kernel = np.ones((size_px, size_px), np.uint8)
+    kernel.setflags(write=False)
+    return kernel
