@@ -34,6 +34,7 @@ class GoalSearch:
     _amax_plan: np.ndarray  # [rad/s^2] the limits a move is planned with
     _jerk_plan: float  # [rad/s^3]
     _yj: int  # the yaw joint
+    _not_yj: np.ndarray  # the other joints' indices
     rate_hz: float
     _pieces: int
     _rng: np.random.Generator
@@ -186,7 +187,7 @@ class GoalSearch:
         configurations differing only in it share one IK solve: the cache is keyed by the other joints and
         the result carries the yaw joint's offset."""
         yj = self._yj
-        key = (tuple(np.round(np.delete(q, yj), 10).tolist()), round(height, 6), round(lean[0], 6), round(lean[1], 6))
+        key = (tuple(np.round(q[self._not_yj], 10).tolist()), round(height, 6), round(lean[0], 6), round(lean[1], 6))
         hit = self._above_memo.get(key)
         if hit is None:
             hit = self._above(q, height, lean).copy()

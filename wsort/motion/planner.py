@@ -85,6 +85,7 @@ class MotionPlanner(ShapedSearch):
         self._amax_carry = self.amax * np.where(np.isin(np.arange(len(self.amax)), self.facts.wrist_joints),
                                                 K.CARRY_WRIST_ACCEL_SCALE, 1.0)
         self._yj = self.facts.yaw_joint  # the joint that turns the tool about its approach axis
+        self._not_yj = np.delete(np.arange(len(self.amax)), self._yj)  # the other joints' indices
         self.rate_hz = cell.sim_rate_hz
         grasp = o.grasp_height if o.grasp_height is not None else cell.cube.edge - cell.tool.grasp_depth
         self.z_grasp = grasp  # [m]

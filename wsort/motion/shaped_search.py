@@ -120,7 +120,7 @@ class ShapedSearch(PolylineRoutes):
         shaped: list[tuple[float, float, int, int, Route, ShapedPath]] = []  # (time, wrist turn, tie, cand, ..)
         # a place's wrist turns of one slot and branch are one family (see the rules below); a grasp's yaws are
         # not: their wrist turns decide the move's time and where the fingers go beside the cube
-        families = ([tuple(row) for row in np.round(np.array([np.delete(c.q_goal, self._yj) for c in cands]), 6).tolist()]
+        families = ([tuple(row) for row in np.round(np.array([c.q_goal for c in cands])[:, self._not_yj], 6).tolist()]
                     if group_wrists and cands else [(float(i),) for i in range(len(cands))])
         collided: dict[tuple[tuple[float, ...], Route], tuple[float, float]] = {}  # family -> (where, design time)
         pending: dict[tuple[tuple[float, ...], Route], float] = {}  # design time of a family's first shape
