@@ -31,6 +31,7 @@ from wsort.motion.moves import GoalCandidate, PathPlan, Timing, wrap_angle
 from wsort.motion.polyline_routes import PolylineRoutes
 from wsort.motion.shaping import ShapedPath, VerticalPart, ruckig_segment, vertical_part
 from wsort.motion.timing import time_geometric_path
+from wsort.motion.trajectory import Trajectory
 
 logger = logging.getLogger("wsort.motion.planner")
 
@@ -180,18 +181,32 @@ class ShapedSearch(PolylineRoutes):
                 continue
             if leans:  # the winner's route, its straight parts leaning: kept when its design is faster and free
                 route, path = self._leaning(q_start, cands[i], route, path, lean, lean_ends, scene, starts)
-            timing: Timing = "toppra"
-            try:
-                traj = time_geometric_path(path, self.vmax, self._amax_plan, self.rate_hz)
-            except PlanningError as exc:  # the design is a timing too: use it, checked like TOPP-RA's
-                logger.debug("TOPP-RA failed on a shaped path (%s); timed by its design", exc)
-                traj = path.design_trajectory(self.rate_hz)
-                report = check_limits(traj, self.vmax, self._amax_plan)
-                if not report.ok:
-                    skipped.append(f"{route.name}: design timing off the limits ({report})")
-                    continue
-                timing = "design"
-            return cands[i], PathPlan(path.key_configurations(), (), path, traj, route.name, timing)
+            timed = self._timed(path, route.name, skipped)
+            if timed is None:
+                continue
+            return cands[i], PathPlan(path.key_configurations(), (), path, timed[0], route.name, timed[1])
+        return None
+
+    def _timed(self, path: ShapedPath, name: str, skipped: list[str]) -> tuple[Trajectory, Timing] | None:
+        """The faster of two timings of a shaped path: TOPP-RA's, and the design's own (within the limits by
+        construction, checked like TOPP-RA's). TOPP-RA usually matches or shortens the design; where a sharp
+        bend makes its samples between gridpoints exceed the limits, its retry scales the limits down (by
+        half, at the bend of a leaning straight part) and the design is the faster. ``None`` (the reason in
+        ``skipped``): neither is within the limits."""
+        try:
+            traj = time_geometric_path(path, self.vmax, self._amax_plan, self.rate_hz)
+        except PlanningError as exc:  # the design is a timing too: use it, checked like TOPP-RA's
+            logger.debug("TOPP-RA failed on a shaped path (%s); timed by its design", exc)
+            traj = None
+        if traj is not None and traj.duration <= path.duration * (1.0 + K.DESIGN_TIMING_SLACK):
+            return traj, "toppra"
+        design = path.design_trajectory(self.rate_hz)
+        report = check_limits(design, self.vmax, self._amax_plan)
+        if report.ok:
+            return design, "design"
+        if traj is not None:
+            return traj, "toppra"
+        skipped.append(f"{name}: design timing off the limits ({report})")
         return None
 
     def _leaning(self, q_start: np.ndarray, cand: GoalCandidate, route: Route, path: ShapedPath, lean: float,
