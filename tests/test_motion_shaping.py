@@ -220,3 +220,50 @@ def test_no_lean_means_no_leaning_route() -> None:
     for point in "ABCDE":
         _q, place = _place_from(planner, point)
         assert "leaning" not in place.route
+
+
+# A pick the sorting loop planned in `wsort sort --scenario random --seed 11` (at 20ee228): from a release on the
+# green pad to a cube at (0.181, 0.099) m, the cube released before it on the pad. Its winning route leans; TOPP-RA's
+# samples on the leaning path exceeded the acceleration limits between gridpoints, its retry scaled them to 0.46,
+# and the pick took 2.12 s where its own design takes 1.38 s.
+RANDOM_11_START = [7.441836464597703e-11, 0.5862923400565795, -0.09337711714449079, 1.4248545107106651e-06,
+                   1.0778828772572224, -0.26321141292642014]
+
+
+def _random_11_pick(planner: MotionPlanner) -> object:
+    from wsort.motion.collision import Obstacle
+
+    placed = Obstacle("green cube released at (0.370, 0.000)", (0.37, 0.0, 0.011), (0.03, 0.03, 0.03), 0.045741299341389194)
+    return planner.plan_pick(np.array(RANDOM_11_START), 0.18067281918412753, 0.0992441101282237, 0.1099828598704542,
+                             [*planner.obstacles(), placed], released=(0.4, 0.0, 0.2632112880707771))
+
+
+def test_a_shaped_path_is_timed_by_its_design_when_toppra_is_slower(planner: MotionPlanner) -> None:
+    move = _random_11_pick(planner)
+    assert move.timing == "design" and "leaning" in move.route
+    assert move.duration_s < 1.45  # TOPP-RA's timing of the same path: 2.12 s
+    assert move.duration_s < 1.25 * move.lower_bound_s
+    assert check_limits(move.trajectory, planner.vmax, planner.amax).ok
+
+
+def test_toppra_timing_is_kept_unless_the_design_is_faster(planner: MotionPlanner,
+                                                           monkeypatch: pytest.MonkeyPatch) -> None:
+    """The choice itself, both ways: TOPP-RA's timing stretched by 10 % loses to the design; shortened by
+    10 % (a valid timing faster than the design), it wins."""
+    from wsort.motion import shaped_search
+    from wsort.motion.trajectory import Trajectory
+
+    true_timing = shaped_search.time_geometric_path
+    x, y = planner.cell.points["C"]
+    plain = planner.plan_pick(planner.capture_configuration(), x, y, 0.0)
+    assert plain.timing == "toppra"
+    for stretch, expected in ((1.1, "design"), (1 / 1.1, "toppra")):
+        def scaled(path: object, vmax: np.ndarray, amax: np.ndarray, rate_hz: float, k: float = stretch) -> Trajectory:
+            t = true_timing(path, vmax, amax, rate_hz)  # type: ignore[arg-type]
+            return Trajectory(t.t * k, t.q, t.qd / k, t.qdd / k**2)
+
+        monkeypatch.setattr(shaped_search, "time_geometric_path", scaled)
+        move = planner.plan_pick(planner.capture_configuration(), x, y, 0.0)
+        assert move.timing == expected
+        want = plain.duration_s if expected == "design" else plain.duration_s * stretch  # the design ~ TOPP-RA's
+        assert move.duration_s == pytest.approx(want, rel=0.01)

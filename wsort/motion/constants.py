@@ -20,9 +20,10 @@ LIMIT_ABS_TOL = 1e-6  # [rad/s] or [rad/s^2] absolute slack of the same check (n
 LIMIT_RETRY_SCALES = (1.0, 0.97, 0.92, 0.85)  # attempts; after the first exact correction, further back-offs
 TOPPRA_ACCEL_HEADROOM = 0.995  # acceleration limits handed to TOPP-RA first: between its gridpoints the sampled
 # trajectory exceeds them by up to ~0.6 %, and a retry costs a whole parametrization
-DESIGN_TIMING_SLACK = 0.005  # a shaped path is timed by its design instead when TOPP-RA's timing is longer than the
-# design's by more than this fraction (its limit retry scaled the limits down at a sharp bend); within it, TOPP-RA's
-# timing (with its headroom below the limits) is kept
+DESIGN_TIMING_SLACK = 0.02  # a shaped path is timed by its design instead when TOPP-RA's timing is longer than the
+# (stretched) design's by more than this fraction (its limit retry scaled the limits down at a sharp bend)
+DESIGN_TIMING_STRETCH = 1.0 / math.sqrt(TOPPRA_ACCEL_HEADROOM)  # a design used as the timing is stretched by this:
+# its accelerations keep TOPP-RA's headroom below the limits (the design itself is at them)
 LIMIT_RETRY_ROOM = 2e-4  # relative room left below a limit when re-timing a path that exceeded it
 REST_TANGENT_TOL = 1e-9  # [rad per unit s] a path whose tangent is below this at an end starts/ends at rest itself
 KNOT_MERGE_S = 0.002  # [s] profile phase boundaries closer than this share one TOPP-RA gridpoint

@@ -188,19 +188,23 @@ class ShapedSearch(PolylineRoutes):
         return None
 
     def _timed(self, path: ShapedPath, name: str, skipped: list[str]) -> tuple[Trajectory, Timing] | None:
-        """The faster of two timings of a shaped path: TOPP-RA's, and the design's own (within the limits by
-        construction, checked like TOPP-RA's). TOPP-RA usually matches or shortens the design; where a sharp
-        bend makes its samples between gridpoints exceed the limits, its retry scales the limits down (by
-        half, at the bend of a leaning straight part) and the design is the faster. ``None`` (the reason in
-        ``skipped``): neither is within the limits."""
+        """The faster of two timings of a shaped path: TOPP-RA's, and the design's own, stretched to keep
+        TOPP-RA's acceleration headroom (``DESIGN_TIMING_STRETCH``) and checked like TOPP-RA's. TOPP-RA usually
+        matches the design; where a sharp bend makes its samples between gridpoints exceed the limits, its
+        retry scales the limits down (by half, at the bend of a leaning straight part) and the design is the
+        faster. TOPP-RA's timing is kept unless the design is faster by more than ``DESIGN_TIMING_SLACK``
+        (a design at its limits' headroom tracks a little less closely in physics: joint-log accelerations up
+        to 4 % over the limit on the iiwa, where TOPP-RA's reached 1 %). ``None`` (the reason in ``skipped``):
+        neither is within the limits."""
         try:
             traj = time_geometric_path(path, self.vmax, self._amax_plan, self.rate_hz)
         except PlanningError as exc:  # the design is a timing too: use it, checked like TOPP-RA's
             logger.debug("TOPP-RA failed on a shaped path (%s); timed by its design", exc)
             traj = None
-        if traj is not None and traj.duration <= path.duration * (1.0 + K.DESIGN_TIMING_SLACK):
+        stretched = path.duration * K.DESIGN_TIMING_STRETCH  # the design's time as a timing
+        if traj is not None and traj.duration <= stretched * (1.0 + K.DESIGN_TIMING_SLACK):
             return traj, "toppra"
-        design = path.design_trajectory(self.rate_hz)
+        design = path.design_trajectory(self.rate_hz, K.DESIGN_TIMING_STRETCH)
         report = check_limits(design, self.vmax, self._amax_plan)
         if report.ok:
             return design, "design"

@@ -15,10 +15,13 @@ trajectory instead:
    raised via state (height over the table's cubes).
 
 The design is itself within the limits, so it is one feasible timing of the path; the path is then timed by
-TOPP-RA (:mod:`wsort.motion.timing`) like any other, which can match or shorten it (in practice it keeps the
-design's time within its 0.5 % acceleration headroom). When TOPP-RA finds no parametrization (its seidel
-solver fails on a few of these paths, at the step of the accelerations where a vertical part meets a
-profile), the design's own timing is used (:meth:`ShapedPath.design_trajectory`), checked like any other.
+TOPP-RA (:mod:`wsort.motion.timing`) like any other, which usually matches it within its 0.5 % acceleration
+headroom. The faster of the two is used (:meth:`wsort.motion.shaped_search.ShapedSearch._timed`): the design's own timing
+(:meth:`ShapedPath.design_trajectory`, checked like any other) when TOPP-RA finds no parametrization (its
+seidel solver fails on a few of these paths, at the step of the accelerations where a vertical part meets a
+profile), or when its timing is longer than the design's by more than ``DESIGN_TIMING_SLACK`` (at a sharp bend,
+e.g. where a leaning straight part meets its profile, its samples between gridpoints exceed the limits and its
+retry scales them down, by half in the worst case seen).
 The path parameter ``s`` is the design's time [s].
 """
 
@@ -409,11 +412,14 @@ class ShapedPath(AbstractGeometricPath):
             offset += seg.duration
         raise AssertionError("unreachable: the last segment takes every position left")
 
-    def design_trajectory(self, rate_hz: float) -> Trajectory:
-        """The design itself as a trajectory, sampled every ``1 / rate_hz`` s plus its exact end (time is the
-        path parameter). Within the limits the parts were made with, at rest at both ends."""
-        t = sample_times(self.duration, rate_hz)
-        q, qd, qdd = self.derivatives(t)
+    def design_trajectory(self, rate_hz: float, slower: float = 1.0) -> Trajectory:
+        """The design itself as a trajectory, sampled every ``1 / rate_hz`` s plus its exact end, at rest at both
+        ends; ``slower`` >= 1 stretches its time by that factor (velocities / ``slower``, accelerations /
+        ``slower``^2). At 1 the time is the path parameter and the design is within the limits it was made with."""
+        t = sample_times(self.duration * slower, rate_hz)
+        q, qd, qdd = self.derivatives(t / slower)
+        qd /= slower
+        qdd /= slower**2
         qd[0], qd[-1] = 0.0, 0.0
         return Trajectory(t, q, qd, qdd)
 
