@@ -120,6 +120,7 @@ class GoalCandidate:
     # False: the goal configuration collides; None: a place goal not checked yet (checked when the search
     # is about to shape it); True: checked free, or not filtered (a grasp's goal is checked with its path)
     free: bool | None = True
+    after: float = 0.0  # [s] a lower bound of the move after this one from this goal (0: not considered)
 
 
 @dataclass(frozen=True)

@@ -51,7 +51,7 @@ from wsort.motion.collision import (
     cube_obstacle,
 )
 from wsort.motion.kinematics import arm_kinematics, capture_configuration
-from wsort.motion.limits import lower_bound
+from wsort.motion.limits import lower_bound, lower_bound_many
 from wsort.motion.moves import GoalCandidate, Move, PathPlan, PlannerOptions, Timing, ToolAction, wrap_angle
 from wsort.motion.shaped_search import ShapedSearch
 from wsort.robots.derived import arm_azimuth
@@ -171,12 +171,19 @@ class MotionPlanner(ShapedSearch):
         return self._finish(move, t0, "grip")
 
     def plan_place(self, q_start: np.ndarray, pad_color: str, obstacles: Sequence[Obstacle] | None = None,
-                   carried: bool = True, xy: tuple[float, float] | None = None) -> Move:
+                   carried: bool = True, xy: tuple[float, float] | None = None, then: np.ndarray | None = None
+                   ) -> Move:
         """Plan from a grasp ``q_start`` to the release pose above the place ``pad_color`` (a pad's colour, or the
         name of another of :attr:`places`).
 
         Lifts straight up, moves over a free slot of the pad (the one reached fastest, unless ``xy``
         [m] is given), descends straight and stops with the cube ``RELEASE_CLEARANCE`` above the pad.
+
+        Args:
+            then: Where the arm may go next, configurations [rad] of shape (k, n) (e.g. the next cube's
+                :meth:`grasp_goals`): the slot and wrist turn are then the ones of least design time plus the
+                least bang-bang bound from the release to one of them (:meth:`_best_shaped`), as the task's
+                best bound chains its stops, not the fastest release alone.
 
         Raises:
             UnreachableError: No slot of the pad is reachable.
@@ -230,10 +237,14 @@ class MotionPlanner(ShapedSearch):
                         break
             if cands:
                 break
-        cands.sort(key=lambda c: c.lb)
         if not cands:
             raise UnreachableError(f"placing on the {pad_color} pad", "no free slot reachable inside the joint "
                                    "limits")
+        if then is not None and len(then):
+            nxt = np.atleast_2d(np.asarray(then, dtype=float))
+            for c in cands:
+                c.after = float(np.min(lower_bound_many(c.q_goal, nxt, self.vmax, self.amax)))
+        cands.sort(key=lambda c: c.lb + c.after)
         T = self.kin.T_tool_to_base(q_start)
         lift = (T[0, 3], T[1, 3], T[2, 3]) if self.kin.points_down(T) else None
         if carried:  # see CARRY_WRIST_ACCEL_SCALE and SHAPING_JERK

@@ -109,13 +109,17 @@ class ShapedSearch(PolylineRoutes):
         The search gives up after ``SHAPED_CHECKS`` collision checks or ``SHAPED_SHAPES`` shapes.
         ``lean_ends``: whether the winner's straight part at the start, at the goal, is also tried leaning by
         ``straight_lean`` toward the other end of the move (:meth:`_leaning`, :meth:`_lean`).
+        A candidate's ``after`` (a lower bound of the move after this one, from its goal) is added to its lower
+        bound and to its design time alike: the search then finds the least design time plus ``after``, the goal
+        that is best for this move and the next together, with the same guarantee.
         """
         starts: dict[tuple[float, ...], VerticalPart] = {}  # the start's part per height and lean, shared by candidates
         seq = itertools.count()
         lean = self.options.straight_lean
         leans = lean > 0 and ((straight_start is not None and lean_ends[0]) or (straight_end is not None and lean_ends[1]))
         first = Route(straight_start, straight_end, self.options.clear_height)
-        waiting = [(c.lb, next(seq), i, first) for i, c in enumerate(cands)]  # (lower bound, tie, cand, route)
+        # (lower bound of this move and the next, tie, cand, route); ``after`` is 0 unless a next move is given
+        waiting = [(c.lb + c.after, next(seq), i, first) for i, c in enumerate(cands)]
         heapq.heapify(waiting)
         seen: set[tuple[int, Route]] = set()
         shaped: list[tuple[float, float, int, int, Route, ShapedPath]] = []  # (time, wrist turn, tie, cand, ..)
@@ -136,11 +140,12 @@ class ShapedSearch(PolylineRoutes):
                 family = (families[i], route)
                 if family in collided:  # a sibling collided on this route: go on to its changed routes
                     where, dur = collided[family]
-                    self._push_successors(i, route, where, max(dur, key), waiting, seen, seq, hints)
+                    self._push_successors(i, route, where, max(dur + cands[i].after, key), waiting, seen, seq, hints)
                     continue
-                if family in pending and pending[family] > key:  # a sibling is shaped and not yet checked: its
-                    # time is this one's too when the wrist does not limit the move, so wait for its verdict
-                    heapq.heappush(waiting, (pending[family], next(seq), i, route))
+                if family in pending and pending[family] + cands[i].after > key:  # a sibling is shaped and not
+                    # yet checked: its time is this one's too when the wrist does not limit the move, so wait for
+                    # its verdict
+                    heapq.heappush(waiting, (pending[family] + cands[i].after, next(seq), i, route))
                     continue
                 if not self._goal_free(cands[i], scene):  # (checked only now: see the docstring)
                     continue
@@ -152,8 +157,8 @@ class ShapedSearch(PolylineRoutes):
                     continue
                 pending.setdefault(family, round(path.duration, 6))
                 # equal times (a wrist turn that does not limit the move): the least turn, not rounding noise
-                heapq.heappush(shaped, (round(path.duration, 6), _wrist_turn(cands[i], q_start, self._yj), next(seq), i,
-                                        route, path))
+                heapq.heappush(shaped, (round(path.duration + cands[i].after, 6), _wrist_turn(cands[i], q_start, self._yj),
+                                        next(seq), i, route, path))
                 continue
             _dur, _sq, _t, i, route, path = heapq.heappop(shaped)
             if (route.start, route.lean) in bad_starts:
@@ -161,7 +166,7 @@ class ShapedSearch(PolylineRoutes):
             family = (families[i], route)
             if family in collided:  # a sibling (same slot and branch, another wrist turn) collided on this route:
                 where, dur = collided[family]  # it very likely does too; go on to its changed routes
-                self._push_successors(i, route, where, max(dur, path.duration), waiting, seen, seq, hints)
+                self._push_successors(i, route, where, max(dur, path.duration) + cands[i].after, waiting, seen, seq, hints)
                 continue
             checks += 1
             h = hints.get((i, route))
@@ -172,7 +177,8 @@ class ShapedSearch(PolylineRoutes):
                 if path.start is not None and check.s <= path.start.duration:
                     bad_starts.add((route.start, route.lean))  # the start's part is the same for every candidate
                 collided[family] = (check.s / path.length, path.duration)
-                self._push_successors(i, route, check.s / path.length, path.duration, waiting, seen, seq, hints)
+                self._push_successors(i, route, check.s / path.length, path.duration + cands[i].after, waiting, seen,
+                                      seq, hints)
                 continue
             try:
                 self._check_vertical_shaped(path)

@@ -198,6 +198,19 @@ class SortController(PushSteps):
         return self._with_margins(State.PICK, others, lambda obs: planner.plan_pick(
             q, x, y, math.radians(target.yaw_deg), obs, released=released), released)
 
+    def _next_grasps(self, queue: Sequence[Detection], q: np.ndarray) -> np.ndarray | None:
+        """The grasp goals [rad] of the object picked next (``queue[0]``), shape (k, n), for a place to choose its
+        slot and wrist turn toward; ``None`` when nothing is queued (the arm looks again next) or it has no grasp."""
+        if not queue:
+            return None
+        nxt = queue[0]
+        x, y = xy_of(nxt)
+        z = self.objects.top_of(nxt) - self.cell.tool.grasp_depth
+        try:
+            return self.objects.planner(self.objects.kind_of(nxt), None).grasp_goals(q, x, y, z, math.radians(nxt.yaw_deg))
+        except UnreachableError:
+            return None
+
     def _with_margins(self, state: State, others: Sequence[Detection],
                       plan: Callable[[list[Obstacle]], Move], released: tuple[float, float, float] | None = None
                       ) -> Move:
@@ -402,7 +415,7 @@ class SortController(PushSteps):
                 place = self.objects.place_for(target.color, target.shape)
                 assert place is not None  # (DETECT gave up objects without one)
                 under = self.objects.supports(target, queue)  # it lifts straight off them first
-                plan = self.objects.place_plan(target, place, iface.arm_q())
+                plan = self.objects.place_plan(target, place, iface.arm_q(), self._next_grasps(queue, iface.arm_q()))
                 try:
                     try:
                         move = self._with_margins(state, [d for d in queue if not any(d is u for u in under)], plan)

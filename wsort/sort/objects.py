@@ -159,13 +159,14 @@ class ObjectPlanning:
         offsets = [0.0] if n == 1 else [-half + 2 * half * i / (n - 1) for i in range(n)]
         return [(cx + o, cy) if long_x else (cx, cy + o) for o in offsets]
 
-    def place_plan(self, d: Detection, place: Place, q_start: Any) -> Callable[[list[Obstacle]], Any]:
+    def place_plan(self, d: Detection, place: Place, q_start: Any, then: Any = None) -> Callable[[list[Obstacle]], Any]:
         """``plan(obstacles) -> Move`` of the place of ``d``: onto a pad as the planner chooses, or dropped into
-        a container at its next drop slot (the k-th object into it at slot k, the others tried in turn)."""
+        a container at its next drop slot (the k-th object into it at slot k, the others tried in turn);
+        ``then``: where the arm goes next (:meth:`MotionPlanner.plan_place`)."""
         kind = self.kind_of(d)
         planner = self.planner(kind, place)
         if self.container_at(place.area) is None:
-            return lambda obs: planner.plan_place(q_start, place.name, obs)
+            return lambda obs: planner.plan_place(q_start, place.name, obs, then=then)
         slots = self.drop_slots(kind, place)
         k = self._drops.get(place.name, 0)
         order = slots[k % len(slots):] + slots[:k % len(slots)]
@@ -175,7 +176,7 @@ class ObjectPlanning:
 
             for i, xy in enumerate(order):
                 try:
-                    move = planner.plan_place(q_start, place.name, obs, xy=xy)
+                    move = planner.plan_place(q_start, place.name, obs, xy=xy, then=then)
                 except (PlanningError, UnreachableError):
                     if i == len(order) - 1:
                         raise
