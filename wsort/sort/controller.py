@@ -198,25 +198,6 @@ class SortController(PushSteps):
         return self._with_margins(State.PICK, others, lambda obs: planner.plan_pick(
             q, x, y, math.radians(target.yaw_deg), obs, released=released), released)
 
-    def _next_grasps(self, queue: Sequence[Detection], q: np.ndarray, place: str) -> np.ndarray | None:
-        """The grasp goals [rad] of the object picked next (``queue[0]``), shape (k, n), for the place on ``place``
-        to choose its slot and wrist turn toward; ``None`` when nothing is queued (the arm looks again next), it
-        has no grasp, or it goes to the same place: there the next place needs a free slot beside this one, and
-        drawn toward the same corner the two crowd it (on the Panda's wide fingers, the second release knocked
-        the first cube off its pad)."""
-        if not queue:
-            return None
-        nxt = queue[0]
-        nxt_place = self.objects.place_for(nxt.color, nxt.shape)
-        if nxt_place is None or nxt_place.name == place:
-            return None
-        x, y = xy_of(nxt)
-        z = self.objects.top_of(nxt) - self.cell.tool.grasp_depth
-        try:
-            return self.objects.planner(self.objects.kind_of(nxt), None).grasp_goals(q, x, y, z, math.radians(nxt.yaw_deg))
-        except UnreachableError:
-            return None
-
     def _with_margins(self, state: State, others: Sequence[Detection],
                       plan: Callable[[list[Obstacle]], Move], released: tuple[float, float, float] | None = None
                       ) -> Move:
@@ -422,7 +403,7 @@ class SortController(PushSteps):
                 assert place is not None  # (DETECT gave up objects without one)
                 under = self.objects.supports(target, queue)  # it lifts straight off them first
                 plan = self.objects.place_plan(target, place, iface.arm_q(),
-                                               self._next_grasps(queue, iface.arm_q(), place.name))
+                                               self.objects.next_grasps(queue, iface.arm_q(), place.name))
                 try:
                     try:
                         move = self._with_margins(state, [d for d in queue if not any(d is u for u in under)], plan)

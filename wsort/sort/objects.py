@@ -187,6 +187,28 @@ class ObjectPlanning:
 
         return plan
 
+    def next_grasps(self, queue: Sequence[Detection], q: Any, place: str) -> Any:
+        """The grasp goals [rad] of the object picked next (``queue[0]``), shape (k, n), for the place on ``place``
+        to choose its slot and wrist turn toward (:meth:`MotionPlanner.plan_place`'s ``then``); ``None`` when
+        nothing is queued (the arm looks again next), it has no grasp, or it goes to the same place: there the
+        next place needs a free slot beside this one, and drawn toward the same corner the two crowd it (on the
+        Panda's wide fingers, the second release knocked the first cube off its pad)."""
+        from wsort.errors import UnreachableError
+        from wsort.sort.outcome import xy_of
+
+        if not queue:
+            return None
+        nxt = queue[0]
+        nxt_place = self.place_for(nxt.color, nxt.shape)
+        if nxt_place is None or nxt_place.name == place:
+            return None
+        x, y = xy_of(nxt)
+        z = self.top_of(nxt) - self.cell.tool.grasp_depth
+        try:
+            return self.planner(self.kind_of(nxt), None).grasp_goals(q, x, y, z, math.radians(nxt.yaw_deg))
+        except UnreachableError:
+            return None
+
     def pick_planner(self, d: Detection) -> MotionPlanner:
         """The planner of ``d``'s pick: its kind's, its grasp at ``d``'s measured top."""
         kind = self.kind_of(d)
