@@ -44,7 +44,7 @@ def test_place_toward_the_next_grasp_is_no_worse_for_both_moves(planner: MotionP
     assert gained > 0.1
 
 
-def test_without_then_the_place_is_unchanged(planner: MotionPlanner) -> None:
+def test_an_empty_then_is_no_then(planner: MotionPlanner) -> None:
     x, y = planner.cell.points["C"]
     pick = planner.plan_pick(planner.capture_configuration(), x, y, 0.0)
     a = planner.plan_place(pick.trajectory.end, "green")

@@ -14,6 +14,7 @@ import dataclasses
 import functools
 import logging
 import math
+import time
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -402,8 +403,10 @@ class SortController(PushSteps):
                 place = self.objects.place_for(target.color, target.shape)
                 assert place is not None  # (DETECT gave up objects without one)
                 under = self.objects.supports(target, queue)  # it lifts straight off them first
-                plan = self.objects.place_plan(target, place, iface.arm_q(),
-                                               self.objects.next_grasps(queue, iface.arm_q(), place.name))
+                t_then = time.perf_counter()  # (its planning time: the next grasp's IK is part of it)
+                then = self.objects.next_grasps(queue, iface.arm_q(), place.name)
+                t_then = time.perf_counter() - t_then
+                plan = self.objects.place_plan(target, place, iface.arm_q(), then)
                 try:
                     try:
                         move = self._with_margins(state, [d for d in queue if not any(d is u for u in under)], plan)
@@ -424,6 +427,7 @@ class SortController(PushSteps):
                     self._still_there.append(target)
                     state = State.PICK
                     continue
+                move = dataclasses.replace(move, planning_time_s=move.planning_time_s + t_then)
                 rec.place_move = move
                 tx, ty, _, tyaw = move.tool_target
                 self._pending_release = (f"{rec.color} cube released at ({tx:.3f}, {ty:.3f})", tx, ty, tyaw)

@@ -15,11 +15,15 @@ import math
 from collections.abc import Callable, Iterable, Sequence
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
+
 from wsort.config import Cell
 from wsort.config.cell import Box2D, CubeSpec
 from wsort.config.objects import Container, ObjectKind
+from wsort.errors import UnreachableError
 from wsort.motion.collision import Obstacle
 from wsort.motion.planner import MotionPlanner, PlannerOptions
+from wsort.sort.outcome import xy_of
 from wsort.sort.placing import Placing
 from wsort.vision import Detection
 
@@ -187,15 +191,12 @@ class ObjectPlanning:
 
         return plan
 
-    def next_grasps(self, queue: Sequence[Detection], q: Any, place: str) -> Any:
+    def next_grasps(self, queue: Sequence[Detection], q: np.ndarray, place: str) -> np.ndarray | None:
         """The grasp goals [rad] of the object picked next (``queue[0]``), shape (k, n), for the place on ``place``
         to choose its slot and wrist turn toward (:meth:`MotionPlanner.plan_place`'s ``then``); ``None`` when
         nothing is queued (the arm looks again next), it has no grasp, or it goes to the same place: there the
         next place needs a free slot beside this one, and drawn toward the same corner the two crowd it (on the
         Panda's wide fingers, the second release knocked the first cube off its pad)."""
-        from wsort.errors import UnreachableError
-        from wsort.sort.outcome import xy_of
-
         if not queue:
             return None
         nxt = queue[0]

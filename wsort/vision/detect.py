@@ -285,7 +285,7 @@ def _components(mask: np.ndarray, min_area: float) -> list[_Component]:
         out = []
         for c, (x, y, w, h) in zip(outer, boxes, strict=True):
             pixels = mask[y:y + h, x:x + w]
-            area = cv2.countNonZero(pixels) if len(outer) > 1 else cv2.countNonZero(mask)
+            area = cv2.countNonZero(pixels)  # (no other component reaches into its box)
             if area >= min_area:
                 out.append(_Component((x, y, w, h), area, pixels > 0, c))
         return out
