@@ -32,6 +32,7 @@ from wsort.bench import (
     strip_wall,
     synthetic_trial,
 )
+from wsort.bench.interrupt import BenchInterrupted, interrupts_raise
 from wsort.bench.journal import result_from_record, result_record
 from wsort.errors import ConfigError, InputError
 
@@ -284,3 +285,44 @@ def test_watchdog_thread_does_not_linger() -> None:
     before = threading.active_count()
     call_with_timeout(lambda: None, 1.0)
     assert threading.active_count() == before
+
+
+class _SignalsItselfWhenCollected:
+    """An object whose ``__del__`` sends this process a signal: its handler runs inside ``__del__``, where Python
+    swallows the exception (what a Dask future's ``__del__`` did in CI when SIGTERM arrived)."""
+
+    def __init__(self, sig: int) -> None:
+        self.sig = sig
+
+    def __del__(self) -> None:
+        os.kill(os.getpid(), self.sig)
+        for _ in range(1000):  # the handler runs at the next bytecode boundary of the main thread
+            pass
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_a_signal_swallowed_in_a_del_prints_nothing_and_is_raised_at_the_block_end(
+        sig: int, monkeypatch: pytest.MonkeyPatch) -> None:
+    seen: list[BaseException | None] = []  # what would be printed as "Exception ignored in ..."
+    monkeypatch.setattr(sys, "unraisablehook", lambda info: seen.append(info.exc_value))
+    hook = sys.unraisablehook
+    handlers = {s: signal.getsignal(s) for s in (signal.SIGINT, signal.SIGTERM)}
+    with pytest.raises(BenchInterrupted) as caught, interrupts_raise():
+        _SignalsItselfWhenCollected(sig)  # collected at once: the signal lands in its __del__
+    assert caught.value.signum == sig
+    assert seen == []
+    assert sys.unraisablehook is hook
+    assert {s: signal.getsignal(s) for s in handlers} == handlers
+
+
+def test_other_unraisable_exceptions_still_reach_the_hook(monkeypatch: pytest.MonkeyPatch) -> None:
+    seen: list[BaseException | None] = []
+    monkeypatch.setattr(sys, "unraisablehook", lambda info: seen.append(info.exc_value))
+
+    class Broken:
+        def __del__(self) -> None:
+            raise ValueError("broken __del__")
+
+    with interrupts_raise():
+        Broken()
+    assert [type(e) for e in seen] == [ValueError]

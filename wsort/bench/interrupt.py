@@ -5,11 +5,17 @@ cluster's scheduler send) ends the process at once by default: no ``finally`` ru
 orphaned and the temporary folder stays. Inside :func:`interrupts_raise` both raise :class:`BenchInterrupted`
 in the main thread; after the first, both are ignored until the block is left, so the clean-up (stopping the
 workers, closing the journal, removing temporary files) runs to its end.
+
+The exception can land where Python cannot raise it (a ``__del__`` run by the garbage collector, e.g. a Dask
+future's): Python then prints "Exception ignored in ..." and a traceback. Within the block such a swallowed
+:class:`BenchInterrupted` is kept silent (``sys.unraisablehook``) and honoured at the block's end or at the next
+:func:`raise_if_interrupted`, so an interrupted bench still prints its one line.
 """
 
 from __future__ import annotations
 
 import signal
+import sys
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -55,8 +61,15 @@ def interrupts_raise() -> Iterator[None]:
         _pending.append(signum)
         raise BenchInterrupted(signum)
 
+    previous_hook = sys.unraisablehook
+
+    def unraisable(info: sys.UnraisableHookArgs) -> None:
+        if not isinstance(info.exc_value, BenchInterrupted):
+            previous_hook(info)
+
     for s in SIGNALS:
         signal.signal(s, handler)
+    sys.unraisablehook = unraisable
     try:
         yield
         # the handler's exception can land where Python swallows it (a __del__ run by the garbage collector, an
@@ -65,6 +78,7 @@ def interrupts_raise() -> Iterator[None]:
     finally:
         for s, h in previous.items():
             signal.signal(s, h)
+        sys.unraisablehook = previous_hook
 
 
 _pending: list[int] = []  # signals received inside interrupts_raise, in order
