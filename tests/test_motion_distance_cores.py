@@ -73,3 +73,40 @@ def test_both_cores_check_paths_alike(setup, carrying: bool) -> None:
             assert scenes[0].in_collision(q) == scenes[1].in_collision(q)
             assert scenes[0].contact(q) == scenes[1].contact(q)
     assert 0 < n_free < 25  # both kinds of path were compared
+
+
+def test_a_robots_collision_meshes_are_convex_hulls_that_both_cores_answer_alike() -> None:
+    """The Panda's collision meshes (pybullet_data) become their convex hulls, which hold every vertex of the
+    mesh (a check against them is conservative), and the compiled core answers on them as the Python one:
+    seeded configurations over the joint ranges, among the cell's boxes and a cube, many of them colliding."""
+    import coal
+    import pinocchio as pin
+
+    if compiled_core_unavailable() is not None:
+        pytest.skip(f"compiled distance core: {compiled_core_unavailable()}")
+    cell = load_cell().with_robot("panda")
+    arm = arm_collision_model(cell.robot)
+    hulls = [o.geometry for o in arm.geom.geometryObjects]
+    assert hulls and all(isinstance(g, coal.Convex) for g in hulls)
+    raw = pin.buildGeomFromUrdf(pin.buildModelFromUrdf(str(cell.robot.urdf)), str(cell.robot.urdf),
+                                pin.GeometryType.COLLISION, package_dirs=[str(d) for d in cell.robot.package_dirs])
+    mesh = next(o.geometry for o in raw.geometryObjects if isinstance(o.geometry, coal.BVHModelBase))
+    mesh.buildConvexHull(True, "Qt")
+    hull = mesh.convex
+    normals, offsets = np.array(hull.normals()), np.array(hull.offsets())
+    vertices = np.array(mesh.vertices())
+    assert np.all(vertices @ normals.T + offsets <= 1e-9)  # inside (or on) every face of the hull (n.x + d <= 0)
+    obstacles = cell_obstacles(cell) + [cube_obstacle("cube", 0.45, 0.05, 0.3, cell.cube.edge)]
+    scenes = [CollisionScene(arm, obstacles, core=c) for c in ("compiled", "python")]
+    assert [s.core for s in scenes] == ["compiled", "python"]
+    kin = arm_kinematics(cell.robot)
+    rng = np.random.default_rng(5)
+    hits = 0
+    for _ in range(300):
+        q = rng.uniform(kin.lower, kin.upper)
+        fast, ref = scenes[0].clearance(q), scenes[1].clearance(q)
+        assert fast == pytest.approx(ref, abs=1e-9)
+        if abs(ref) > 1e-6:
+            assert scenes[0].in_collision(q) == scenes[1].in_collision(q) == (ref <= 0)
+        hits += ref <= 0
+    assert 0 < hits < 300

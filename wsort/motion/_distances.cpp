@@ -5,8 +5,8 @@
 // fallback: per pair group a remembered configuration and step clearance, lower bounds from per-group
 // lever bounds, groups computed in order of their bounds until none can be closer. The arm's forward
 // kinematics is a chain of revolute joints (oMi = oMparent * placement * R(axis, q), as pinocchio composes
-// it); the geometry is coal's own primitives, built from the parameters the Python side reads off the
-// pinocchio geometry model. tests/test_motion_collision.py checks both cores against every pair computed
+// it); the geometry is coal's own primitives and convex hulls (a robot's collision meshes), built from the
+// parameters (a hull: its vertices and triangles) the Python side reads off the pinocchio geometry model. tests/test_motion_collision.py checks both cores against every pair computed
 // by pinocchio.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -15,6 +15,7 @@
 #include <coal/collision_object.h>
 #include <coal/config.hh>
 #include <coal/distance.h>
+#include <coal/shape/convex.h>
 #include <coal/shape/geometric_shapes.h>
 
 #include <algorithm>
@@ -56,6 +57,27 @@ std::shared_ptr<coal::CollisionGeometry> shape_from(const py::tuple& spec) {
     g = std::make_shared<coal::Sphere>(spec[1].cast<double>());
   } else if (kind == "capsule") {  // radius, full length
     g = std::make_shared<coal::Capsule>(spec[1].cast<double>(), spec[2].cast<double>());
+  } else if (kind == "convex") {  // vertices (n, 3) [m] and triangles (m, 3) of a convex hull
+    const auto vertices = spec[1].cast<Array>();
+    const auto triangles = spec[2].cast<IntArray>();
+    if (vertices.ndim() != 2 || vertices.shape(1) != 3 || triangles.ndim() != 2 || triangles.shape(1) != 3)
+      throw std::invalid_argument("convex: expected vertices of shape (n, 3) and triangles of shape (m, 3)");
+    const long nv = vertices.shape(0), nt = triangles.shape(0);
+    auto points = std::make_shared<std::vector<Vec3s>>();
+    points->reserve(nv);
+    const double* v = vertices.data();
+    for (long i = 0; i < nv; ++i) points->emplace_back(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+    auto polygons = std::make_shared<std::vector<coal::Triangle>>();
+    polygons->reserve(nt);
+    const long* t = triangles.data();
+    for (long i = 0; i < 3 * nt; ++i)
+      if (t[i] < 0 || t[i] >= nv) throw std::invalid_argument("convex: a triangle's vertex index is out of range");
+    for (long i = 0; i < nt; ++i)
+      polygons->emplace_back(static_cast<coal::Triangle::index_type>(t[3 * i]),
+                             static_cast<coal::Triangle::index_type>(t[3 * i + 1]),
+                             static_cast<coal::Triangle::index_type>(t[3 * i + 2]));
+    g = std::make_shared<coal::Convex<coal::Triangle>>(points, static_cast<unsigned int>(nv), polygons,
+                                                       static_cast<unsigned int>(nt));
   } else {
     throw std::invalid_argument("unsupported shape kind: " + kind);
   }

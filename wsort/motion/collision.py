@@ -40,6 +40,7 @@ from wsort.motion.distance_core import (
     CoreObjects,
     DistanceCore,
     PyDistances,
+    ShapeSpec,
     distance_core,
     relative_levers,
     shape_spec,
@@ -229,7 +230,7 @@ class _ArmPart:
         moves: Per object and joint, whether the joint moves the object, shape (n_objects, nq).
         parents: Per object, its joint, shape (n_objects,).
         placements: Per object, its pose in its joint's frame, shape (n_objects, 4, 4).
-        shapes: Per object, its description for the compiled distance core (``None``: not a primitive).
+        shapes: Per object, its description for the compiled distance core (``None``: a shape it does not know).
     """
 
     model: pin.GeometryModel
@@ -241,7 +242,7 @@ class _ArmPart:
     moves: np.ndarray
     parents: np.ndarray
     placements: np.ndarray
-    shapes: list[tuple[str | float, ...] | None]
+    shapes: list[ShapeSpec | None]
 
     @staticmethod
     def build(arm: ArmCollisionModel, carried: CarriedBox | None) -> _ArmPart:

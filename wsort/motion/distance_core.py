@@ -19,6 +19,7 @@ import pinocchio as pin
 if TYPE_CHECKING:
     from wsort.motion.collision import ArmCollisionModel
 
+ShapeSpec = tuple[str | float | np.ndarray, ...]  # a shape for the compiled core: its kind, then its parameters
 PAIRWISE = 3  # Python core: a group of at most this many pairs is computed pair by pair (else: activated, one call)
 
 
@@ -170,14 +171,14 @@ class CoreObjects:
     Attributes:
         parents: Per object, its joint (0: fixed in the base frame), shape (n,).
         placements: Per object, its pose in its joint's frame, shape (n, 4, 4).
-        shapes: Per object, ``("box", sx, sy, sz)``, ``("cylinder", r, length)``, ... [m] (``None``: not a
-            primitive).
+        shapes: Per object, ``("box", sx, sy, sz)``, ``("cylinder", r, length)``, ... [m], or ``("convex",
+            vertices (n, 3) [m], triangles (m, 3))`` (``None``: a shape the compiled core does not know).
         first, second: The model's collision pairs, in its order, shape (n_pairs,) each.
     """
 
     parents: np.ndarray
     placements: np.ndarray
-    shapes: list[tuple[str | float, ...] | None]
+    shapes: list[ShapeSpec | None]
     first: np.ndarray
     second: np.ndarray
 
@@ -191,7 +192,7 @@ def distance_core(arm: ArmCollisionModel, geom: pin.GeometryModel, objects: Core
         return PyDistances(arm, geom, masks, group_of, share, lever, n_env)
     why = compiled_core_unavailable()
     if why is None and any(s is None for s in objects.shapes):
-        why = "the geometry has shapes other than boxes, cylinders, spheres and capsules"
+        why = "the geometry has shapes other than boxes, cylinders, spheres, capsules and convex hulls"
     if why is not None:
         if core == "compiled":
             raise RuntimeError(f"the compiled distance core cannot be used: {why}")
@@ -219,8 +220,9 @@ def compiled_core_unavailable() -> str | None:
     return _compiled_why
 
 
-def shape_spec(g: coal.CollisionGeometry) -> tuple[str | float, ...] | None:
-    """The compiled core's description of a coal primitive (full lengths [m]), ``None`` for other shapes."""
+def shape_spec(g: coal.CollisionGeometry) -> ShapeSpec | None:
+    """The compiled core's description of a coal primitive (full lengths [m]) or convex hull, ``None`` for other
+    shapes."""
     if isinstance(g, coal.Box):
         return ("box", *(2.0 * np.asarray(g.halfSide)).tolist())
     if isinstance(g, coal.Cylinder):
@@ -229,6 +231,10 @@ def shape_spec(g: coal.CollisionGeometry) -> tuple[str | float, ...] | None:
         return ("capsule", float(g.radius), 2.0 * float(g.halfLength))
     if isinstance(g, coal.Sphere):
         return ("sphere", float(g.radius))
+    if isinstance(g, coal.Convex):  # vertices (n, 3) [m] and triangles (m, 3)
+        triangles = [g.polygons(i) for i in range(g.num_polygons)]
+        return ("convex", np.array(g.points(), dtype=float),
+                np.array([[t[0], t[1], t[2]] for t in triangles], dtype=np.int64).reshape(-1, 3))
     return None
 
 

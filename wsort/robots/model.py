@@ -8,13 +8,15 @@ Every model of wsort comes from here, so kinematics and collision checking agree
 * a camera mounted on a link (robot.yaml ``cameras: {wrist: {parent, xyz, rpy}}``) becomes a frame;
 * every movable joint that is not an arm joint (the fingers) is locked at the position given, so the
   configuration ``q`` holds the arm joints only, in robot.yaml's order;
-* robot.yaml's ``limits.position`` narrows the URDF's position limits (a maker's published range).
+* robot.yaml's ``limits.position`` narrows the URDF's position limits (a maker's published range);
+* a collision mesh becomes its convex hull (:func:`meshes_as_hulls`).
 """
 
 from __future__ import annotations
 
 from collections.abc import Mapping
 
+import coal
 import numpy as np
 import pinocchio as pin
 
@@ -22,6 +24,23 @@ from wsort.errors import ConfigError
 from wsort.robots.spec import RobotSpec
 
 CAMERA_FRAME = "wsort_wrist_camera"  # name of a camera frame added from a mount on a link
+
+
+def meshes_as_hulls(geom: pin.GeometryModel) -> None:
+    """Replace every triangle mesh of ``geom`` by its convex hull (qhull, through coal), in place.
+
+    A hull contains its mesh, so a check against it is conservative; for the convex collision meshes that robot
+    models ship (the Panda's, from pybullet_data) it is the mesh. Its distance queries are GJK on a convex
+    shape, which the compiled distance core also answers, instead of a walk over a triangle tree: the Panda's
+    planning was ~0.8 s per pick with its meshes as meshes.
+    """
+    for obj in geom.geometryObjects:
+        mesh = obj.geometry
+        if isinstance(mesh, coal.BVHModelBase):
+            mesh.buildConvexHull(True, "Qt")
+            hull = mesh.convex
+            hull.computeLocalAABB()
+            obj.geometry = hull
 
 
 def _rpy_matrix(rpy: tuple[float, float, float]) -> np.ndarray:
@@ -52,6 +71,7 @@ def build_models(robot: RobotSpec, lock: Mapping[str, float] | None = None, geom
     if geometry:
         geom = pin.buildGeomFromUrdf(full, str(robot.urdf), pin.GeometryType.COLLISION,
                                      package_dirs=[str(d) for d in robot.package_dirs])
+        meshes_as_hulls(geom)
     T = pin.SE3(robot.T_base_to_cell())
     for j in range(1, full.njoints):
         if full.parents[j] == 0:
