@@ -85,6 +85,11 @@ std::shared_ptr<coal::CollisionGeometry> shape_from(const py::tuple& spec) {
   return g;
 }
 
+// A shape built once and shared by the scenes that pass it (a convex hull: its neighbour lists take a while)
+struct Shape {
+  std::shared_ptr<coal::CollisionGeometry> geometry;
+};
+
 class Distances {
  public:
   Distances(IntArray joint_parent, Array joint_placement, Array joint_axis, IntArray object_parent,
@@ -114,7 +119,9 @@ class Distances {
       if (object_joint_.back() < 0 || object_joint_.back() >= nj)
         throw std::invalid_argument("object_parent: expected joint indices in [0, njoints)");
       object_placement_.push_back(transform_from(object_placement.data() + 16 * o));
-      geometry_.push_back(shape_from(shapes[o].cast<py::tuple>()));
+      const py::handle shape = shapes[o];
+      geometry_.push_back(py::isinstance<Shape>(shape) ? shape.cast<const Shape&>().geometry
+                                                       : shape_from(shape.cast<py::tuple>()));
     }
     const long np = pair_first.shape(0);
     const long ng = share.shape(0);
@@ -338,6 +345,8 @@ class Distances {
 PYBIND11_MODULE(_distances, m) {
   m.doc() = "Compiled core of wsort.motion.collision (remembered-distance queries and the path walk).";
   m.attr("COAL_VERSION") = COAL_VERSION;
+  py::class_<Shape>(m, "Shape", "A shape built once from its description, shared by the scenes given it")
+      .def(py::init([](const py::tuple& spec) { return Shape{shape_from(spec)}; }), py::arg("spec"));
   py::class_<Distances>(m, "Distances")
       .def(py::init<IntArray, Array, Array, IntArray, Array, const py::list&, IntArray, IntArray, IntArray, Array,
                     Array, long>(),

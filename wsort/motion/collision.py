@@ -41,6 +41,7 @@ from wsort.motion.distance_core import (
     DistanceCore,
     PyDistances,
     ShapeSpec,
+    core_shape,
     distance_core,
     relative_levers,
     shape_spec,
@@ -230,7 +231,8 @@ class _ArmPart:
         moves: Per object and joint, whether the joint moves the object, shape (n_objects, nq).
         parents: Per object, its joint, shape (n_objects,).
         placements: Per object, its pose in its joint's frame, shape (n_objects, 4, 4).
-        shapes: Per object, its description for the compiled distance core (``None``: a shape it does not know).
+        shapes: Per object, its shape for the compiled distance core (:func:`core_shape`; ``None``: a shape it
+            does not know).
     """
 
     model: pin.GeometryModel
@@ -242,7 +244,7 @@ class _ArmPart:
     moves: np.ndarray
     parents: np.ndarray
     placements: np.ndarray
-    shapes: list[ShapeSpec | None]
+    shapes: list[ShapeSpec | object | None]
 
     @staticmethod
     def build(arm: ArmCollisionModel, carried: CarriedBox | None) -> _ArmPart:
@@ -270,7 +272,7 @@ class _ArmPart:
         return _ArmPart(gm, carried_id, [i for i in moving if parents[i] != arm.tool_joint],
                         [i for i in moving if parents[i] == arm.tool_joint], [g for g in groups if g], levers, moves,
                         np.array(parents, dtype=int), np.array([o.placement.homogeneous for o in objs]),
-                        [shape_spec(o.geometry) for o in objs])
+                        [core_shape(shape_spec(o.geometry)) for o in objs])
 
 
 @cache

@@ -171,14 +171,15 @@ class CoreObjects:
     Attributes:
         parents: Per object, its joint (0: fixed in the base frame), shape (n,).
         placements: Per object, its pose in its joint's frame, shape (n, 4, 4).
-        shapes: Per object, ``("box", sx, sy, sz)``, ``("cylinder", r, length)``, ... [m], or ``("convex",
-            vertices (n, 3) [m], triangles (m, 3))`` (``None``: a shape the compiled core does not know).
+        shapes: Per object, ``("box", sx, sy, sz)``, ``("cylinder", r, length)``, ... [m], ``("convex",
+            vertices (n, 3) [m], triangles (m, 3))``, or such a shape built once (:func:`core_shape`) (``None``:
+            a shape the compiled core does not know).
         first, second: The model's collision pairs, in its order, shape (n_pairs,) each.
     """
 
     parents: np.ndarray
     placements: np.ndarray
-    shapes: list[ShapeSpec | None]
+    shapes: list[ShapeSpec | object | None]
     first: np.ndarray
     second: np.ndarray
 
@@ -236,6 +237,15 @@ def shape_spec(g: coal.CollisionGeometry) -> ShapeSpec | None:
         return ("convex", np.array(g.points(), dtype=float),
                 np.array([[t[0], t[1], t[2]] for t in triangles], dtype=np.int64).reshape(-1, 3))
     return None
+
+
+def core_shape(spec: ShapeSpec | None) -> ShapeSpec | object | None:
+    """``spec`` as scenes hand it to the compiled core: a convex hull built there once (``_distances.Shape``,
+    shared by every scene of the arm: building a hull's neighbour lists took ~2 ms per Panda scene), any other
+    shape as its description (cheap to build)."""
+    if spec is None or spec[0] != "convex" or _compiled is None:
+        return spec
+    return _compiled.Shape(spec)
 
 
 def relative_levers(levers: np.ndarray, moves: np.ndarray, pairs: Sequence[tuple[int, int]]) -> np.ndarray:
