@@ -81,7 +81,12 @@ CARRY_WRIST_ACCEL_SCALE = 0.9  # the wrist joints' acceleration limit while carr
 # derived from the kinematics: wsort.robots.derived; for the wx250s forearm roll, wrist angle, wrist rotation). PyBullet's finger-cube contact
 # adds single-step noise to these joints' measured acceleration; planned at the limit, 5-7 of 100 random runs went
 # over +5 % in the joint log (worst +20 %, at jerk limits 150-300 rad/s^3 or none); with 10 % room, none of them
-CLEAR_HEIGHT = 0.05  # [m] least tool height at the middle of a shaped transfer (carried cube over inflated cubes)
+CLEAR_HEIGHT = 0.05  # [m] least tool height at the middle of a shaped transfer's first route, open fingers (a pick)
+CARRY_CLEAR_HEIGHT = 0.03  # [m] the same while carrying a cube (a place): an inflated cube's top (2 + 1 cm); a route
+# whose middle meets a cube is raised (TRANSFER_HEIGHTS). At 0.05, as for picks, places over the open table climbed
+# needlessly (2026-12-20: 0.9 % longer random tasks, 2.7 % BCD). Picks stay at 0.05: at 0.03 the Panda's open
+# fingers, low over a pad, knocked the cube just released off it in 3 of 20 random runs (its held cube also touched
+# a neighbour in a fourth, a place then at 0.03 too; at 0.03 for places only, 63 of 63 sorted, no contact)
 APPROACH_STRAIGHT_MIN = 0.012  # [m] straight descent onto a cube (above it the collision check guards the 10 mm finger clearance)
 BLEND_HEIGHT = 0.02  # [m] extra vertical travel above the straight part in which the corner blend may turn
 TRANSFER_HEIGHTS = (0.08, 0.12, 0.17, 0.24)  # [m] tool heights of the up-over-down detours, tried in turn

@@ -34,7 +34,9 @@ class PlannerOptions:
         lift_straight: Straight vertical lift of a gripped cube off the table [m].
         release_straight: Straight vertical descent of a carried cube onto a pad [m].
         retreat_straight: Straight vertical retreat of open fingers from a released cube [m].
-        clear_height: Least tool height [m] at the middle of a shaped transfer (over the table's cubes).
+        clear_height: Least tool height [m] at the middle of a shaped transfer's first route, open fingers (over
+            the table's cubes; a route that meets one is raised).
+        carry_clear_height: The same while carrying a cube [m].
         jerk: Jerk limit of the shaping profiles while carrying a cube [rad/s^3] (``math.inf``: accelerations
             change in steps, as in every move without a cube).
         blend_height: Vertical travel above a straight part in which a corner blend may turn [m].
@@ -56,6 +58,7 @@ class PlannerOptions:
     release_straight: float = K.RELEASE_STRAIGHT
     retreat_straight: float = K.RETREAT_STRAIGHT
     clear_height: float = K.CLEAR_HEIGHT
+    carry_clear_height: float = K.CARRY_CLEAR_HEIGHT
     jerk: float = K.SHAPING_JERK
     blend_height: float = K.BLEND_HEIGHT
     grasp_height: float | None = None

@@ -92,7 +92,7 @@ class ShapedSearch(PolylineRoutes):
         """Best-first search over (candidate, route): the collision-free shaped path of least design time.
 
         Every candidate starts on the direct route (the default straight parts, the transfer at least
-        ``clear_height`` high in its middle). When its path collides, the route is changed where the contact
+        ``clear_height`` high in its middle, ``carry_clear_height`` carrying a cube). When its path collides, the route is changed where the contact
         was: near the start (the first ``ROUTE_END_SHARE`` of the path) the start's straight part gets longer,
         near the goal the goal's, in between the transfer goes higher (``STRAIGHT_HEIGHTS``,
         ``transfer_heights``); a candidate that has run out of changes is dropped. A (candidate, route) is
@@ -117,7 +117,8 @@ class ShapedSearch(PolylineRoutes):
         seq = itertools.count()
         lean = self.options.straight_lean
         leans = lean > 0 and ((straight_start is not None and lean_ends[0]) or (straight_end is not None and lean_ends[1]))
-        first = Route(straight_start, straight_end, self.options.clear_height)
+        first = Route(straight_start, straight_end,
+                      self.options.clear_height if scene.carried is None else self.options.carry_clear_height)
         # (lower bound of this move and the next, tie, cand, route); ``after`` is 0 unless a next move is given
         waiting = [(c.lb + c.after, next(seq), i, first) for i, c in enumerate(cands)]
         heapq.heapify(waiting)

@@ -146,6 +146,7 @@ class ObjectPlanning:
                 rise = max(kind.height - self.cell.cube.edge, 0.0) + max(
                     (c.wall_height for c in self.containers), default=0.0)
                 opts = dataclasses.replace(opts, lift_straight=lift, clear_height=opts.clear_height + rise,
+                                           carry_clear_height=opts.carry_clear_height + rise,
                                            transfer_heights=tuple(h + rise for h in opts.transfer_heights))
             pl = MotionPlanner(cell, opts, self.placing.places)
             pl.z_release += release_extra
