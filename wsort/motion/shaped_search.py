@@ -169,7 +169,7 @@ class ShapedSearch(PolylineRoutes):
                 where, dur = collided[family]  # it very likely does too; go on to its changed routes
                 self._push_successors(i, route, where, max(dur, path.duration) + cands[i].after, waiting, seen, seq, hints)
                 continue
-            checks += 1
+            checks += not self._low_first(route)  # (a low first route is one extra check, not the budget's)
             h = hints.get((i, route))
             probe = [] if h is None else [path.length * (h + d) for d in K.HINT_OFFSETS]
             check = scene.check_path(path, path.length, hints=probe)
@@ -246,11 +246,20 @@ class ShapedSearch(PolylineRoutes):
         the one it changes did). A changed route is rarely faster than the one it changes, so it is ranked
         by that one's ``duration``."""
         part = "start" if where < K.ROUTE_END_SHARE else "end" if where > 1 - K.ROUTE_END_SHARE else "middle"
-        for nxt in route.successors(part, self.options.transfer_heights):
+        if self._low_first(route):  # a place's first route, lower than clear_height: its one successor is the
+            # same route at clear_height, where the search goes on as from a pick's first route
+            successors = [dataclasses.replace(route, transfer_z=self.options.clear_height)]
+        else:
+            successors = route.successors(part, self.options.transfer_heights)
+        for nxt in successors:
             hints.setdefault((i, nxt), where)
             if (i, nxt) not in seen:
                 seen.add((i, nxt))
                 heapq.heappush(waiting, (duration, next(seq), i, nxt))
+
+    def _low_first(self, route: Route) -> bool:
+        """``route`` is a first route below ``clear_height`` (a place's, at ``carry_clear_height``)."""
+        return route.changes == 0 and route.transfer_z < self.options.clear_height - 1e-9
 
     def _shape(self, q_start: np.ndarray, cand: GoalCandidate, route: Route,
                starts: dict[tuple[float, ...], VerticalPart], lean_ends: tuple[bool, bool] = (True, True)
