@@ -178,6 +178,11 @@ class ShapedSearch(PolylineRoutes):
                 if path.start is not None and check.s <= path.start.duration:
                     bad_starts.add((route.start, route.lean))  # the start's part is the same for every candidate
                 collided[family] = (check.s / path.length, path.duration)
+                if self._low_first(route) and self._unraised(path, route.via_at):  # the route at clear_height is
+                    # this very path: it collides where this one does, so the search goes on from its successors
+                    route = dataclasses.replace(route, transfer_z=self.options.clear_height)
+                    seen.add((i, route))
+                    collided[(families[i], route)] = collided[family]
                 self._push_successors(i, route, check.s / path.length, path.duration + cands[i].after, waiting, seen,
                                       seq, hints)
                 continue
@@ -260,6 +265,15 @@ class ShapedSearch(PolylineRoutes):
     def _low_first(self, route: Route) -> bool:
         """``route`` is a first route below ``clear_height`` (a place's, at ``carry_clear_height``)."""
         return route.changes == 0 and route.transfer_z < self.options.clear_height - 1e-9
+
+    def _unraised(self, path: ShapedPath, via_at: float) -> bool:
+        """``path``'s transfer (one segment, not raised) has its tool at ``clear_height`` or higher at ``via_at``
+        of its time: shaped on the route at ``clear_height``, it would be the same path (:meth:`_shape`)."""
+        if len(path.segments) != 1:
+            return False
+        seg = path.segments[0]
+        q_via, _qd = seg.state_at(seg.duration * via_at)
+        return bool(self.kin.T_tool_to_base(q_via)[2, 3] >= self.options.clear_height)
 
     def _shape(self, q_start: np.ndarray, cand: GoalCandidate, route: Route,
                starts: dict[tuple[float, ...], VerticalPart], lean_ends: tuple[bool, bool] = (True, True)
