@@ -9,6 +9,10 @@ Per run, task time - ``lower_bound_best_s`` is split into:
 - **transfer**: the rest of the moves' time over their own bang-bang bounds;
 - **other**: what remains (settling, captures on the way; near zero).
 
+The vertical parts are an attribution, not a loss: the waist waits during them, but other joints may need that
+time anyway (a pick from the capture pose is about 1.004x its bound with its 12 mm descent). So the script also
+prints, per kind of move (pick, place, to the capture pose), the mean duration over the mean bound.
+
 The moves are recorded by wrapping the planner's private ``_move`` (a diagnostic, not an API). The final move
 back to the capture pose after the last release is not in the task time and is left out.
 
@@ -27,6 +31,7 @@ from wsort.motion.shaping import ShapedPath
 from wsort.sim.episode import run_sort
 
 _moves: list[tuple[float, float, float, bool]] = []  # duration, bound, vertical design time [s], ends in a tool action
+_kinds: list[str] = []  # per move of _moves: the first word of its name (pick, place, to)
 
 
 def _recording(original: Any) -> Any:
@@ -36,6 +41,7 @@ def _recording(original: Any) -> Any:
         if isinstance(path, ShapedPath):
             vertical = sum(p.duration for p in (path.start, path.end) if p is not None)
         _moves.append((move.duration_s, move.lower_bound_s, vertical, False))
+        _kinds.append(name.split()[0])
         return move
     return _move
 
@@ -61,10 +67,14 @@ def main() -> None:
     MotionPlanner._finish = _finishing(MotionPlanner._finish)  # type: ignore[method-assign]
     cell = load_cell()
     shares: dict[str, list[float]] = {k: [] for k in ("excess", "stops", "vertical", "transfer", "other")}
+    by_kind: dict[str, list[tuple[float, float]]] = {}  # kind -> (duration, bound) of every move [s]
     print("run        task   best    own | excess = stops + vertical parts + transfer + other  [s]")
     for scenario, seed in runs:
         _moves.clear()
+        _kinds.clear()
         r = run_sort(cell, scenario, seed=seed)
+        for kind, (d, lb, _v, _t) in zip(_kinds, _moves, strict=True):
+            by_kind.setdefault(kind, []).append((d, lb))
         moves = list(_moves)
         while moves and not moves[-1][3]:  # back to the capture pose after the last release
             moves.pop()
@@ -79,6 +89,9 @@ def main() -> None:
         for k, v in parts.items():
             shares[k].append(v / best)
     print("mean share of the best bound: " + ", ".join(f"{k} {statistics.mean(v):.3f}" for k, v in shares.items()))
+    for kind, dl in by_kind.items():
+        d, lb = statistics.mean(x[0] for x in dl), statistics.mean(x[1] for x in dl)
+        print(f"{kind:6s} {len(dl):3d} moves: duration {d:.3f} s over bound {lb:.3f} s ({d / lb:.3f}x, {d - lb:.3f} s over)")
 
 
 if __name__ == "__main__":

@@ -6,8 +6,9 @@
 // lever bounds, groups computed in order of their bounds until none can be closer. The arm's forward
 // kinematics is a chain of revolute joints (oMi = oMparent * placement * R(axis, q), as pinocchio composes
 // it); the geometry is coal's own primitives and convex hulls (a robot's collision meshes), built from the
-// parameters (a hull: its vertices and triangles) the Python side reads off the pinocchio geometry model. tests/test_motion_collision.py checks both cores against every pair computed
-// by pinocchio.
+// parameters (a hull: its vertices and triangles) the Python side reads off the pinocchio geometry model.
+// tests/test_motion_collision.py and tests/test_motion_distance_cores.py check both cores against every pair
+// computed by pinocchio.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>

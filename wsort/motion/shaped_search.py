@@ -92,7 +92,8 @@ class ShapedSearch(PolylineRoutes):
         """Best-first search over (candidate, route): the collision-free shaped path of least design time.
 
         Every candidate starts on the direct route (the default straight parts, the transfer at least
-        ``clear_height`` high in its middle, ``carry_clear_height`` carrying a cube). When its path collides, the route is changed where the contact
+        ``clear_height`` high in its middle; carrying a cube, ``carry_clear_height``, a first route whose one
+        successor is the same route at ``clear_height``). When its path collides, the route is changed where the contact
         was: near the start (the first ``ROUTE_END_SHARE`` of the path) the start's straight part gets longer,
         near the goal the goal's, in between the transfer goes higher (``STRAIGHT_HEIGHTS``,
         ``transfer_heights``); a candidate that has run out of changes is dropped. A (candidate, route) is
@@ -106,7 +107,8 @@ class ShapedSearch(PolylineRoutes):
         shares one shape's verdict per route; a changed route is first probed where its parent collided; a
         goal not checked yet is checked only when it is about to be shaped (a colliding goal is never shaped,
         and the entries it leaves in the queue until then change no other candidate's turn).
-        The search gives up after ``SHAPED_CHECKS`` collision checks or ``SHAPED_SHAPES`` shapes.
+        The search gives up after ``SHAPED_CHECKS`` collision checks (a place's low first routes not counted: at
+        most one each) or ``SHAPED_SHAPES`` shapes.
         ``lean_ends``: whether the winner's straight part at the start, at the goal, is also tried leaning by
         ``straight_lean`` toward the other end of the move (:meth:`_leaning`, :meth:`_lean`).
         A candidate's ``after`` (a lower bound of the move after this one, from its goal) is added to its lower

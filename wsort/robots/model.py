@@ -31,9 +31,8 @@ def meshes_as_hulls(geom: pin.GeometryModel) -> None:
 
     A hull contains its mesh, so a check against it is conservative; for the convex collision meshes that robot
     models ship (the Panda's, from pybullet_data) it is the mesh, and PyBullet too collides a URDF's mesh as its
-    convex hull. Its distance queries are GJK on a convex
-    shape, which the compiled distance core also answers, instead of a walk over a triangle tree: the Panda's
-    planning was ~0.8 s per pick with its meshes as meshes.
+    convex hull. Its distance queries are GJK on a convex shape, which the compiled distance core also answers,
+    instead of a walk over a triangle tree: the Panda planned ~0.9 s a pick with its meshes as meshes.
     """
     for obj in geom.geometryObjects:
         mesh = obj.geometry
