@@ -10,7 +10,8 @@ import pytest
 from wsort.config import load_cell
 from wsort.errors import UnreachableError
 from wsort.motion.collision import CollisionScene, Obstacle, cube_obstacle
-from wsort.motion.constants import PLACE_WRIST_TURNS, PLACED_CUBE_MARGIN
+from wsort.motion.best_bound import _Stops, release_candidates
+from wsort.motion.constants import PAD_SLOT_MARGIN, PLACE_WRIST_TURNS, PLACED_CUBE_MARGIN
 from wsort.motion.limits import check_limits
 from wsort.motion.moves import wrap_angle
 from wsort.motion.planner import MotionPlanner, PlannerOptions
@@ -70,6 +71,40 @@ def test_pick_and_place_to_every_pad_within_limits(planner: MotionPlanner, q_cap
         T = planner.kin.T_tool_to_base(place.trajectory.end)
         assert planner.cell.pads[pad].area.contains(T[0, 3], T[1, 3], margin=planner.cell.cube.edge / 2)
         assert place.tool_after == "release" and place.tool_s == planner.cell.tool.actuation_time
+
+
+def test_a_release_on_an_empty_pad_is_near_the_pads_best(planner: MotionPlanner, q_capture: np.ndarray) -> None:
+    """On an empty pad the place goes where the task's best bound would release, up to the pad's edge margin:
+    its bound is within 25 ms of the least bound over releases anywhere on the pad (collisions ignored,
+    :func:`release_candidates`), and the cube's footprint stays ``PAD_SLOT_MARGIN`` inside the pad's edges.
+    (With places at most 3 cm from a pad's centre, as before 2026-12-20, the gaps were 28-58 ms.)"""
+    cell = planner.cell
+    stops = _Stops(planner)
+    best = {pad: release_candidates(planner, pad, q_capture) for pad in cell.pads}
+    obs = planner.obstacles()
+    for point in "ABCDE":
+        q_grasp = planner.plan_pick(q_capture, *cell.points[point], math.radians(37), obs).trajectory.end
+        for pad, p in cell.pads.items():
+            place = planner.plan_place(q_grasp, pad, obs)
+            least = float(stops.last_release(q_grasp[None, :], best[pad])[0])
+            assert least <= place.lower_bound_s <= least + 0.025, (point, pad)
+            T = planner.kin.T_tool_to_base(place.trajectory.end)
+            assert p.area.contains(T[0, 3], T[1, 3], margin=cell.cube.edge / 2 + PAD_SLOT_MARGIN - 1e-6), (point, pad)
+
+
+def test_a_place_does_not_depend_on_the_places_planned_before() -> None:
+    """A pad's places are solved once per planner (their IK does not depend on the start): a planner that has
+    placed from one grasp plans the place from another as a fresh planner does (up to the IK's tolerance: the
+    remembered solutions were solved from another seed)."""
+    cell = load_cell()
+    used, fresh = MotionPlanner(cell), MotionPlanner(cell)
+    q_cap = used.capture_configuration()
+    for point in "AD":
+        q_grasp = used.plan_pick(q_cap, *cell.points[point], 0.4).trajectory.end
+        a = used.plan_place(q_grasp, "green")
+    b = fresh.plan_place(q_grasp, "green")
+    assert a.duration_s == pytest.approx(b.duration_s, abs=1e-5) and a.route == b.route
+    np.testing.assert_allclose(a.trajectory.end, b.trajectory.end, atol=1e-5)
 
 
 def test_blocked_path_is_replanned(planner: MotionPlanner, q_capture: np.ndarray) -> None:

@@ -93,14 +93,17 @@ TRANSFER_HEIGHTS = (0.08, 0.12, 0.17, 0.24)  # [m] tool heights of the up-over-d
 NEAR_TABLE_Z = 0.06  # [m] a start whose tool is lower than this and pointing down retreats vertically first
 RETREAT_HEIGHT = 0.03  # [m] vertical retreat from such a start
 CANDIDATES_TIMED = 2  # grasp/place candidates (ranked by lower bound) that are fully planned and timed
-PAD_SLOT_OFFSETS = (0.0, 0.03, -0.03)  # [m] place positions tried on a pad, around its centre, per axis
+PAD_SLOT_MARGIN = 0.004  # [m] a pad's 3 x 3 grid of places: its centre and, per axis, the places where a cube's
+# footprint stays this far inside the pad's edges (the task's best bound releases at the edges: 3 cm from the centre
+# of the 10 x 9 cm pads instead of 3.6 / 3.1 cm made the chosen stops' bound 2.3 % over the best in ABC and BCD)
 PLACE_WRIST_TURNS = (0.0, math.pi / 8, -math.pi / 8, math.pi / 4, -math.pi / 4, math.pi / 2, -math.pi / 2, math.pi)
 # [rad] wrist turns tried at a release: the yaw on a pad is free, and beside placed cubes the open fingers may
 # fit only turned (the cube's 90 deg symmetry makes the last three the same fingers for the joint limits)
 DENSE_SLOT_STEP = 0.0125  # [m] pitch of the denser grid of pad places tried when every place of the 3 x 3 grid is taken
 # or blocked (a pad of 10 x 9 cm held 5 cubes on that grid; 7 of one colour in a 10-cube scene then crashed the run)
 DENSE_SLOT_INSET = 0.002  # [m] the denser grid keeps a cube's footprint this far inside the pad's edges
-PAD_SLOTS_SOLVED = 4  # pad slots (ranked by waist turn) whose IK is solved and planned
+PAD_SLOTS_RANKED = 12  # pad slots (nearest by waist turn; the 3 x 3 grid's nine) whose goals are ranked by lower bound
+PAD_SLOTS_SOLVED = 4  # free pad slots (the best ranked) whose goals are planned
 RRT_MAX_ITERATIONS = 1500
 RRT_STEP = 0.15  # [rad] RRT-Connect extension step (max-norm)
 RRT_SEED = 0

@@ -39,6 +39,7 @@ class GoalSearch:
     _pieces: int
     _rng: np.random.Generator
     _above_memo: dict[tuple[tuple[float, ...], float, float, float], np.ndarray]
+    _any_yaw_memo: dict[tuple[float, float, float], list[np.ndarray] | None]
     _grasp_yaw_count: int | None
     _grasp_yaw_period: float | None
 
@@ -86,7 +87,7 @@ class GoalSearch:
         solved: list[tuple[float, np.ndarray]] = []
         for yaw0 in targets:
             try:
-                solved += [(yaw0, q) for q in self._branch_solutions(self.kin.top_down(x, y, z, yaw0), q_start, what)]
+                solved += [(yaw0, q) for q in self._solutions(x, y, z, yaw0, q_start, what, yaws is None and wrists is not None)]
             except UnreachableError:
                 if len(targets) == 1:
                     raise
@@ -119,6 +120,26 @@ class GoalSearch:
         lbs = lower_bound_many(q_start, good, self.vmax, self.amax)
         yaws_out = self.kin.yaws_of(poses).tolist()
         return [GoalCandidate(good[i], float(lbs[i]), yaws_out[i]) for i in np.argsort(lbs).tolist()]
+
+    def _solutions(self, x: float, y: float, z: float, yaw0: float, q_start: np.ndarray, what: str,
+                   any_yaw: bool) -> list[np.ndarray]:
+        """:meth:`_branch_solutions` of the top-down pose at (x, y, z) [m] with tool yaw ``yaw0`` [rad].
+
+        With ``any_yaw`` (every yaw-joint value is then set by the caller, e.g. a release on a pad) the
+        solutions depend on the place alone, not on the start: they are remembered per place (a pad's places
+        are solved once per planner, also when unreachable)."""
+        if not any_yaw:
+            return self._branch_solutions(self.kin.top_down(x, y, z, yaw0), q_start, what)
+        key = (round(x, 7), round(y, 7), round(z, 7))
+        if key not in self._any_yaw_memo:
+            try:
+                self._any_yaw_memo[key] = self._branch_solutions(self.kin.top_down(x, y, z, yaw0), q_start, what)
+            except UnreachableError:
+                self._any_yaw_memo[key] = None
+        got = self._any_yaw_memo[key]
+        if got is None:
+            raise UnreachableError(what, "no inverse-kinematics branch inside the joint limits")
+        return [q.copy() for q in got]
 
     def _branch_solutions(self, T: np.ndarray, q_start: np.ndarray, what: str) -> list[np.ndarray]:
         """IK solutions of ``T``, one per branch: the one nearest the start first (:meth:`_ik`), then one per

@@ -96,6 +96,7 @@ class MotionPlanner(ShapedSearch):
         self._grasp_yaw_period = period
         self._rng = np.random.default_rng(K.RRT_SEED)
         self._above_memo: dict[tuple[tuple[float, ...], float, float, float], np.ndarray] = {}  # see _above_cached
+        self._any_yaw_memo: dict[tuple[float, float, float], list[np.ndarray] | None] = {}  # see _solutions
         # IK waypoints per vertical part: the baseline stops only at the key waypoints
         self._pieces = 1 if o.stop_at_waypoints else K.VERTICAL_PIECES
 
@@ -199,52 +200,24 @@ class MotionPlanner(ShapedSearch):
         if xy is not None:
             slot_sets = [[xy]]
         else:
-            # the waist usually dominates a transfer: solve IK only for the slots it reaches soonest
+            # the waist usually dominates a transfer: the slots it reaches soonest first (see _slot_candidates)
             az = self.kin.azimuth_of(q_start)
 
             def by_waist(slots: list[tuple[float, float]]) -> list[tuple[float, float]]:
                 return sorted(slots, key=lambda p: abs(wrap_angle(arm_azimuth(np.asarray(p), self.facts.azimuth_axis_xy) - az)))
 
-            grid = [(pad.center[0] + dx, pad.center[1] + dy) for dx in K.PAD_SLOT_OFFSETS for dy in K.PAD_SLOT_OFFSETS]
-            # a small box (a taught container): only the slots where the cube lies wholly on it (the centre always)
-            grid = [g for g in grid if pad.contains(*g, margin=self.cell.cube.edge / 2)] or grid[:1]
+            # the centre and, per axis, the places nearest the edges where a cube lies wholly on the pad (a small
+            # box, e.g. a taught container: fewer places, down to its centre alone)
+            reach = [max(h - self.cell.cube.edge / 2 - K.PAD_SLOT_MARGIN, 0.0) for h in (pad.size[0] / 2, pad.size[1] / 2)]
+            grid = list(dict.fromkeys((pad.center[0] + dx, pad.center[1] + dy) for dx in (0.0, reach[0], -reach[0])
+                                      for dy in (0.0, reach[1], -reach[1])))
             # a pad whose grid is full (many cubes of one colour) still has room between them: a denser grid then
             half = self.cell.cube.edge / 2 + K.DENSE_SLOT_INSET
             dense = [(float(x), float(y)) for x in np.arange(pad.x[0] + half, pad.x[1] - half + 1e-9, K.DENSE_SLOT_STEP)
                      for y in np.arange(pad.y[0] + half, pad.y[1] - half + 1e-9, K.DENSE_SLOT_STEP)]
             slot_sets = [by_waist(grid), by_waist(dense)]
-        cands: list[GoalCandidate] = []
-        for slots in slot_sets:
-            n_free = 0
-            for sx, sy in slots:
-                if n_free >= K.PAD_SLOTS_SOLVED:
-                    break
-                if carried and self._slot_blocked(sx, sy, obstacles):
-                    continue  # every goal there collides: no IK, no goal checks
-                try:
-                    got = self._candidates(q_start, sx, sy, self.z_release, None, f"{pad_color} pad at ({sx:.3f}, "
-                                           f"{sy:.3f}) m", self._free_wrists(q_start))
-                except UnreachableError:
-                    continue
-                # a slot counts once one of its goals is collision-free; the goals after that one are checked
-                # only if the search is about to shape them (see _best_shaped), colliding ones before it are dropped
-                for c in got:
-                    c.free = None
-                for i, c in enumerate(got):
-                    if self._goal_free(c, scene):
-                        n_free += 1
-                        cands.extend(got[i:])
-                        break
-            if cands:
-                break
-        if not cands:
-            raise UnreachableError(f"placing on the {pad_color} pad", "no free slot reachable inside the joint "
-                                   "limits")
-        if then is not None and len(then):
-            nxt = np.atleast_2d(np.asarray(then, dtype=float))
-            for c in cands:
-                c.after = float(np.min(lower_bound_many(c.q_goal, nxt, self.vmax, self.amax)))
-        cands.sort(key=lambda c: c.lb + c.after)
+        nxt = None if then is None or not len(then) else np.atleast_2d(np.asarray(then, dtype=float))
+        cands = self._slot_candidates(q_start, pad_color, slot_sets, obstacles if carried else None, scene, nxt)
         T = self.kin.T_tool_to_base(q_start)
         lift = (T[0, 3], T[1, 3], T[2, 3]) if self.kin.points_down(T) else None
         if carried:  # see CARRY_WRIST_ACCEL_SCALE and SHAPING_JERK
@@ -257,6 +230,53 @@ class MotionPlanner(ShapedSearch):
         finally:
             self._amax_plan, self._jerk_plan = self.amax, math.inf
         return self._finish(move, t0, "release")
+
+    def _slot_candidates(self, q_start: np.ndarray, pad_color: str, slot_sets: list[list[tuple[float, float]]],
+                         placed: Sequence[Obstacle] | None, scene: CollisionScene, nxt: np.ndarray | None
+                         ) -> list[GoalCandidate]:
+        """The goals of a place over the first of ``slot_sets`` (lists of (x, y) [m], nearest by waist turn first)
+        that has a free slot, ranked by lower bound plus ``after`` (the least bound to one of ``nxt``).
+
+        The goals of the first ``PAD_SLOTS_RANKED`` slots not certainly blocked by ``placed`` are ranked by
+        their slot's best goal; those of the first ``PAD_SLOTS_SOLVED`` slots in that ranking with a free goal
+        are planned. A slot counts once one of its goals is collision-free; the goals after that one are
+        checked only if the search is about to shape them (see :meth:`_best_shaped`), colliding ones before it
+        are dropped."""
+        cands: list[GoalCandidate] = []
+        for slots in slot_sets:
+            ranked: list[list[GoalCandidate]] = []
+            for sx, sy in slots:
+                if len(ranked) >= K.PAD_SLOTS_RANKED:
+                    break
+                if placed is not None and self._slot_blocked(sx, sy, placed):
+                    continue  # every goal there collides: no goal checks
+                try:
+                    got = self._candidates(q_start, sx, sy, self.z_release, None, f"{pad_color} pad at ({sx:.3f}, "
+                                           f"{sy:.3f}) m", self._free_wrists(q_start))
+                except UnreachableError:
+                    continue
+                for c in got:
+                    c.free = None
+                    if nxt is not None:
+                        c.after = float(np.min(lower_bound_many(c.q_goal, nxt, self.vmax, self.amax)))
+                ranked.append(got)
+            ranked.sort(key=lambda got: min(c.lb + c.after for c in got))
+            n_free = 0
+            for got in ranked:
+                if n_free >= K.PAD_SLOTS_SOLVED:
+                    break
+                for i, c in enumerate(got):
+                    if self._goal_free(c, scene):
+                        n_free += 1
+                        cands.extend(got[i:])
+                        break
+            if cands:
+                break
+        if not cands:
+            raise UnreachableError(f"placing on the {pad_color} pad", "no free slot reachable inside the joint "
+                                   "limits")
+        cands.sort(key=lambda c: c.lb + c.after)
+        return cands
 
     def plan_descent(self, q_start: np.ndarray, x: float, y: float, z: float, yaws: Sequence[float],
                      obstacles: Sequence[Obstacle], target: Obstacle | None = None, name: str = "descent") -> Move:
