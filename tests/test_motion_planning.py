@@ -9,8 +9,8 @@ import pytest
 
 from wsort.config import load_cell
 from wsort.errors import UnreachableError
-from wsort.motion.collision import CollisionScene, Obstacle, cube_obstacle
 from wsort.motion.best_bound import _Stops, release_candidates
+from wsort.motion.collision import CollisionScene, Obstacle, cube_obstacle
 from wsort.motion.constants import PAD_SLOT_MARGIN, PLACE_WRIST_TURNS, PLACED_CUBE_MARGIN
 from wsort.motion.limits import check_limits
 from wsort.motion.moves import wrap_angle
