@@ -111,11 +111,11 @@ def test_blocked_path_is_replanned(planner: MotionPlanner, q_capture: np.ndarray
     x, y = planner.cell.points["C"]
     pick = planner.plan_pick(q_capture, x, y, 0.0)
     free = planner.plan_place(pick.trajectory.end, "red")
-    assert free.route == "direct"
+    assert free.route.startswith("direct")  # (its lift and descent may lean)
     wall = Obstacle("wall", (0.15, -0.17, 0.04), (0.14, 0.02, 0.08))  # between C and the red pad, 8 cm high
     obs = planner.obstacles(extra=[wall])
     blocked = planner.plan_place(pick.trajectory.end, "red", obs)
-    assert blocked.route != "direct"
+    assert not blocked.route.startswith("direct")
     from wsort.motion.collision import CollisionScene, carried_cube
     scene = CollisionScene(planner.arm, obs, carried_cube(planner.cell.cube.edge, planner.z_grasp))
     assert scene.first_collision(blocked.trajectory.q) is None  # every sample of the trajectory is free

@@ -144,8 +144,8 @@ def test_gridpoints_are_linspaces_between_the_merged_knots(planner: MotionPlanne
 
 def test_place_lifts_and_descends_straight_with_the_waist_still() -> None:
     """Measured on the timed samples: the lowest 3 mm at both ends stay on the vertical line (1 mm), with the
-    straight parts vertical only (``straight_lean=0``)."""
-    planner = MotionPlanner(load_cell(), PlannerOptions(straight_lean=0.0))
+    straight parts vertical only (``straight_lean=0``, ``carry_straight_lean=0``)."""
+    planner = MotionPlanner(load_cell(), PlannerOptions(straight_lean=0.0, carry_straight_lean=0.0))
     _q, place = _place_from(planner, "C")
     traj = place.trajectory
     kin = planner.kin
@@ -215,8 +215,43 @@ def test_leaning_straight_parts_lie_on_their_line_toward_the_other_end(planner: 
     assert leaned >= 1
 
 
+def test_a_place_leans_its_lift_and_descent_by_the_carrying_lean(planner: MotionPlanner) -> None:
+    """Places from A-E onto every pad: when the search chose the leaning variant, every timed sample of the lift
+    and of the descent onto the pad lies within 1 mm of the line through its stop that leans
+    ``carry_straight_lean`` (not ``straight_lean``) toward the other end, and the cube still rises first."""
+    from wsort.motion.constants import VERTICAL_TOL
+
+    kin, lean = planner.kin, planner.options.carry_straight_lean
+    assert lean != planner.options.straight_lean
+    leaned = 0
+    for a in "ABCDE":
+        for pad in planner.cell.pads:
+            q_grasp = planner.plan_pick(planner.capture_configuration(), *planner.cell.points[a], 0.0).trajectory.end
+            place = planner.plan_place(q_grasp, pad)
+            if "leaning" not in place.route:
+                continue
+            q = place.trajectory.q
+            for samples, h in ((q, planner.options.lift_straight), (q[::-1], planner.options.release_straight)):
+                ps = kin.tool_positions(samples)
+                up = ps[:, 2] - ps[0, 2]
+                part = ps[: int(np.argmax(up > h - 1e-6))]
+                assert len(part) >= 3
+                side = part[-1, :2] - part[0, :2]
+                slope = float(np.linalg.norm(side)) / (part[-1, 2] - part[0, 2])
+                if slope < 0.01:  # this end stayed vertical
+                    continue
+                leaned += 1
+                assert 0.5 * lean <= slope <= lean + 0.1, (a, pad, slope)
+                direction = side / np.linalg.norm(side)
+                for p in part[1:]:
+                    off = p[:2] - part[0, :2] - direction * slope * (p[2] - part[0, 2])
+                    assert np.linalg.norm(off) <= VERTICAL_TOL
+                assert np.all(np.diff(up[: len(part)]) >= -1e-9)  # rising from the stop all the way up
+    assert leaned >= 5
+
+
 def test_no_lean_means_no_leaning_route() -> None:
-    planner = MotionPlanner(load_cell(), PlannerOptions(straight_lean=0.0))
+    planner = MotionPlanner(load_cell(), PlannerOptions(straight_lean=0.0, carry_straight_lean=0.0))
     for point in "ABCDE":
         _q, place = _place_from(planner, point)
         assert "leaning" not in place.route
@@ -238,7 +273,12 @@ def _random_11_pick(planner: MotionPlanner) -> object:
                              [*planner.obstacles(), placed], released=(0.4, 0.0, 0.2632112880707771))
 
 
-def test_a_shaped_path_is_timed_by_its_design_when_toppra_is_slower(planner: MotionPlanner) -> None:
+def test_a_shaped_path_is_timed_by_its_design_when_toppra_is_slower(planner: MotionPlanner,
+                                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    from wsort.motion import constants as K
+
+    # the released cube's margin of 20ee228 (3 mm; 4 mm since 2026-12-20, where this pick no longer leans)
+    monkeypatch.setattr(K, "RELEASED_MARGIN", 0.003)
     move = _random_11_pick(planner)
     assert move.timing == "design" and "leaning" in move.route
     assert move.duration_s < 1.45  # TOPP-RA's timing of the same path: 2.12 s
@@ -272,7 +312,7 @@ def test_toppra_timing_is_kept_unless_the_design_is_faster(planner: MotionPlanne
 def test_a_place_carrying_a_cube_starts_its_transfer_lower_than_a_pick() -> None:
     """A place's first route rises to ``carry_clear_height`` (an inflated cube's top), a pick's to
     ``clear_height``: the picks are the same either way; the places from A-E onto every pad are no slower at
-    the lower height, and onto the green pad (its moves cross the table's middle low) 0.09-0.2 s faster each,
+    the lower height, and onto the green pad (its moves cross the table's middle low) 0.13-0.3 s faster each,
     their paths collision-checked as ever."""
     from wsort.motion import constants as K
 
@@ -285,6 +325,6 @@ def test_a_place_carrying_a_cube_starts_its_transfer_lower_than_a_pick() -> None
         assert np.array_equal(picks[0].trajectory.q, picks[1].trajectory.q)
         for pad in ("red", "green", "blue"):
             place_low, place_high = (pl.plan_place(picks[0].trajectory.end, pad) for pl in (low, high))
-            assert place_low.duration_s <= place_high.duration_s + 1e-9
+            assert place_low.duration_s <= place_high.duration_s + 1e-3  # (TOPP-RA's own slack on another path)
             if pad == "green":
                 assert place_high.duration_s - place_low.duration_s > 0.08

@@ -48,7 +48,10 @@ PLACED_CUBE_MARGIN = 0.005  # [m] margin of cubes the arm released on a pad: kno
 # a little as they drop (with 3 mm a finger touched a neighbour, released 1 cm away at another yaw, in 1 of 100 runs)
 TABLE_MARGIN = 0.0005  # [m] margin of the table and the pads
 TARGET_SHRINK = 0.001  # [m] the cube being picked is shrunk by this per side (the open fingers straddle it)
-RELEASED_MARGIN = 0.003  # [m] sideways margin of a cube just released between the open fingers (1 cm each side)
+RELEASED_MARGIN = 0.004  # [m] sideways margin of a cube just released between the open fingers (1 cm each side on
+# the wx250s, 6 mm on the Panda). 3 mm until 2026-12-20: a released cube settles about 1.3 mm off where it was let go,
+# and a Panda pick passed 0.3 mm outside the 3 mm box (1.2 mm from the cube's model): its finger pushed the cube off
+# the pad (1 of 60 random runs)
 CARRIED_SHRINK = 0.001  # [m] the carried cube is shrunk by this per side (it rests on the table when gripped)
 
 # ------------------------------------------------------------------ pick and place
@@ -60,12 +63,15 @@ RETREAT_STRAIGHT = 0.004  # [m] straight vertical retreat of open fingers from a
 # with no contact and no acceleration over 1.05x in any joint log; shortening the 12 mm descent onto a cube instead
 # made a finger touch it in 8 of 53 runs)
 STRAIGHT_HEIGHTS = (0.005, 0.008, 0.012, 0.016, 0.02, 0.03, 0.05)  # [m] longer straight vertical parts tried in turn on a collision
-STRAIGHT_SLANT = 0.25  # [m per m] the lean of the leaning variant of a move's straight parts: toward where the arm
-# comes from or goes, a cone from the stop, so the waist turns while the tool is still near the table. The shaped
-# search's winner is shaped again leaning, and the leaning design is kept when it is faster and free. It leans a
-# place's lift and descent (a gripped cube) and a pick's retreat from a released cube, never the descent onto a cube
-# to grasp: there the Panda's fingers (6 mm off the faces) touched the cube in 1 of 63 runs, and a 6 mm vertical
-# descent instead of 12 mm made the wx250s's touch it in 8 of 53, though the collision check passed both
+STRAIGHT_SLANT = 0.25  # [m per m] the lean of the leaning variant of the straight parts of open fingers (a pick's
+# retreat from a released cube): toward where the arm goes, a cone from the stop, so the waist turns while the tool
+# is still near the table. The shaped search's winner is shaped again leaning, and the leaning design is kept when it
+# is faster and free. The descent onto a cube to grasp never leans: there the Panda's fingers (6 mm off the faces)
+# touched the cube in 1 of 63 runs, and a 6 mm vertical descent instead of 12 mm made the wx250s's touch it in 8 of
+# 53, though the collision check passed both
+CARRY_STRAIGHT_SLANT = 2.0  # [m per m] the same for a place's lift and descent (a gripped cube; its check keeps the
+# carried cube off the table and the pad's cubes): 0.25 until 2026-12-20, as for open fingers; at 2.0 the make-bench
+# set's tasks took 1.2-3.7 % less time (ABC 3.7 %, random 1.2 %), no contact, no joint-log acceleration over 1.002x
 VIA_AT = 0.5  # where in a shaped transfer (fraction of its time) the tool is raised to the transfer height
 VIA_SHIFT = 0.1  # step by which a contact near an end moves the via toward that end
 VIA_RANGE = (0.2, 0.8)  # fractions the via may move to

@@ -127,11 +127,13 @@ class GoalSearch:
 
         With ``any_yaw`` (every yaw-joint value is then set by the caller, e.g. a release on a pad) the
         solutions depend on the place alone, not on the start: they are remembered per place (a pad's places
-        are solved once per planner, also when unreachable)."""
+        are solved once per planner, also when unreachable; up to ``ABOVE_CACHE_SIZE`` places)."""
         if not any_yaw:
             return self._branch_solutions(self.kin.top_down(x, y, z, yaw0), q_start, what)
         key = (round(x, 7), round(y, 7), round(z, 7))
         if key not in self._any_yaw_memo:
+            if len(self._any_yaw_memo) >= K.ABOVE_CACHE_SIZE:  # (a suction tool's grasps are any-yaw goals too)
+                self._any_yaw_memo.pop(next(iter(self._any_yaw_memo)))
             try:
                 self._any_yaw_memo[key] = self._branch_solutions(self.kin.top_down(x, y, z, yaw0), q_start, what)
             except UnreachableError:

@@ -46,8 +46,11 @@ class PlannerOptions:
         transfer_heights: Tool heights [m] of the up-over-down detours, tried in turn.
         candidates_timed: Grasp / place candidates fully timed per attempt.
         rrt: Whether to fall back to RRT-Connect when every detour collides.
-        straight_lean: How far a pick's or a place's straight parts lean from the vertical toward where the arm
-            comes from or goes [m per m of height] (0: vertical; push and free moves are always vertical).
+        straight_lean: How far the straight parts of open fingers (a pick's retreat from a released cube) lean
+            from the vertical toward where the arm goes [m per m of height] (0: vertical; the descent onto a
+            cube, push and free moves are always vertical).
+        carry_straight_lean: The same for a place's straight parts, carrying a cube (its lift and its descent
+            onto the pad) [m per m].
     """
 
     velocity_scale: float = 1.0
@@ -67,6 +70,7 @@ class PlannerOptions:
     candidates_timed: int = K.CANDIDATES_TIMED
     rrt: bool = True
     straight_lean: float = K.STRAIGHT_SLANT
+    carry_straight_lean: float = K.CARRY_STRAIGHT_SLANT
 
 
 @dataclass(frozen=True)

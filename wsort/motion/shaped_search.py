@@ -117,7 +117,7 @@ class ShapedSearch(PolylineRoutes):
         """
         starts: dict[tuple[float, ...], VerticalPart] = {}  # the start's part per height and lean, shared by candidates
         seq = itertools.count()
-        lean = self.options.straight_lean
+        lean = self.options.straight_lean if scene.carried is None else self.options.carry_straight_lean
         leans = lean > 0 and ((straight_start is not None and lean_ends[0]) or (straight_end is not None and lean_ends[1]))
         first = Route(straight_start, straight_end,
                       self.options.clear_height if scene.carried is None else self.options.carry_clear_height)
