@@ -145,9 +145,11 @@ class ObjectPlanning:
                 # (a held 60 mm ball hangs 40 mm lower under the tool than a 2 cm cube)
                 rise = max(kind.height - self.cell.cube.edge, 0.0) + max(
                     (c.wall_height for c in self.containers), default=0.0)
+                # (its lift leans no more than open fingers do: 2 m/m over a tall lift would be mostly sideways)
                 opts = dataclasses.replace(opts, lift_straight=lift, clear_height=opts.clear_height + rise,
                                            carry_clear_height=opts.carry_clear_height + rise,
-                                           transfer_heights=tuple(h + rise for h in opts.transfer_heights))
+                                           transfer_heights=tuple(h + rise for h in opts.transfer_heights),
+                                           carry_straight_lean=min(opts.carry_straight_lean, opts.straight_lean))
             pl = MotionPlanner(cell, opts, self.placing.places)
             pl.z_release += release_extra
             self._planners[key] = pl
