@@ -47,6 +47,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from wsort.errors import UnreachableError
+from wsort.motion.limits import lower_bound_matrix
 from wsort.motion.planner import MotionPlanner
 
 RELEASE_GRID = 5  # places per axis on a pad where releases are considered
@@ -124,7 +125,7 @@ class _Stops:
 
     def move(self, A: np.ndarray, B: np.ndarray) -> np.ndarray:
         """Bound [s] between every row of ``A`` (M, n) and every row of ``B`` (K, n): shape (M, K)."""
-        return np.max(_bb(A[:, None, :] - B[None, :, :], self.v, self.a), axis=2)
+        return lower_bound_matrix(A, B, self.v, self.a)
 
     def via_release(self, G: np.ndarray, R: np.ndarray, N: np.ndarray) -> np.ndarray:
         """Least bound [s] of g -> r -> n over the releases ``R`` (K, n) (their yaw joint free), for every grasp

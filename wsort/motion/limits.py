@@ -64,11 +64,25 @@ def lower_bound_many(q_from: np.ndarray, q_to: np.ndarray, vmax: np.ndarray, ama
     Returns:
         Lower bounds [s], shape (K,).
     """
-    d = np.abs(np.atleast_2d(q_to) - np.asarray(q_from)[None, :])
+    return lower_bound_matrix(np.asarray(q_from, dtype=float)[None, :], q_to, vmax, amax)[0]
+
+
+def lower_bound_matrix(q_from: np.ndarray, q_to: np.ndarray, vmax: np.ndarray, amax: np.ndarray) -> np.ndarray:
+    """Vectorized :func:`lower_bound` from every one of many starts to every one of many ends.
+
+    Args:
+        q_from: shape (M, n).
+        q_to: shape (K, n).
+        vmax, amax: shape (n,).
+
+    Returns:
+        Lower bounds [s], shape (M, K).
+    """
+    d = np.abs(np.atleast_2d(q_to)[None, :, :] - np.atleast_2d(q_from)[:, None, :])
     v, a = np.asarray(vmax, dtype=float), np.asarray(amax, dtype=float)
     tri = 2.0 * np.sqrt(d / a)
     trap = d / v + v / a
-    return np.max(np.where(d <= v * v / a, tri, trap), axis=1)
+    return np.max(np.where(d <= v * v / a, tri, trap), axis=2)
 
 
 @dataclass(frozen=True)

@@ -51,7 +51,7 @@ from wsort.motion.collision import (
     cube_obstacle,
 )
 from wsort.motion.kinematics import arm_kinematics, capture_configuration
-from wsort.motion.limits import lower_bound, lower_bound_many
+from wsort.motion.limits import lower_bound, lower_bound_matrix
 from wsort.motion.moves import GoalCandidate, Move, PathPlan, PlannerOptions, Timing, ToolAction, wrap_angle
 from wsort.motion.shaped_search import ShapedSearch
 from wsort.robots.derived import arm_azimuth
@@ -255,10 +255,10 @@ class MotionPlanner(ShapedSearch):
                                            f"{sy:.3f}) m", self._free_wrists(q_start))
                 except UnreachableError:
                     continue
-                for c in got:
-                    c.free = None
-                    if nxt is not None:
-                        c.after = float(np.min(lower_bound_many(c.q_goal, nxt, self.vmax, self.amax)))
+                after = (np.zeros(len(got)) if nxt is None else
+                         lower_bound_matrix(np.array([c.q_goal for c in got]), nxt, self.vmax, self.amax).min(axis=1))
+                for c, a in zip(got, after.tolist(), strict=True):
+                    c.free, c.after = None, a
                 ranked.append(got)
             ranked.sort(key=lambda got: min(c.lb + c.after for c in got))
             n_free = 0
