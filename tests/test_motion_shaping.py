@@ -182,11 +182,12 @@ def test_a_contact_changes_the_route_where_it_was() -> None:
 def test_leaning_straight_parts_lie_on_their_line_toward_the_other_end(planner: MotionPlanner) -> None:
     """Picks from a release near the table: when the search chose the leaning variant, every timed sample of
     the retreat lies within 1 mm of the line through its stop that leans ``straight_lean`` toward the goal
-    (half the lean at least), and the descent onto the cube stays on the vertical line (it never leans)."""
+    (half the lean at least), and the descent onto the cube on a line that leans at most ``approach_lean``, only
+    along the fingers' faces (square to the closing axis: the open fingers never move toward the cube's faces)."""
     from wsort.motion.constants import VERTICAL_TOL
 
-    kin, lean = planner.kin, planner.options.straight_lean
-    leaned = 0
+    kin = planner.kin
+    leaned = {"retreat": 0, "descent": 0}
     for a, b in (("A", "C"), ("B", "D"), ("C", "E"), ("D", "A"), ("E", "B")):
         _q, place = _place_from(planner, a)
         bx, by = planner.cell.points[b]
@@ -194,25 +195,32 @@ def test_leaning_straight_parts_lie_on_their_line_toward_the_other_end(planner: 
         pick = planner.plan_pick(place.trajectory.end, bx, by, 0.0, released=released)
         q = pick.trajectory.q
         p_goal = kin.T_tool_to_base(q[-1])[:3, 3]
-        for samples, h, leans in ((q, planner.options.retreat_straight, "leaning" in pick.route),
-                                  (q[::-1], planner.options.approach_straight, False)):
+        closing = kin.T_tool_to_base(q[-1])[:3, :3] @ kin.reference
+        for what, samples, h, lean in (("retreat", q, planner.options.retreat_straight, planner.options.straight_lean),
+                                       ("descent", q[::-1], planner.options.approach_straight,
+                                        planner.options.approach_lean)):
             ps = kin.tool_positions(samples)
             up = ps[:, 2] - ps[0, 2]
             part = ps[: int(np.argmax(up > h - 1e-6))]  # the stop up to the part's top
             assert len(part) >= 3
             side = part[-1, :2] - part[0, :2]
             slope = float(np.linalg.norm(side)) / (part[-1, 2] - part[0, 2])
-            if not leans:
+            if "leaning" not in pick.route or slope < 0.01:
                 assert max(np.linalg.norm(p[:2] - part[0, :2]) for p in part) <= VERTICAL_TOL
                 continue
-            leaned += 1
-            assert 0.5 * lean <= slope <= lean + 0.1
+            leaned[what] += 1
+            assert slope <= lean + 0.1, (what, slope)
+            if what == "retreat":
+                assert slope >= 0.5 * lean
             direction = side / np.linalg.norm(side)
             for p in part[1:]:  # on the line through the stop along side / rise
                 off = p[:2] - part[0, :2] - direction * slope * (p[2] - part[0, 2])
                 assert np.linalg.norm(off) <= VERTICAL_TOL
-            assert float(direction @ (p_goal[:2] - part[0, :2])) > 0.0  # toward the goal (within 90 deg)
-    assert leaned >= 1
+            if what == "retreat":
+                assert float(direction @ (p_goal[:2] - part[0, :2])) > 0.0  # toward the goal (within 90 deg)
+            else:  # along the faces: the tool's closing axis gets no share of it
+                assert abs(float(direction @ closing[:2])) / float(np.linalg.norm(closing[:2])) < 0.02
+    assert leaned["retreat"] >= 1 and leaned["descent"] >= 1, leaned
 
 
 def test_a_place_leans_its_lift_and_descent_by_the_carrying_lean(planner: MotionPlanner) -> None:
@@ -273,12 +281,13 @@ def _random_11_pick(planner: MotionPlanner) -> object:
                              [*planner.obstacles(), placed], released=(0.4, 0.0, 0.2632112880707771))
 
 
-def test_a_shaped_path_is_timed_by_its_design_when_toppra_is_slower(planner: MotionPlanner,
-                                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+def test_a_shaped_path_is_timed_by_its_design_when_toppra_is_slower(monkeypatch: pytest.MonkeyPatch) -> None:
     from wsort.motion import constants as K
 
-    # the released cube's margin of 20ee228 (3 mm; 4 mm since 2026-12-20, where this pick no longer leans)
+    # the released cube's margin of 20ee228 (3 mm; 4 mm since 2026-12-20, where this pick no longer leans), and its
+    # vertical descent onto the cube (it leans along the fingers' faces since 2026-12-20, and then TOPP-RA is kept)
     monkeypatch.setattr(K, "RELEASED_MARGIN", 0.003)
+    planner = MotionPlanner(load_cell(), PlannerOptions(approach_lean=0.0))
     move = _random_11_pick(planner)
     assert move.timing == "design" and "leaning" in move.route
     assert move.duration_s < 1.45  # TOPP-RA's timing of the same path: 2.12 s

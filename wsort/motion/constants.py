@@ -66,12 +66,15 @@ STRAIGHT_HEIGHTS = (0.005, 0.008, 0.012, 0.016, 0.02, 0.03, 0.05)  # [m] longer 
 STRAIGHT_SLANT = 0.25  # [m per m] the lean of the leaning variant of the straight parts of open fingers (a pick's
 # retreat from a released cube): toward where the arm goes, a cone from the stop, so the waist turns while the tool
 # is still near the table. The shaped search's winner is shaped again leaning, and the leaning design is kept when it
-# is faster and free. The descent onto a cube to grasp never leans: there the Panda's fingers (6 mm off the faces)
-# touched the cube in 1 of 63 runs, and a 6 mm vertical descent instead of 12 mm made the wx250s's touch it in 8 of
-# 53, though the collision check passed both
+# is faster and free. The descent onto a cube to grasp leans only along the fingers' faces (APPROACH_SLANT): leaning
+# this way toward the start, the Panda's fingers (6 mm off the faces) touched the cube in 1 of 63 runs, and a 6 mm
+# vertical descent instead of 12 mm made the wx250s's touch it in 8 of 53, though the collision check passed both
 CARRY_STRAIGHT_SLANT = 2.0  # [m per m] the same for a place's lift and descent (a gripped cube; its check keeps the
 # carried cube off the table and the pad's cubes): 0.25 until 2026-12-20, as for open fingers; at 2.0 the make-bench
 # set's tasks took 1.2-3.7 % less time (ABC 3.7 %, random 1.2 %), no contact, no joint-log acceleration over 1.002x
+APPROACH_SLANT = 1.0  # [m per m] the same for the descent of open fingers onto a cube to grasp, along the
+# fingers' faces only (square to the closing axis): they slide past the cube's faces, never toward them. Over 120
+# picks from a release (A-E, every pad): 0.5 / 1.0 / 2.0 / 4.0 took 0.8 / 1.5 / 1.1 / 0.2 % less time (2026-12-20)
 VIA_AT = 0.5  # where in a shaped transfer (fraction of its time) the tool is raised to the transfer height
 VIA_SHIFT = 0.1  # step by which a contact near an end moves the via toward that end
 VIA_RANGE = (0.2, 0.8)  # fractions the via may move to

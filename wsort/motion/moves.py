@@ -51,6 +51,9 @@ class PlannerOptions:
             cube, push and free moves are always vertical).
         carry_straight_lean: The same for a place's straight parts, carrying a cube (its lift and its descent
             onto the pad) [m per m].
+        approach_lean: The same for the descent of open fingers onto an object to grasp, only along the fingers'
+            faces (square to the closing axis: they slide past the object's faces, never toward them) [m per m]
+            (a two-finger gripper only; a suction cup's descent stays vertical).
     """
 
     velocity_scale: float = 1.0
@@ -71,6 +74,7 @@ class PlannerOptions:
     rrt: bool = True
     straight_lean: float = K.STRAIGHT_SLANT
     carry_straight_lean: float = K.CARRY_STRAIGHT_SLANT
+    approach_lean: float = K.APPROACH_SLANT
 
 
 @dataclass(frozen=True)

@@ -6,9 +6,10 @@ A part of :class:`~wsort.motion.planner.MotionPlanner` (its third layer, over
 could still beat the best design time found, and checked for collisions in order of design time. A path
 that collides is re-shaped where the contact was: a longer straight part at that end
 (``STRAIGHT_HEIGHTS``), the via state moved toward it, or a higher transfer (``TRANSFER_HEIGHTS``). Only
-the winner is timed by TOPP-RA. The winner's route is also shaped with its straight parts leaning
-(``straight_lean``, :data:`~wsort.motion.constants.STRAIGHT_SLANT`) toward the other end of the move, a cone
-from the stop in which the waist already turns; the leaning design is kept when it is faster and free.
+the winner is timed by TOPP-RA. The winner's route is also shaped with its straight parts leaning toward the
+other end of the move (a cone from the stop in which the waist already turns; a descent onto an object to grasp
+only along the fingers' faces), in each of the planner's leaning variants; the fastest free leaning design is
+kept when it is faster than the vertical one.
 """
 
 from __future__ import annotations
@@ -40,19 +41,19 @@ logger = logging.getLogger("wsort.motion.planner")
 class Route:
     """How a shaped move gets past obstacles: its straight vertical parts [m] (``None``: that end is not a
     stop near the table), the least tool height [m] of its transfer's via state and where in the transfer
-    (fraction of its time) that via state is, and how far its straight parts lean toward the other end of
-    the move [m per m of height] (0: vertical)."""
+    (fraction of its time) that via state is, and how far its straight parts at the start and at the end lean
+    toward the other end of the move [m per m of height] (0: vertical)."""
 
     start: float | None
     end: float | None
     transfer_z: float
     via_at: float = K.VIA_AT
     changes: int = 0
-    lean: float = 0.0
+    lean: tuple[float, float] = (0.0, 0.0)
 
     @property
     def name(self) -> str:
-        leaning = f", leaning {self.lean:.2f}" if self.lean else ""
+        leaning = f", leaning {self.lean[0]:.2f} / {self.lean[1]:.2f}" if any(self.lean) else ""
         if self.changes == 0:
             return "direct" + leaning
         parts = [f"{k} {h * 1e3:.0f} mm" for k, h in (("start", self.start), ("end", self.end)) if h is not None]
@@ -88,7 +89,8 @@ class ShapedSearch(PolylineRoutes):
     def _best_shaped(self, q_start: np.ndarray, cands: list[GoalCandidate], scene: CollisionScene,
                      straight_start: float | None, straight_end: float | None, contacts: list[str],
                      skipped: list[str], group_wrists: bool = False,
-                     lean_ends: tuple[bool, bool] = (False, False)) -> tuple[GoalCandidate, PathPlan] | None:
+                     leans: Sequence[tuple[float, float]] = (), end_along_faces: bool = False
+                     ) -> tuple[GoalCandidate, PathPlan] | None:
         """Best-first search over (candidate, route): the collision-free shaped path of least design time.
 
         Every candidate starts on the direct route (the default straight parts, the transfer at least
@@ -109,16 +111,18 @@ class ShapedSearch(PolylineRoutes):
         and the entries it leaves in the queue until then change no other candidate's turn).
         The search gives up after ``SHAPED_CHECKS`` collision checks (a place's low first routes not counted: at
         most one each) or ``SHAPED_SHAPES`` shapes.
-        ``lean_ends``: whether the winner's straight part at the start, at the goal, is also tried leaning by
-        ``straight_lean`` toward the other end of the move (:meth:`_leaning`, :meth:`_lean`).
+        ``leans``: the leaning variants of the winner's route also tried, each how far [m per m of height] its
+        straight part at the start, at the goal, leans toward the other end of the move (:meth:`_leaning`,
+        :meth:`_lean`); ``end_along_faces``: the goal's lean only along the fingers' faces, square to the
+        closing axis (a descent onto an object to grasp: the open fingers slide past its faces, never toward
+        them).
         A candidate's ``after`` (a lower bound of the move after this one, from its goal) is added to its lower
         bound and to its design time alike: the search then finds the least design time plus ``after``, the goal
         that is best for this move and the next together, with the same guarantee.
         """
         starts: dict[tuple[float, ...], VerticalPart] = {}  # the start's part per height and lean, shared by candidates
         seq = itertools.count()
-        lean = self.options.straight_lean if scene.carried is None else self.options.carry_straight_lean
-        leans = lean > 0 and ((straight_start is not None and lean_ends[0]) or (straight_end is not None and lean_ends[1]))
+        leans = [v for v in leans if (straight_start is not None and v[0] > 0) or (straight_end is not None and v[1] > 0)]
         first = Route(straight_start, straight_end,
                       self.options.clear_height if scene.carried is None else self.options.carry_clear_height)
         # (lower bound of this move and the next, tie, cand, route); ``after`` is 0 unless a next move is given
@@ -134,11 +138,11 @@ class ShapedSearch(PolylineRoutes):
         pending: dict[tuple[tuple[float, ...], Route], float] = {}  # design time of a family's first shape
         hints: dict[tuple[int, Route], float] = {}  # where (fraction of the path) the route it changes collided
         checks = shapes = 0
-        bad_starts: set[tuple[float | None, float]] = set()  # (start height, lean) whose own start part collides (for every goal)
+        bad_starts: set[tuple[float | None, float]] = set()  # (start height, its lean) whose own start part collides (for every goal)
         while (waiting or shaped) and checks < K.SHAPED_CHECKS and shapes < K.SHAPED_SHAPES:
             if waiting and (not shaped or waiting[0][0] < shaped[0][0]):
                 key, _t, i, route = heapq.heappop(waiting)
-                if (route.start, route.lean) in bad_starts:
+                if (route.start, route.lean[0]) in bad_starts:
                     continue
                 family = (families[i], route)
                 if family in collided:  # a sibling collided on this route: go on to its changed routes
@@ -164,7 +168,7 @@ class ShapedSearch(PolylineRoutes):
                                         next(seq), i, route, path))
                 continue
             _dur, _sq, _t, i, route, path = heapq.heappop(shaped)
-            if (route.start, route.lean) in bad_starts:
+            if (route.start, route.lean[0]) in bad_starts:
                 continue
             family = (families[i], route)
             if family in collided:  # a sibling (same slot and branch, another wrist turn) collided on this route:
@@ -178,7 +182,7 @@ class ShapedSearch(PolylineRoutes):
             if not check.free:
                 contacts.append(f"{route.name}: {check.contact}")
                 if path.start is not None and check.s <= path.start.duration:
-                    bad_starts.add((route.start, route.lean))  # the start's part is the same for every candidate
+                    bad_starts.add((route.start, route.lean[0]))  # the start's part is the same for every candidate
                 collided[family] = (check.s / path.length, path.duration)
                 if self._low_first(route) and self._unraised(path, route.via_at):  # the route at clear_height is
                     # this very path: it collides where this one does, so the search goes on from its successors
@@ -194,7 +198,7 @@ class ShapedSearch(PolylineRoutes):
                 skipped.append(f"{route.name}: {exc}")
                 continue
             if leans:  # the winner's route, its straight parts leaning: kept when its design is faster and free
-                route, path = self._leaning(q_start, cands[i], route, path, lean, lean_ends, scene, starts)
+                route, path = self._leaning(q_start, cands[i], route, path, leans, end_along_faces, scene, starts)
             timed = self._timed(path, route.name, skipped)
             if timed is None:
                 continue
@@ -227,23 +231,30 @@ class ShapedSearch(PolylineRoutes):
         skipped.append(f"{name}: design timing off the limits ({report})")
         return None
 
-    def _leaning(self, q_start: np.ndarray, cand: GoalCandidate, route: Route, path: ShapedPath, lean: float,
-                 lean_ends: tuple[bool, bool], scene: CollisionScene, starts: dict[tuple[float, ...], VerticalPart]
-                 ) -> tuple[Route, ShapedPath]:
-        """The winning ``route`` and ``path``, or the same route with its straight parts leaning ``lean`` toward
-        the other end when that design is faster, collision-free and straight (one more shape and check)."""
-        leaning = dataclasses.replace(route, lean=lean)
-        try:
-            other = self._shape(q_start, cand, leaning, starts, lean_ends)
-        except (PlanningError, UnreachableError):
-            return route, path
-        if other.duration >= path.duration - 1e-6 or not scene.check_path(other, other.length).free:
-            return route, path
-        try:
-            self._check_vertical_shaped(other)
-        except PlanningError:
-            return route, path
-        return leaning, other
+    def _leaning(self, q_start: np.ndarray, cand: GoalCandidate, route: Route, path: ShapedPath,
+                 leans: Sequence[tuple[float, float]], end_along_faces: bool, scene: CollisionScene,
+                 starts: dict[tuple[float, ...], VerticalPart]) -> tuple[Route, ShapedPath]:
+        """The winning ``route`` and ``path``, or the fastest of its variants whose straight parts lean by one
+        of ``leans`` toward the other end, when that design is faster, collision-free and straight (one more
+        shape per variant; checked in order of design time, until one is free)."""
+        variants = []
+        for lean in leans:
+            leaning = dataclasses.replace(route, lean=lean)
+            try:
+                other = self._shape(q_start, cand, leaning, starts, end_along_faces)
+            except (PlanningError, UnreachableError):
+                continue
+            if other.duration < path.duration - 1e-6:
+                variants.append((other.duration, len(variants), leaning, other))
+        for _dur, _i, leaning, other in sorted(variants, key=lambda v: v[:2]):
+            if not scene.check_path(other, other.length).free:
+                continue
+            try:
+                self._check_vertical_shaped(other)
+            except PlanningError:
+                continue
+            return leaning, other
+        return route, path
 
     def _push_successors(self, i: int, route: Route, where: float, duration: float,
                          waiting: list[tuple[float, int, int, Route]], seen: set[tuple[int, Route]],
@@ -278,23 +289,24 @@ class ShapedSearch(PolylineRoutes):
         return bool(self.kin.T_tool_to_base(q_via)[2, 3] >= self.options.clear_height)
 
     def _shape(self, q_start: np.ndarray, cand: GoalCandidate, route: Route,
-               starts: dict[tuple[float, ...], VerticalPart], lean_ends: tuple[bool, bool] = (True, True)
-               ) -> ShapedPath:
+               starts: dict[tuple[float, ...], VerticalPart], end_along_faces: bool = False) -> ShapedPath:
         """The shaped path (see :mod:`wsort.motion.shaping`) from ``q_start`` to ``cand`` on ``route``: its
-        straight parts (leaning ``route.lean`` [m/m] toward the other end where ``lean_ends`` allows), a ruckig transfer between their tops,
+        straight parts (leaning ``route.lean`` [m/m] toward the other end; the goal's only along the fingers'
+        faces with ``end_along_faces``), a ruckig transfer between their tops,
         raised through a via state (at the route's fraction of the transfer's time) where the tool would be
         lower than the route's transfer height."""
         start = end = None
         via_z = route.transfer_z
         if route.start is not None:
             hs = round(route.start, 6)
-            ls = self._lean(q_start, cand.q_goal, route.lean if lean_ends[0] else 0.0)
+            ls = self._lean(q_start, cand.q_goal, route.lean[0])
             key = (hs, *ls)
             if key not in starts:
                 starts[key] = self._vertical(q_start, hs, ls)
             start = starts[key]
         if route.end is not None:
-            end = self._vertical(cand.q_goal, round(route.end, 6), self._lean(cand.q_goal, q_start, route.lean if lean_ends[1] else 0.0))
+            le = self._lean(cand.q_goal, q_start, route.lean[1], end_along_faces)
+            end = self._vertical(cand.q_goal, round(route.end, 6), le)
         zero = np.zeros_like(q_start)
         p0, v0, a0 = (start.q_top, start.qd_top, start.qdd_top) if start is not None else (q_start, zero, zero)
         p1, v1, a1 = (end.q_top, -end.qd_top, end.qdd_top) if end is not None else (cand.q_goal, zero, zero)
@@ -317,10 +329,13 @@ class ShapedSearch(PolylineRoutes):
         q_mid, q_top = self._above_cached(q_stop, height / 2, lean), self._above_cached(q_stop, height, lean)
         return vertical_part(q_stop, q_mid, q_top, height, self.vmax, self._amax_plan, lean)
 
-    def _lean(self, q_stop: np.ndarray, q_other: np.ndarray, lean: float) -> tuple[float, float]:
+    def _lean(self, q_stop: np.ndarray, q_other: np.ndarray, lean: float, along_faces: bool = False
+              ) -> tuple[float, float]:
         """The lean (x, y [m/m]) of a straight part at ``q_stop``: ``lean`` toward the horizontal direction in
         which the tool would start to move on the joint-space line to ``q_other`` (the yaw joint left out: it
-        turns the tool about its approach axis), rounded to 1e-3; none for a move without one."""
+        turns the tool about its approach axis), rounded to 1e-3; none for a move without one. With
+        ``along_faces``, only that direction's share square to the tool's closing (reference) axis at
+        ``q_stop``: open fingers then slide past the faces of the object between them."""
         if lean <= 0.0:
             return (0.0, 0.0)
         dq = np.asarray(q_other, dtype=float) - q_stop
@@ -333,7 +348,14 @@ class ShapedSearch(PolylineRoutes):
         n = float(np.hypot(d[0], d[1]))
         if n < 1e-9:
             return (0.0, 0.0)
-        return (round(lean * float(d[0]) / n, 3), round(lean * float(d[1]) / n, 3))
+        ux, uy = float(d[0]) / n, float(d[1]) / n
+        if along_faces:
+            r = self.kin.T_tool_to_base(q_stop)[:3, :3] @ self.kin.reference  # the closing axis
+            m = float(np.hypot(r[0], r[1]))
+            fx, fy = -r[1] / m, r[0] / m  # along the faces, square to it in the table plane
+            share = ux * fx + uy * fy
+            ux, uy = share * fx, share * fy
+        return (round(lean * ux, 3), round(lean * uy, 3))
 
     def _check_vertical_shaped(self, path: ShapedPath) -> None:
         """Every point of each straight part lies within VERTICAL_TOL of its line through its stop (vertical, or
