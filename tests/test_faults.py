@@ -114,3 +114,25 @@ def test_unknown_faults_are_refused(text: str) -> None:
     with pytest.raises(InputError, match="--fault"):
         parse_faults(text)
     assert parse_faults("slip, bump,slip") == ("slip", "bump")
+
+
+def test_jam_the_tool_that_did_not_let_go_is_closed_and_opened_again(cell: Cell) -> None:
+    """The fingers stay closed on the cube at the first release: the loop sees the gap, closes them and opens them
+    again, and the cube stays on its pad (measured in physics). Without the check the arm carries it off."""
+    res = run(cell, "jam")
+    hit, others = faulted(res, "jam")
+    assert len(hit) == 1 and [r.name for r in res.faults] == ["jam"], res.faults
+    assert res.release_retries == 1
+    assert any("did not let go (the fingers stopped at 20." in e.message for e in res.events), res.events
+    assert res.success and all(f.fate == "sorted" for f in res.fates), res.fates
+    assert not res.collisions
+
+
+def test_a_tool_that_never_lets_go_stops_the_run(cell: Cell, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Jammed at every release: after two more tries the run stops, reported (moving on would carry the cube)."""
+    from wsort.sim.faults import FaultyCell
+
+    monkeypatch.setattr(FaultyCell, "_on", lambda self, name: name in self.faults)  # every time, not once
+    res = run(cell, "jam")
+    assert res.release_retries == 2 and not res.success
+    assert res.stopped is not None and "the tool did not let go" in res.stopped, res.stopped

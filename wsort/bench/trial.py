@@ -93,6 +93,7 @@ class TrialResult:
         max_acceleration_ratio: Worst measured |qdd| / amax over the joint log.
         error: ``"ExceptionType: message"`` if the trial crashed, else ``None``.
         deferrals: Picks the loop put behind the others (no path then).
+        release_retries: Releases at which the tool did not let go and was closed and opened again.
         pushes: Singulation pushes the loop made.
         fates: Per cube, its story (:attr:`~wsort.sim.fates.CubeFate.summary`: ``sorted``, ``pushed then
             sorted``, ``skipped: <why>``, ...), one per cube of the scene.
@@ -122,6 +123,7 @@ class TrialResult:
     max_acceleration_ratio: float = 0.0
     error: str | None = None
     deferrals: int = 0
+    release_retries: int = 0
     pushes: int = 0
     fates: tuple[str, ...] = ()
     faults_injected: tuple[str, ...] = ()
@@ -182,6 +184,7 @@ class TrialResult:
                    sim_time_s=float(res.sim_time_s), skipped=tuple(res.skipped), collisions=tuple(res.collisions),
                    max_velocity_ratio=float(res.max_velocity_ratio),
                    max_acceleration_ratio=float(res.max_acceleration_ratio), deferrals=res.deferrals,
+                   release_retries=res.release_retries,
                    pushes=len(res.pushes), fates=tuple(f.summary for f in res.fates),
                    faults_injected=tuple(f"{r.name}: {r.detail}" for r in res.faults), wall_time_s=float(res.wall_time_s),
                    planning_ms=tuple(float(t) for t in res.planning_ms))
@@ -198,7 +201,7 @@ class TrialResult:
             "sim_time_s": rounded(self.sim_time_s, 4), "skipped": list(self.skipped),
             "collisions": list(self.collisions), "max_velocity_ratio": rounded(self.max_velocity_ratio, 4),
             "max_acceleration_ratio": rounded(self.max_acceleration_ratio, 4), "error": self.error,
-            "deferrals": self.deferrals, "pushes": self.pushes, "fates": list(self.fates),
+            "deferrals": self.deferrals, "release_retries": self.release_retries, "pushes": self.pushes, "fates": list(self.fates),
             **({"faults": list(self.trial.faults), "faults_injected": list(self.faults_injected)} if self.trial.faults else {}),
             "wall": {"wall_time_s": rounded(self.wall_time_s, 3), "real_time_factor": rounded(self.real_time_factor, 3),
                      "planning_ms_per_pick": rounded(self.planning_ms_per_pick, 2),

@@ -51,7 +51,7 @@ def bench(
     rerun_failed: Annotated[bool, typer.Option("--rerun-failed", help="With --rerun: keep only the failed trials' recordings.")] = False,
     robots: Annotated[str | None, typer.Option("--robots", help="Comma list of robots to compare side by side, each on every trial (default: --robot, or the cell's).")] = None,
     command_timeout: Annotated[float | None, typer.Option("--command-timeout", min=0.1, max=86400.0, help="Real time [s] a cell command may take (plus 10x its own duration) before the trial's cell is taken for hung (default: a quarter of the least trial timeout, at most 120 s).")] = None,
-    fault: Annotated[str | None, typer.Option("--fault", help="Inject faults into every trial's simulated cell: NAME[,NAME] of slip, bump, light, noise, occlude, missing, hang; or 'random' for one per trial (drawn from the trial).")] = None,
+    fault: Annotated[str | None, typer.Option("--fault", help="Inject faults into every trial's simulated cell: NAME[,NAME] of slip, bump, light, noise, occlude, missing, hang, jam; or 'random' for one per trial (drawn from the trial).")] = None,
 ) -> None:
     """Run the competition: each planner on the same trials, task time against the lower bound, side by side.
 

@@ -42,7 +42,7 @@ def sort(
     as_json: Annotated[bool, typer.Option("--json", help="Print the results as JSON instead of tables.")] = False,
     trajectory_out: Annotated[Path | None, typer.Option("--trajectory-out", help="Write the executed motion as ROS 2 messages (YAML, ros2 topic pub layout).")] = None,
     bag: Annotated[Path | None, typer.Option("--bag", help="Write the executed motion as a ROS 2 bag folder.")] = None,
-    fault: Annotated[str | None, typer.Option("--fault", help="Inject faults NAME[,NAME]: slip, bump, light, noise, occlude, missing, hang (see README).")] = None,
+    fault: Annotated[str | None, typer.Option("--fault", help="Inject faults NAME[,NAME]: slip, bump, light, noise, occlude, missing, hang, jam (see README).")] = None,
     command_timeout: Annotated[float, typer.Option("--command-timeout", min=0.1, max=86400.0, help="Real time [s] a cell command may take (plus 10x its own duration) before the cell is taken for hung.")] = 120.0,
     rules: Annotated[Path | None, typer.Option("--rules", help="Sort by this rules.yaml ((colour, shape) -> box; wsort teach writes one) instead of the cell's pads.")] = None,
     on_unknown: Annotated[str, typer.Option("--on-unknown", help="An object no rule covers: skip (reported) or stop the run.")] = "skip",

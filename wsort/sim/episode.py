@@ -61,6 +61,7 @@ class SortResult:
     events: tuple[Any, ...] = field(default_factory=tuple, repr=False)
     lower_bound_best_s: float = math.nan
     deferrals: int = 0
+    release_retries: int = 0  # times the tool did not let go at a release and was closed and opened again
     fates: tuple[CubeFate, ...] = ()  # one per cube, in the order of ``cubes``
     faults: tuple[FaultRecord, ...] = ()  # the faults injected, as injected (scoring's view)
     stopped: str | None = None  # why the run ended early (the cell stopped or did not answer), else None
@@ -107,6 +108,7 @@ class SortResult:
             "picks": self.picks,
             "retries": self.retries,
             "deferrals": self.deferrals,
+            "release_retries": self.release_retries,
             "pushes": list(self.pushes),
             "cubes": [{"color": c.color, "start": [round(v, 4) for v in c.start], "final": [round(v, 4) for v in c.final],
                        "pad": c.pad, "sorted": c.sorted, **_fate_yaml(f)}
@@ -326,7 +328,7 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         cubes=tuple(scores), detection_error_mm=tuple(det_err), planning_ms=tuple(1000 * t for t in outcome.planning_s),
         skipped=tuple(outcome.skipped), collisions=tuple(audit.summary), max_velocity_ratio=v_ratio,
         max_acceleration_ratio=a_ratio, events=tuple(outcome.events), lower_bound_best_s=best, fates=tuple(fates), faults=records,
-        deferrals=outcome.deferrals, pushes=tuple(_push_yaml(r, t) for r, t in zip(outcome.pushes, pushed, strict=False)),
+        deferrals=outcome.deferrals, release_retries=outcome.release_retries, pushes=tuple(_push_yaml(r, t) for r, t in zip(outcome.pushes, pushed, strict=False)),
         stopped=outcome.stopped, rules=None if placing.from_pads else str(rules_path or "rules"),
         on_unknown=on_unknown, unknown=tuple(outcome.unknown), pick_order=tuple(_pick_yaml(r) for r in outcome.picks),
         stacked_at_start=stacked_at_start, knocked_out=tuple(pile_audit.knocked) if pile_audit is not None else ())

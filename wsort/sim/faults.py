@@ -17,6 +17,8 @@ Faults (each at most once per run unless said otherwise, chosen deterministicall
 * ``missing``: right after the first capture a cube vanishes from the table.
 * ``hang``: after the first cube has been released on a pad, the cell stops answering: its next command
   blocks until the cell is stopped.
+* ``jam``: at the first release of a held object the tool does not let go: the fingers stay closed on it (as a
+  cube turned in the grasp once jammed them in PyBullet), or the vacuum stays on; the next release works.
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ from wsort.motion.trajectory import Trajectory
 from wsort.sim.cell import SimCell
 from wsort.sim.world import SimCube, SimWorld
 
-FAULTS = ("slip", "bump", "light", "noise", "occlude", "missing", "hang")
+FAULTS = ("slip", "bump", "light", "noise", "occlude", "missing", "hang", "jam")
 SLIP_LIFT = 0.01  # [m] the held cube slips once its bottom is this far above the table
 SLIP_CLEARANCE = 0.005  # [m] a slipping cube this far from the tool is out of the fingers
 BUMP_DISTANCE = 0.04  # [m] how far a bumped cube is pushed
@@ -200,6 +202,8 @@ class FaultyCell(CellWrapper):
     def release(self) -> ToolReading:
         self._hang_if_due()
         held = self.sim.holds()
+        if held and self._on("jam"):
+            return self._jam()
         reading = self.sim.release()
         self._released_held = self._released_held or held
         return reading
@@ -239,6 +243,14 @@ class FaultyCell(CellWrapper):
             self._slip = None
             i = self._slip_record
             self.records[i] = dataclasses.replace(self.records[i], xy=(round(float(pos[0]), 4), round(float(pos[1]), 4)))
+
+    def _jam(self) -> ToolReading:
+        """The ``jam`` fault's release: the tool does not let go (see the module docstring)."""
+        self._done.add("jam")
+        what = "the fingers stayed closed" if self.world.tool.kind == "two_finger" else "the vacuum stayed on"
+        self._record("jam", self._held_cube(), f"{what} at a release")
+        self.sim.wait(self.world.cell.tool.actuation_time)  # the release command's time, the tool as it was
+        return self.sim.tool_reading()
 
     def _bump(self) -> None:
         cubes = self._cubes_in_area()

@@ -57,6 +57,9 @@ from wsort.vision.sizes import measure
 log = logging.getLogger(__name__)
 
 CAREFUL_ACCEL_SCALE = 0.5  # share of the acceleration limits planned after a held object was lost on the way
+RELEASE_RETRIES = 2  # times a tool that did not let go at a release is closed and opened again before the run stops
+# (PyBullet, stop-and-go random 91 at 7016367: a cube turned in the grasp jammed both fingers at 21.6 of 40 mm; the
+# arm then carried it off the pad. Closed and opened again, the fingers opened and the cube stayed)
 
 
 class SortController(PushSteps):
@@ -172,13 +175,29 @@ class SortController(PushSteps):
         self.outcome.planning_s.append(move.planning_time_s)
         self.iface.execute(move.trajectory)
 
-    def _gripper_stop(self, close: bool) -> None:
+    def _gripper_stop(self, close: bool, state: State = State.VERIFY_PLACE) -> None:
+        """Close or open the tool, a stop. An opening is checked by the tool's sensor: a tool that did not let go
+        is closed and opened again (``RELEASE_RETRIES``), then the run stops (moving on would carry the object
+        away)."""
         self.outcome.stops.append(self.iface.arm_q())
         self.outcome.actuations += 1
         if close:
             self.iface.grip()
-        else:
-            self.iface.release()
+            return
+        reading = self.iface.release()
+        tool = self.cell.tool
+        for attempt in range(RELEASE_RETRIES + 1):
+            if tool.let_go(reading.gap_m, reading.sealed):
+                return
+            what = "the vacuum still seals" if reading.gap_m is None else f"the fingers stopped at {reading.gap_m * 1e3:.1f} mm"
+            if attempt == RELEASE_RETRIES:
+                raise CellStopped(f"the tool did not let go ({what}) after {RELEASE_RETRIES} more tries")
+            self._event(state, f"the tool did not let go ({what}); closing and opening it again")
+            self.outcome.release_retries += 1
+            for close_again in (True, False):
+                self.outcome.stops.append(self.iface.arm_q())
+                self.outcome.actuations += 1
+                reading = self.iface.grip() if close_again else self.iface.release()
 
     def _by_height(self, dets: Sequence[Detection]) -> bool:
         """Pick the top first (a pile, other shapes, a rule's places) rather than in the best bound's order
@@ -388,7 +407,7 @@ class SortController(PushSteps):
                     state = State.PLACE
                     continue
                 self._event(state, "grasp failed: nothing between the fingers")
-                self._gripper_stop(close=False)
+                self._gripper_stop(close=False, state=state)
                 # the open fingers straddle where the cube was believed to be: leave it like a released cube
                 self._last_release = (*xy_of(target), math.radians(target.yaw_deg))
                 seen_last = [d for d in seen_last if d is not target]
@@ -420,7 +439,7 @@ class SortController(PushSteps):
                     assert target is not None
                     self._event(state, f"cannot reach {self.placing.describe(place.name)}: {exc}; the object is put "
                                 "back down")
-                    self._gripper_stop(close=False)
+                    self._gripper_stop(close=False, state=state)
                     self._last_release = (*rec.xy, math.radians(rec.yaw_deg))  # between the open fingers
                     self._picked = [d for d in self._picked if d is not target]
                     self._give_up(state, target, f"no place on {self.placing.describe(place.name)} ({str(exc)[:100]})")
@@ -438,7 +457,7 @@ class SortController(PushSteps):
             elif state is State.VERIFY_PLACE:
                 rec = o.picks[-1]
                 still = iface.holds()
-                self._gripper_stop(close=False)
+                self._gripper_stop(close=False, state=state)
                 o.last_release_t = iface.time
                 o.span_stops, o.span_actuations = len(o.stops), o.actuations
                 rec.placed = still

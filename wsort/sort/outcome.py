@@ -128,6 +128,7 @@ class SortOutcome:
     first_motion_t: float | None = None
     last_release_t: float | None = None
     actuations: int = 0
+    release_retries: int = 0  # times the tool did not let go at a release and was closed and opened again
     deferrals: int = 0  # picks put behind the others because no path cleared the neighbours then
     deferred: list[tuple[str, tuple[float, float]]] = field(default_factory=list)  # each deferral: colour, table xy [m]
     pushes: list[PushRecord] = field(default_factory=list)

@@ -17,6 +17,7 @@ from wsort.config.validate import FileModel
 
 EMPTY_GAP_TOLERANCE = 0.003  # [m] a measured gap this close to the fully closed gap holds nothing
 HOLD_GAP_TOLERANCE = 0.004  # [m] a measured gap this close to the object's width holds it squarely
+OPEN_GAP_TOLERANCE = 0.003  # [m] a measured gap this close to the open gap (or wider) let go of the object
 
 
 class TwoFingerGripper(FileModel):
@@ -81,3 +82,7 @@ class TwoFingerGripper(FileModel):
         if gap <= closed_gap + EMPTY_GAP_TOLERANCE:
             return False
         return abs(gap - object_width) <= HOLD_GAP_TOLERANCE
+
+    def let_go(self, gap_m: float | None, sealed: bool | None) -> bool:
+        """Whether a reading after a release says the fingers opened (the measured gap [m] is the open gap)."""
+        return gap_m is not None and gap_m >= self.open_gap - OPEN_GAP_TOLERANCE

@@ -62,6 +62,10 @@ class SuctionCup(FileModel):
         """The most the cup can pull [N]: area x vacuum."""
         return math.pi * (self.diameter / 2) ** 2 * self.vacuum_kpa * 1e3
 
+    def let_go(self, gap_m: float | None, sealed: bool | None) -> bool:
+        """Whether a reading after a release says the cup let go (the vacuum switch sees no seal)."""
+        return not sealed
+
     def yaw_period(self, object_shape: str) -> float | None:
         """A round cup grasps at any yaw."""
         return None
