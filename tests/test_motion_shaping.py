@@ -180,13 +180,13 @@ def test_a_contact_changes_the_route_where_it_was() -> None:
 
 
 def test_leaning_straight_parts_lie_on_their_line_toward_the_other_end(planner: MotionPlanner) -> None:
-    """Picks from a release near the table: when the search chose the leaning variant, every timed sample of
-    the retreat lies within 1 mm of the line through its stop that leans ``straight_lean`` toward the goal
-    (half the lean at least), and the descent onto the cube on a line that leans at most ``approach_lean``, only
-    along the fingers' faces (square to the closing axis: the open fingers never move toward the cube's faces)."""
+    """Picks from a release near the table: when the search chose a leaning variant, every timed sample of the
+    retreat from the released cube and of the descent onto the next lies within 1 mm of a line through its stop
+    that leans at most ``approach_lean``, only along the fingers' faces (square to the closing axis at that
+    stop: the open fingers never move toward the faces of the cube between them); the descent leans in some."""
     from wsort.motion.constants import VERTICAL_TOL
 
-    kin = planner.kin
+    kin, lean = planner.kin, planner.options.approach_lean
     leaned = {"retreat": 0, "descent": 0}
     for a, b in (("A", "C"), ("B", "D"), ("C", "E"), ("D", "A"), ("E", "B")):
         _q, place = _place_from(planner, a)
@@ -194,11 +194,8 @@ def test_leaning_straight_parts_lie_on_their_line_toward_the_other_end(planner: 
         released = (place.tool_target[0], place.tool_target[1], place.tool_target[3])
         pick = planner.plan_pick(place.trajectory.end, bx, by, 0.0, released=released)
         q = pick.trajectory.q
-        p_goal = kin.T_tool_to_base(q[-1])[:3, 3]
-        closing = kin.T_tool_to_base(q[-1])[:3, :3] @ kin.reference
-        for what, samples, h, lean in (("retreat", q, planner.options.retreat_straight, planner.options.straight_lean),
-                                       ("descent", q[::-1], planner.options.approach_straight,
-                                        planner.options.approach_lean)):
+        for what, samples, h in (("retreat", q, planner.options.retreat_straight),
+                                 ("descent", q[::-1], planner.options.approach_straight)):
             ps = kin.tool_positions(samples)
             up = ps[:, 2] - ps[0, 2]
             part = ps[: int(np.argmax(up > h - 1e-6))]  # the stop up to the part's top
@@ -210,17 +207,21 @@ def test_leaning_straight_parts_lie_on_their_line_toward_the_other_end(planner: 
                 continue
             leaned[what] += 1
             assert slope <= lean + 0.1, (what, slope)
-            if what == "retreat":
-                assert slope >= 0.5 * lean
             direction = side / np.linalg.norm(side)
             for p in part[1:]:  # on the line through the stop along side / rise
                 off = p[:2] - part[0, :2] - direction * slope * (p[2] - part[0, 2])
                 assert np.linalg.norm(off) <= VERTICAL_TOL
-            if what == "retreat":
-                assert float(direction @ (p_goal[:2] - part[0, :2])) > 0.0  # toward the goal (within 90 deg)
-            else:  # along the faces: the tool's closing axis gets no share of it
-                assert abs(float(direction @ closing[:2])) / float(np.linalg.norm(closing[:2])) < 0.02
-    assert leaned["retreat"] >= 1 and leaned["descent"] >= 1, leaned
+            closing = kin.T_tool_to_base(samples[0])[:3, :3] @ kin.reference  # at this part's stop
+            assert abs(float(direction @ closing[:2])) / float(np.linalg.norm(closing[:2])) < 0.02, what
+    assert leaned["descent"] >= 1, leaned
+
+
+def test_a_suction_cups_pick_leans_only_its_retreat_in_any_direction() -> None:
+    """A suction cup has no faces to slide past: its pick's only leaning variant is the retreat's cone."""
+    from wsort.motion.shaped_search import Lean
+
+    planner = MotionPlanner(load_cell(robot="iiwa14"))
+    assert planner._pick_leans() == [Lean(planner.options.straight_lean, 0.0)]
 
 
 def test_a_place_leans_its_lift_and_descent_by_the_carrying_lean(planner: MotionPlanner) -> None:

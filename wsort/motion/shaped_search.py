@@ -38,6 +38,27 @@ logger = logging.getLogger("wsort.motion.planner")
 
 
 @dataclass(frozen=True)
+class Lean:
+    """How far a move's straight parts lean toward the other end of the move [m per m of height] (0: vertical),
+    at its start and at its goal, and whether only along the fingers' faces (the share of that direction square
+    to the tool's closing axis: open fingers then slide past the faces of the object between them)."""
+
+    start: float = 0.0
+    goal: float = 0.0
+    start_along_faces: bool = False
+    goal_along_faces: bool = False
+
+    def __bool__(self) -> bool:
+        return self.start > 0 or self.goal > 0
+
+    @property
+    def name(self) -> str:
+        def one(v: float, faces: bool) -> str:
+            return f"{v:.2f}{' along the faces' if faces and v else ''}"
+        return f"leaning {one(self.start, self.start_along_faces)} / {one(self.goal, self.goal_along_faces)}"
+
+
+@dataclass(frozen=True)
 class Route:
     """How a shaped move gets past obstacles: its straight vertical parts [m] (``None``: that end is not a
     stop near the table), the least tool height [m] of its transfer's via state and where in the transfer
@@ -49,11 +70,11 @@ class Route:
     transfer_z: float
     via_at: float = K.VIA_AT
     changes: int = 0
-    lean: tuple[float, float] = (0.0, 0.0)
+    lean: Lean = Lean()
 
     @property
     def name(self) -> str:
-        leaning = f", leaning {self.lean[0]:.2f} / {self.lean[1]:.2f}" if any(self.lean) else ""
+        leaning = f", {self.lean.name}" if self.lean else ""
         if self.changes == 0:
             return "direct" + leaning
         parts = [f"{k} {h * 1e3:.0f} mm" for k, h in (("start", self.start), ("end", self.end)) if h is not None]
@@ -89,8 +110,7 @@ class ShapedSearch(PolylineRoutes):
     def _best_shaped(self, q_start: np.ndarray, cands: list[GoalCandidate], scene: CollisionScene,
                      straight_start: float | None, straight_end: float | None, contacts: list[str],
                      skipped: list[str], group_wrists: bool = False,
-                     leans: Sequence[tuple[float, float]] = (), end_along_faces: bool = False
-                     ) -> tuple[GoalCandidate, PathPlan] | None:
+                     leans: Sequence[Lean] = ()) -> tuple[GoalCandidate, PathPlan] | None:
         """Best-first search over (candidate, route): the collision-free shaped path of least design time.
 
         Every candidate starts on the direct route (the default straight parts, the transfer at least
@@ -111,18 +131,15 @@ class ShapedSearch(PolylineRoutes):
         and the entries it leaves in the queue until then change no other candidate's turn).
         The search gives up after ``SHAPED_CHECKS`` collision checks (a place's low first routes not counted: at
         most one each) or ``SHAPED_SHAPES`` shapes.
-        ``leans``: the leaning variants of the winner's route also tried, each how far [m per m of height] its
-        straight part at the start, at the goal, leans toward the other end of the move (:meth:`_leaning`,
-        :meth:`_lean`); ``end_along_faces``: the goal's lean only along the fingers' faces, square to the
-        closing axis (a descent onto an object to grasp: the open fingers slide past its faces, never toward
-        them).
+        ``leans``: the leaning variants of the winner's route also tried (:class:`Lean`, :meth:`_leaning`,
+        :meth:`_lean`).
         A candidate's ``after`` (a lower bound of the move after this one, from its goal) is added to its lower
         bound and to its design time alike: the search then finds the least design time plus ``after``, the goal
         that is best for this move and the next together, with the same guarantee.
         """
         starts: dict[tuple[float, ...], VerticalPart] = {}  # the start's part per height and lean, shared by candidates
         seq = itertools.count()
-        leans = [v for v in leans if (straight_start is not None and v[0] > 0) or (straight_end is not None and v[1] > 0)]
+        leans = [v for v in leans if (straight_start is not None and v.start > 0) or (straight_end is not None and v.goal > 0)]
         first = Route(straight_start, straight_end,
                       self.options.clear_height if scene.carried is None else self.options.carry_clear_height)
         # (lower bound of this move and the next, tie, cand, route); ``after`` is 0 unless a next move is given
@@ -138,11 +155,11 @@ class ShapedSearch(PolylineRoutes):
         pending: dict[tuple[tuple[float, ...], Route], float] = {}  # design time of a family's first shape
         hints: dict[tuple[int, Route], float] = {}  # where (fraction of the path) the route it changes collided
         checks = shapes = 0
-        bad_starts: set[tuple[float | None, float]] = set()  # (start height, its lean) whose own start part collides (for every goal)
+        bad_starts: set[tuple[float | None, float, bool]] = set()  # (start height, its lean) whose own start part collides (for every goal)
         while (waiting or shaped) and checks < K.SHAPED_CHECKS and shapes < K.SHAPED_SHAPES:
             if waiting and (not shaped or waiting[0][0] < shaped[0][0]):
                 key, _t, i, route = heapq.heappop(waiting)
-                if (route.start, route.lean[0]) in bad_starts:
+                if _start_key(route) in bad_starts:
                     continue
                 family = (families[i], route)
                 if family in collided:  # a sibling collided on this route: go on to its changed routes
@@ -168,7 +185,7 @@ class ShapedSearch(PolylineRoutes):
                                         next(seq), i, route, path))
                 continue
             _dur, _sq, _t, i, route, path = heapq.heappop(shaped)
-            if (route.start, route.lean[0]) in bad_starts:
+            if _start_key(route) in bad_starts:
                 continue
             family = (families[i], route)
             if family in collided:  # a sibling (same slot and branch, another wrist turn) collided on this route:
@@ -182,7 +199,7 @@ class ShapedSearch(PolylineRoutes):
             if not check.free:
                 contacts.append(f"{route.name}: {check.contact}")
                 if path.start is not None and check.s <= path.start.duration:
-                    bad_starts.add((route.start, route.lean[0]))  # the start's part is the same for every candidate
+                    bad_starts.add(_start_key(route))  # the start's part is the same for every candidate
                 collided[family] = (check.s / path.length, path.duration)
                 if self._low_first(route) and self._unraised(path, route.via_at):  # the route at clear_height is
                     # this very path: it collides where this one does, so the search goes on from its successors
@@ -198,7 +215,7 @@ class ShapedSearch(PolylineRoutes):
                 skipped.append(f"{route.name}: {exc}")
                 continue
             if leans:  # the winner's route, its straight parts leaning: kept when its design is faster and free
-                route, path = self._leaning(q_start, cands[i], route, path, leans, end_along_faces, scene, starts)
+                route, path = self._leaning(q_start, cands[i], route, path, leans, scene, starts)
             timed = self._timed(path, route.name, skipped)
             if timed is None:
                 continue
@@ -232,7 +249,7 @@ class ShapedSearch(PolylineRoutes):
         return None
 
     def _leaning(self, q_start: np.ndarray, cand: GoalCandidate, route: Route, path: ShapedPath,
-                 leans: Sequence[tuple[float, float]], end_along_faces: bool, scene: CollisionScene,
+                 leans: Sequence[Lean], scene: CollisionScene,
                  starts: dict[tuple[float, ...], VerticalPart]) -> tuple[Route, ShapedPath]:
         """The winning ``route`` and ``path``, or the fastest of its variants whose straight parts lean by one
         of ``leans`` toward the other end, when that design is faster, collision-free and straight (one more
@@ -241,7 +258,7 @@ class ShapedSearch(PolylineRoutes):
         for lean in leans:
             leaning = dataclasses.replace(route, lean=lean)
             try:
-                other = self._shape(q_start, cand, leaning, starts, end_along_faces)
+                other = self._shape(q_start, cand, leaning, starts)
             except (PlanningError, UnreachableError):
                 continue
             if other.duration < path.duration - 1e-6:
@@ -289,23 +306,22 @@ class ShapedSearch(PolylineRoutes):
         return bool(self.kin.T_tool_to_base(q_via)[2, 3] >= self.options.clear_height)
 
     def _shape(self, q_start: np.ndarray, cand: GoalCandidate, route: Route,
-               starts: dict[tuple[float, ...], VerticalPart], end_along_faces: bool = False) -> ShapedPath:
+               starts: dict[tuple[float, ...], VerticalPart]) -> ShapedPath:
         """The shaped path (see :mod:`wsort.motion.shaping`) from ``q_start`` to ``cand`` on ``route``: its
-        straight parts (leaning ``route.lean`` [m/m] toward the other end; the goal's only along the fingers'
-        faces with ``end_along_faces``), a ruckig transfer between their tops,
+        straight parts (leaning by ``route.lean`` toward the other end), a ruckig transfer between their tops,
         raised through a via state (at the route's fraction of the transfer's time) where the tool would be
         lower than the route's transfer height."""
         start = end = None
         via_z = route.transfer_z
         if route.start is not None:
             hs = round(route.start, 6)
-            ls = self._lean(q_start, cand.q_goal, route.lean[0])
+            ls = self._lean(q_start, cand.q_goal, route.lean.start, route.lean.start_along_faces)
             key = (hs, *ls)
             if key not in starts:
                 starts[key] = self._vertical(q_start, hs, ls)
             start = starts[key]
         if route.end is not None:
-            le = self._lean(cand.q_goal, q_start, route.lean[1], end_along_faces)
+            le = self._lean(cand.q_goal, q_start, route.lean.goal, route.lean.goal_along_faces)
             end = self._vertical(cand.q_goal, round(route.end, 6), le)
         zero = np.zeros_like(q_start)
         p0, v0, a0 = (start.q_top, start.qd_top, start.qdd_top) if start is not None else (q_start, zero, zero)
@@ -376,6 +392,11 @@ class ShapedSearch(PolylineRoutes):
                 if dev > K.VERTICAL_TOL:
                     raise PlanningError(f"vertical part deviates {dev * 1e3:.2f} mm from its line at "
                                         f"{(p[2] - p_stop[2]) * 1e3:.1f} mm above the stop")
+
+def _start_key(route: Route) -> tuple[float | None, float, bool]:
+    """What a route's start part depends on besides the start: its height and lean."""
+    return route.start, route.lean.start, route.lean.start_along_faces
+
 
 def _wrist_turn(cand: GoalCandidate, q_start: np.ndarray, yaw_joint: int) -> float:
     """|yaw joint turn| [rad] of a candidate from the start: among equally fast moves the least turn wins."""
