@@ -116,16 +116,17 @@ def test_unknown_faults_are_refused(text: str) -> None:
     assert parse_faults("slip, bump,slip") == ("slip", "bump")
 
 
-def test_jam_the_tool_that_did_not_let_go_is_closed_and_opened_again(cell: Cell) -> None:
+def test_jam_the_tool_that_did_not_let_go_is_closed_and_opened_again(run_cli, tmp_path: Path) -> None:
     """The fingers stay closed on the cube at the first release: the loop sees the gap, closes them and opens them
     again, and the cube stays on its pad (measured in physics). Without the check the arm carries it off."""
-    res = run(cell, "jam")
-    hit, others = faulted(res, "jam")
-    assert len(hit) == 1 and [r.name for r in res.faults] == ["jam"], res.faults
-    assert res.release_retries == 1
-    assert any("did not let go (the fingers stopped at 20." in e.message for e in res.events), res.events
-    assert res.success and all(f.fate == "sorted" for f in res.fates), res.fates
-    assert not res.collisions
+    out = tmp_path / "r.yaml"
+    r = run_cli("sort", "--scenario", "random", "--seed", "2", "--cubes", "2", "--fault", "jam", "--out", out)
+    assert r.exit_code == 0, r.output
+    assert "the tool did not let go at 1 release: closed and opened again" in " ".join(r.output.split())
+    doc = yaml.safe_load(out.read_text())
+    assert [f["name"] for f in doc["faults"]] == ["jam"] and doc["release_retries"] == 1
+    assert any("did not let go (the fingers stopped at 20." in e["message"] for e in doc["events"]), doc["events"]
+    assert doc["success"] is True and all(c["fate"] == "sorted" for c in doc["cubes"]) and not doc["collisions"]
 
 
 def test_a_tool_that_never_lets_go_stops_the_run(cell: Cell, monkeypatch: pytest.MonkeyPatch) -> None:

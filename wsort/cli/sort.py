@@ -209,6 +209,9 @@ def _summary(res: Any, planner: str) -> None:
         console.print(f"[cyan]pushed[/] the {p['color']} cube at ({p['from'][0]:.3f}, {p['from'][1]:.3f}) "
                       f"{p['distance_mm']:.0f} mm at {p['direction_deg']:.0f} deg to ({p['to_planned'][0]:.3f}, "
                       f"{p['to_planned'][1]:.3f}), {seen}", highlight=False)
+    if res.release_retries:
+        console.print(f"[yellow]the tool did not let go[/] at {res.release_retries} release"
+                      f"{'s' if res.release_retries > 1 else ''}: closed and opened again")
     for r in res.faults:
         console.print(f"[magenta]fault {r.name}[/] at t={r.t:.2f} s: {r.detail}", highlight=False)
     if res.stopped:
