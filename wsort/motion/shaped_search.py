@@ -139,7 +139,7 @@ class ShapedSearch(PolylineRoutes):
         """
         starts: dict[tuple[float, ...], VerticalPart] = {}  # the start's part per height and lean, shared by candidates
         seq = itertools.count()
-        leans = [v for v in leans if (straight_start is not None and v.start > 0) or (straight_end is not None and v.goal > 0)]
+        leans = _effective(leans, straight_start is not None, straight_end is not None)
         first = Route(straight_start, straight_end,
                       self.options.clear_height if scene.carried is None else self.options.carry_clear_height)
         # (lower bound of this move and the next, tie, cand, route); ``after`` is 0 unless a next move is given
@@ -392,6 +392,18 @@ class ShapedSearch(PolylineRoutes):
                 if dev > K.VERTICAL_TOL:
                     raise PlanningError(f"vertical part deviates {dev * 1e3:.2f} mm from its line at "
                                         f"{(p[2] - p_stop[2]) * 1e3:.1f} mm above the stop")
+
+def _effective(leans: Sequence[Lean], has_start: bool, has_end: bool) -> list[Lean]:
+    """The distinct leaning variants of a move with or without a straight part at its start and at its end (a
+    lean of an end that has none is no variant)."""
+    out: list[Lean] = []
+    for v in leans:
+        e = Lean(v.start if has_start else 0.0, v.goal if has_end else 0.0, v.start_along_faces and has_start,
+                 v.goal_along_faces and has_end)
+        if e and e not in out:
+            out.append(e)
+    return out
+
 
 def _start_key(route: Route) -> tuple[float | None, float, bool]:
     """What a route's start part depends on besides the start: its height and lean."""
