@@ -137,3 +137,13 @@ def test_a_tool_that_never_lets_go_stops_the_run(cell: Cell, monkeypatch: pytest
     res = run(cell, "jam")
     assert res.release_retries == 2 and not res.success
     assert res.stopped is not None and "the tool did not let go" in res.stopped, res.stopped
+
+
+def test_jam_a_suction_cup_whose_vacuum_stayed_on_is_switched_off_and_on_and_off_again() -> None:
+    """The iiwa's cup: the vacuum switch still sees the seal after the release; switched again, the cube stays."""
+    from wsort.config import load_cell
+
+    res = run(load_cell(robot="iiwa14"), "jam")
+    assert [r.detail for r in res.faults] == ["the vacuum stayed on at a release"]
+    assert res.release_retries == 1 and res.success, res.fates
+    assert any("did not let go (the vacuum still seals)" in e.message for e in res.events)
