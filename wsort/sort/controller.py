@@ -50,6 +50,7 @@ from wsort.sort.outcome import (
 from wsort.sort.placing import Placing, shape_of
 from wsort.sort.push_steps import PushSteps
 from wsort.sort.singulate import PushChoice, Singulator
+from wsort.sort.tool_stops import tool_stop
 from wsort.sort.viewpoints import Viewpoints
 from wsort.vision import Detection, VisionConfig, detect
 from wsort.vision.sizes import measure
@@ -57,9 +58,6 @@ from wsort.vision.sizes import measure
 log = logging.getLogger(__name__)
 
 CAREFUL_ACCEL_SCALE = 0.5  # share of the acceleration limits planned after a held object was lost on the way
-RELEASE_RETRIES = 2  # times a tool that did not let go at a release is closed and opened again before the run stops
-# (PyBullet, stop-and-go random 91 at 7016367: a cube turned in the grasp jammed both fingers at 21.6 of 40 mm; the
-# arm then carried it off the pad. Closed and opened again, the fingers opened and the cube stayed)
 
 
 class SortController(PushSteps):
@@ -176,28 +174,8 @@ class SortController(PushSteps):
         self.iface.execute(move.trajectory)
 
     def _gripper_stop(self, close: bool, state: State = State.VERIFY_PLACE) -> None:
-        """Close or open the tool, a stop. An opening is checked by the tool's sensor: a tool that did not let go
-        is closed and opened again (``RELEASE_RETRIES``), then the run stops (moving on would carry the object
-        away)."""
-        self.outcome.stops.append(self.iface.arm_q())
-        self.outcome.actuations += 1
-        if close:
-            self.iface.grip()
-            return
-        reading = self.iface.release()
-        tool = self.cell.tool
-        for attempt in range(RELEASE_RETRIES + 1):
-            if tool.let_go(reading.gap_m, reading.sealed):
-                return
-            what = "the vacuum still seals" if reading.gap_m is None else f"the fingers stopped at {reading.gap_m * 1e3:.1f} mm"
-            if attempt == RELEASE_RETRIES:
-                raise CellStopped(f"the tool did not let go ({what}) after {RELEASE_RETRIES} more tries")
-            self._event(state, f"the tool did not let go ({what}); closing and opening it again")
-            self.outcome.release_retries += 1
-            for close_again in (True, False):
-                self.outcome.stops.append(self.iface.arm_q())
-                self.outcome.actuations += 1
-                reading = self.iface.grip() if close_again else self.iface.release()
+        """Close or open the tool, its opening checked (:func:`~wsort.sort.tool_stops.tool_stop`)."""
+        tool_stop(self.iface, self.cell.tool, self.outcome, close, lambda message: self._event(state, message))
 
     def _by_height(self, dets: Sequence[Detection]) -> bool:
         """Pick the top first (a pile, other shapes, a rule's places) rather than in the best bound's order
