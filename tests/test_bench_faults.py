@@ -110,3 +110,18 @@ def test_cli_bench_hang_is_found_by_the_loop_not_the_trial_timeout(run_cli: Call
     assert doc["options"]["command_timeout_s"] == 3.0
     fates = [f.split(":")[0] for f in trial["fates"]]
     assert fates.count("sorted") >= 1 and "stopped" in fates and len(fates) == 3
+
+
+@pytest.mark.slow
+def test_cli_bench_jam_counts_the_retried_release(run_cli: Callable[..., object], tmp_path: Path) -> None:
+    """A tool that did not let go is closed and opened again: every cube sorted, and the retry is counted per
+    trial, per aggregate and in the report's cube table."""
+    out, md = tmp_path / "b.yaml", tmp_path / "b.md"
+    r = run_cli("bench", "--scenarios", "random", "--seeds", "2", "--cubes", "2", "--planners", "wsort", "--fault",
+                "jam", "--jobs", "1", "--out", out, "--report", md)
+    assert r.exit_code == 0, r.output  # type: ignore[attr-defined]
+    doc = yaml.safe_load(out.read_text())
+    (trial,) = doc["trials"]
+    assert trial["release_retries"] == 1 and trial["sorted"] == trial["cubes"] == 2
+    assert [a["release_retries"] for a in doc["aggregates"] if a["planner"] == "wsort"][0] == 1
+    assert "releases retried" in md.read_text()

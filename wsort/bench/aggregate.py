@@ -83,6 +83,7 @@ class Aggregate:
         cubes: Cubes in the trials, and ``sorted``: those on the pad of their colour at the end.
         deferrals: Picks put behind the others, over every trial.
         pushes: Singulation pushes, over every trial.
+        release_retries: Releases at which the tool did not let go and was closed and opened again.
         fates_complete: Trials whose fate list has one entry per cube (crashed trials have none).
     """
 
@@ -105,6 +106,7 @@ class Aggregate:
     sorted: int = 0
     deferrals: int = 0
     pushes: int = 0
+    release_retries: int = 0
     fates_complete: int = 0
 
     @property
@@ -129,6 +131,7 @@ class Aggregate:
             real_time_factor=Stats.of([r.real_time_factor for r in results if r.error is None]),
             cubes=sum(r.cube_count for r in results), sorted=sum(r.sorted_count for r in results),
             deferrals=sum(r.deferrals for r in results), pushes=sum(r.pushes for r in results),
+            release_retries=sum(r.release_retries for r in results),
             fates_complete=sum(r.cube_count > 0 and len(r.fates) == r.cube_count for r in results))
 
     def to_yaml(self) -> dict[str, Any]:
@@ -137,7 +140,7 @@ class Aggregate:
             "scenario": self.scenario, "planner": self.planner, "count": self.count, "failures": self.failures,
             "errors": self.errors, "success_rate": rounded(self.success_rate, 4),
             "cubes": self.cubes, "sorted": self.sorted, "deferrals": self.deferrals, "pushes": self.pushes,
-            "fates_complete": self.fates_complete,
+            "release_retries": self.release_retries, "fates_complete": self.fates_complete,
             "task_time_s": self.task_time_s.to_yaml(), "ratio": self.ratio.to_yaml(),
             "lower_bound_s": {"mean": rounded(self.lower_bound_s.mean, 4)},
             "ratio_best": self.ratio_best.to_yaml(),

@@ -164,11 +164,12 @@ def markdown_report(spec: BenchSpec, results: Sequence[TrialResult], aggregates:
                            _num(a.planning_ms_per_pick.p95, 1), _num(a.detection_error_mean_mm, 2),
                            _num(a.detection_error_max_mm, 2), _num(a.real_time_factor.mean, 1)]))
     lines += ["", "## Cubes, deferrals and pushes", "",
-              _row(["scenario", "planner", "cubes", "sorted", "deferrals", "pushes", "fate lists complete"]),
-              _row(["---", "---"] + ["---:"] * 5)]
+              _row(["scenario", "planner", "cubes", "sorted", "deferrals", "pushes", "releases retried",
+                    "fate lists complete"]),
+              _row(["---", "---"] + ["---:"] * 6)]
     for a in aggregates:
         lines.append(_row([a.scenario, a.planner, str(a.cubes), f"{a.sorted} ({_pct(a.sorted / a.cubes if a.cubes else math.nan)})",
-                           str(a.deferrals), str(a.pushes), f"{a.fates_complete}/{a.count}"]))
+                           str(a.deferrals), str(a.pushes), str(a.release_retries), f"{a.fates_complete}/{a.count}"]))
     lines += ["", "## Failed trials", ""]
     if not failed:
         lines.append("None.")
