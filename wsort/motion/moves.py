@@ -46,14 +46,16 @@ class PlannerOptions:
         transfer_heights: Tool heights [m] of the up-over-down detours, tried in turn.
         candidates_timed: Grasp / place candidates fully timed per attempt.
         rrt: Whether to fall back to RRT-Connect when every detour collides.
-        straight_lean: How far the straight parts of open fingers (a pick's retreat from a released cube) lean
-            from the vertical toward where the arm goes [m per m of height] (0: vertical; the descent onto a
-            cube, push and free moves are always vertical).
+        straight_lean: How far the straight parts of open fingers lean from the vertical toward where the arm
+            goes, in any direction [m per m of height] (0: vertical): a suction cup's retreat from a released
+            object (a two-finger gripper's leans along the faces, by ``approach_lean``); push and free moves are
+            always vertical.
         carry_straight_lean: The same for a place's straight parts, carrying a cube (its lift and its descent
             onto the pad) [m per m].
-        approach_lean: The same for the descent of open fingers onto an object to grasp, only along the fingers'
-            faces (square to the closing axis: they slide past the object's faces, never toward them) [m per m]
-            (a two-finger gripper only; a suction cup's descent stays vertical).
+        approach_lean: The same for a two-finger pick's descent onto the object and its retreat from a released
+            one, only along the fingers' faces (square to the closing axis: they slide past the object's faces,
+            never toward them) [m per m] (0: the gripper's pick leans as a suction cup's does; a suction cup's
+            descent stays vertical).
     """
 
     velocity_scale: float = 1.0
