@@ -91,7 +91,8 @@ class Route:
         if h is not None:
             longer = [x for x in K.STRAIGHT_HEIGHTS if x > h + 1e-9]
             if longer:
-                out.append(dataclasses.replace(self, changes=self.changes + 1, **{where: longer[0]}))
+                out.append(dataclasses.replace(self, changes=self.changes + 1, start=longer[0]) if where == "start"
+                           else dataclasses.replace(self, changes=self.changes + 1, end=longer[0]))
         if where in ("start", "end"):
             step = -K.VIA_SHIFT if where == "start" else K.VIA_SHIFT
             at = round(self.via_at + step, 6)
@@ -254,7 +255,7 @@ class ShapedSearch(PolylineRoutes):
         """The winning ``route`` and ``path``, or the fastest of its variants whose straight parts lean by one
         of ``leans`` toward the other end, when that design is faster, collision-free and straight (one more
         shape per variant; checked in order of design time, until one is free)."""
-        variants = []
+        variants: list[tuple[float, int, Route, ShapedPath]] = []
         for lean in leans:
             leaning = dataclasses.replace(route, lean=lean)
             try:
