@@ -367,9 +367,8 @@ class ShapedSearch(PolylineRoutes):
             return (0.0, 0.0)
         ux, uy = float(d[0]) / n, float(d[1]) / n
         if along_faces:
-            r = self.kin.T_tool_to_base(q_stop)[:3, :3] @ self.kin.reference  # the closing axis
-            m = float(np.hypot(r[0], r[1]))
-            fx, fy = -r[1] / m, r[0] / m  # along the faces, square to it in the table plane
+            yaw = self.kin.yaw_of(self.kin.T_tool_to_base(q_stop))  # the closing axis at (-sin, cos)
+            fx, fy = math.cos(yaw), math.sin(yaw)  # along the faces, square to it in the table plane
             share = ux * fx + uy * fy
             ux, uy = share * fx, share * fy
         return (round(lean * ux, 3), round(lean * uy, 3))

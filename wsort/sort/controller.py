@@ -173,7 +173,7 @@ class SortController(PushSteps):
         self.outcome.planning_s.append(move.planning_time_s)
         self.iface.execute(move.trajectory)
 
-    def _gripper_stop(self, close: bool, state: State = State.VERIFY_PLACE) -> None:
+    def _gripper_stop(self, close: bool, state: State) -> None:
         """Close or open the tool, its opening checked (:func:`~wsort.sort.tool_stops.tool_stop`)."""
         tool_stop(self.iface, self.cell.tool, self.outcome, close, lambda message: self._event(state, message))
 
@@ -373,7 +373,7 @@ class SortController(PushSteps):
                 self._event(state, f"{target.color} {target.shape} at {fmt_xy(target.table_xy)}, yaw {target.yaw_deg:.1f} deg "
                             f"(attempt {rec.attempt}, {move.duration_s:.2f} s, bound {move.lower_bound_s:.2f} s)")
                 self._run_move(move)
-                self._gripper_stop(close=True)
+                self._gripper_stop(close=True, state=state)
                 state = State.VERIFY_GRASP
             elif state is State.VERIFY_GRASP:
                 rec = o.picks[-1]

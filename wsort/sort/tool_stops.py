@@ -12,6 +12,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from wsort.cell.interface import CellInterface, CellStopped
+from wsort.cell.results import ToolReading
 from wsort.sort.outcome import SortOutcome
 from wsort.tools import SuctionCup, TwoFingerGripper
 
@@ -27,12 +28,14 @@ def tool_stop(iface: CellInterface, tool: TwoFingerGripper | SuctionCup, outcome
     Raises:
         CellStopped: The tool still did not let go after :data:`RELEASE_RETRIES` more tries.
     """
-    outcome.stops.append(iface.arm_q())
-    outcome.actuations += 1
+    def actuate(closing: bool) -> ToolReading:
+        outcome.stops.append(iface.arm_q())
+        outcome.actuations += 1
+        return iface.grip() if closing else iface.release()
+
+    reading = actuate(close)
     if close:
-        iface.grip()
         return
-    reading = iface.release()
     for attempt in range(RELEASE_RETRIES + 1):
         if tool.let_go(reading.gap_m, reading.sealed):
             return
@@ -42,10 +45,8 @@ def tool_stop(iface: CellInterface, tool: TwoFingerGripper | SuctionCup, outcome
             raise CellStopped(f"the tool did not let go ({what}) after {RELEASE_RETRIES} more tries")
         event(f"the tool did not let go ({what}); closing and opening it again")
         outcome.release_retries += 1
-        for close_again in (True, False):
-            outcome.stops.append(iface.arm_q())
-            outcome.actuations += 1
-            reading = iface.grip() if close_again else iface.release()
+        actuate(True)
+        reading = actuate(False)
 
 
 __all__ = ["RELEASE_RETRIES", "tool_stop"]
