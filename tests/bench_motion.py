@@ -9,21 +9,30 @@ by the stop-at-every-waypoint baseline (each segment rest to rest).
 
 ``--random N`` also plans the random scenario's scenes for seeds 0..N-1 (each cube picked in turn, placed on
 the pad of its colour, then back to the capture pose), for the spread of planning times over varied scenes.
+``--phases`` then plans A-E (and the random scenes) once more with the planner's main steps timed: per pick
+and per place, the milliseconds and calls of each (inclusive: a leaning variant's shape and check are also in
+``_leaning``), to see where the time goes. The timed figures above it are measured without that wrapping.
 The host's speed drifts: the time of a 10^7-step Python loop is printed with the figures.
 """
 
 from __future__ import annotations
 
 import argparse
+import collections
+import contextlib
+import functools
 import math
 import statistics
 import time
+from collections.abc import Callable, Iterator
+from typing import Any
 
 import numpy as np
 
 from wsort.config import load_cell, load_scenarios
 from wsort.errors import PlanningError, UnreachableError
-from wsort.motion.collision import Obstacle, cube_obstacle
+from wsort.motion import goals, shaped_search
+from wsort.motion.collision import CollisionScene, Obstacle, cube_obstacle
 from wsort.motion.constants import PLACED_CUBE_MARGIN
 from wsort.motion.planner import MotionPlanner, Move, PlannerOptions
 from wsort.sim.scenarios import placements
@@ -97,6 +106,63 @@ def run_random(planner: MotionPlanner, seeds: range) -> tuple[list[float], int]:
     return times, skipped
 
 
+# the steps timed by --phases: (class, method), each inside a pick or a place
+PHASES: list[tuple[type, str]] = [
+    (goals.GoalSearch, "_grasp_candidates"), (MotionPlanner, "_slot_candidates"), (CollisionScene, "__init__"),
+    (CollisionScene, "check_path"), (shaped_search.ShapedSearch, "_shape"), (shaped_search.ShapedSearch, "_leaning"),
+    (shaped_search.ShapedSearch, "_timed"), (goals.GoalSearch, "_ik"), (goals.GoalSearch, "_branch_solutions"),
+]
+
+
+@contextlib.contextmanager
+def phases_timed() -> Iterator[tuple[dict[tuple[str, str], float], collections.Counter[tuple[str, str]]]]:
+    """Wrap ``plan_pick``, ``plan_place`` and the :data:`PHASES` with timers while the block runs: seconds and
+    calls per (move, step), the move's own total under "total". The methods are restored on exit."""
+    seconds: dict[tuple[str, str], float] = collections.defaultdict(float)
+    calls: collections.Counter[tuple[str, str]] = collections.Counter()
+    inside: list[str] = []
+    saved = [(cls, name, cls.__dict__[name]) for cls, name in [*PHASES, (MotionPlanner, "plan_pick"),
+                                                                (MotionPlanner, "plan_place")]]
+
+    def timed(f: Callable[..., Any], step: str, move: str | None) -> Callable[..., Any]:
+        @functools.wraps(f)
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            if move is None and not inside:
+                return f(*args, **kwargs)
+            if move is not None:
+                inside.append(move)
+            key = (inside[-1], step)
+            t0 = time.perf_counter()
+            try:
+                return f(*args, **kwargs)
+            finally:
+                seconds[key] += time.perf_counter() - t0
+                calls[key] += 1
+                if move is not None:
+                    inside.pop()
+        return wrapper
+
+    for cls, name, f in saved:
+        move = {"plan_pick": "pick", "plan_place": "place"}.get(name) if cls is MotionPlanner else None
+        setattr(cls, name, timed(f, "total" if move else "scene" if name == "__init__" else name, move))
+    try:
+        yield seconds, calls
+    finally:
+        for cls, name, f in saved:
+            setattr(cls, name, f)
+
+
+def print_phases(title: str, seconds: dict[tuple[str, str], float], calls: collections.Counter[tuple[str, str]]
+                 ) -> None:
+    """The --phases table: per pick-and-place, each step's milliseconds and calls."""
+    n = max(calls[("pick", "total")], 1)
+    print(f"{title}: where the time goes, per pick-and-place ({n} planned; inclusive times)")
+    for move in ("pick", "place"):
+        for (m, step), sec in sorted(seconds.items(), key=lambda kv: -kv[1]):
+            if m == move:
+                print(f"  {move:5} {step:20} {sec / n * 1e3:6.2f} ms  {calls[(m, step)] / n:5.1f} calls")
+
+
 def reference_loop_s() -> float:
     """Seconds for a 10^7-step Python loop: how fast the host runs right now."""
     t0 = time.perf_counter()
@@ -113,6 +179,7 @@ def main() -> None:
     ap.add_argument("--amax", type=float, default=None)
     ap.add_argument("--candidates", type=int, default=None, help="grasp/place candidates fully timed (default 2)")
     ap.add_argument("--random", type=int, default=0, metavar="N", help="also plan the random scenes of seeds 0..N-1")
+    ap.add_argument("--phases", action="store_true", help="then the time of the planner's main steps, per move")
     args = ap.parse_args()
     ref_before = reference_loop_s()
     cell = load_cell().with_limits(args.vmax, args.amax)
@@ -143,6 +210,14 @@ def main() -> None:
         print(f"random scenes, seeds 0-{args.random - 1}: {len(rt)} pick-and-place planned ({skipped} skipped): "
               f"median {statistics.median(rt) * 1e3:.1f} ms, p90 {np.percentile(rt, 90) * 1e3:.1f} ms, "
               f"max {max(rt) * 1e3:.1f} ms")
+    if args.phases:
+        with phases_timed() as (seconds, calls):
+            run(MotionPlanner(cell, opts))
+        print_phases("A-E", seconds, calls)
+        if args.random > 0:
+            with phases_timed() as (seconds, calls):
+                run_random(MotionPlanner(cell, opts), range(args.random))
+            print_phases(f"random scenes, seeds 0-{args.random - 1}", seconds, calls)
     print(f"host: a 10^7-step Python loop took {ref_before:.2f} s before and {reference_loop_s():.2f} s after")
 
 
