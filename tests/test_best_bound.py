@@ -81,3 +81,21 @@ def test_the_best_bound_is_below_the_bound_of_the_stops_a_run_chose(run_cli, tmp
     assert 0 < doc["lower_bound_best_s"] <= doc["lower_bound_s"] + 1e-9
     assert doc["ratio_best"] == pytest.approx(doc["task_time_s"] / doc["lower_bound_best_s"], rel=1e-3)
     assert "x the best bound" in r.out
+
+
+@pytest.mark.parametrize("scenario,seed", [("ABC", 0), ("BCD", 0), ("random", 3), ("random", 8)])
+def test_a_finer_release_grid_finds_no_lower_bound(cell: Cell, planner: MotionPlanner, scenario: str, seed: int,
+                                                   monkeypatch: pytest.MonkeyPatch) -> None:
+    """The releases are a grid on the pad: the bound is the least over its places, not over the whole pad. A
+    grid of 13 x 13 places (the default's 5 x 5 among them) must not find a lower one: the best releases lie
+    at the pad's edges and corners, which the default grid holds."""
+    from wsort.config import get_scenario
+    from wsort.motion import best_bound as module
+
+    targets = [Target(p.x, p.y, p.yaw, p.color) for p in placements(cell, get_scenario(cell, scenario), seed)]
+    q0 = planner.capture_configuration()
+    coarse = best_bound(planner, q0, targets).seconds
+    monkeypatch.setattr(module, "RELEASE_GRID", 13)
+    fine = best_bound(planner, q0, targets).seconds
+    assert fine <= coarse + 1e-9  # the finer grid holds every place of the coarse one
+    assert fine >= coarse - 1e-4
