@@ -8,9 +8,9 @@ import yaml
 
 
 def test_a_blocked_cube_is_deferred_and_a_deadlock_skipped_without_contact(run_cli, tmp_path) -> None:
-    # random seed 19: the Panda's wide fingers reach neither of two close cubes at their yaws
+    # `pair`: two cubes touching side by side, no grasp fits between them
     out = tmp_path / "r.yaml"
-    r = run_cli("sort", "--robot", "panda", "--scenario", "random", "--seed", "19", "--max-pushes", "0", "--out", out)
+    r = run_cli("sort", "--scenario", "pair", "--max-pushes", "0", "--out", out)
     assert r.exit_code == 1, r.output  # not every cube sorted
     doc = yaml.safe_load(out.read_text())
     messages = [e["message"] for e in doc["events"]]
@@ -20,21 +20,33 @@ def test_a_blocked_cube_is_deferred_and_a_deadlock_skipped_without_contact(run_c
     skipped_at = [i for i, m in enumerate(messages) if m.endswith("; skipped") or "skipped" in m.split(":")[-1]]
     assert all(i > first_defer for i in skipped_at)  # nothing given up before it was deferred
     assert doc["collisions"] == [] and doc["pushes"] == []
-    fates = [c["fate"] for c in doc["cubes"]]
-    assert fates.count("sorted") == 1 and fates.count("skipped") == 2
-    assert all(c["detail"] for c in doc["cubes"] if c["fate"] == "skipped")
+    assert [c["fate"] for c in doc["cubes"]] == ["skipped", "skipped"]
+    assert all(c["detail"] for c in doc["cubes"])
 
 
 def test_the_panda_deadlock_is_pushed_apart_and_sorted(run_cli, tmp_path) -> None:
-    # the same scene (issue 13's leftover, 61/63 cubes): a push separates the two cubes, then both are sorted
+    # the same scene on the Panda's wide fingers: a push separates the two cubes, then both are sorted
+    out = tmp_path / "r.yaml"
+    r = run_cli("sort", "--robot", "panda", "--scenario", "pair", "--out", out)
+    assert r.exit_code == 0, r.output
+    doc = yaml.safe_load(out.read_text())
+    assert doc["success"] and doc["collisions"] == []
+    assert len(doc["pushes"]) >= 1 and doc["deferrals"] >= 1
+    assert [c["fate"] for c in doc["cubes"]] == ["sorted"] * 2
+    assert any(c["pushes"] and c["summary"].endswith("then sorted") for c in doc["cubes"])
+
+
+def test_close_cubes_that_a_grasp_at_another_yaw_reaches_are_neither_deferred_nor_pushed(run_cli, tmp_path) -> None:
+    """The Panda's random 19 (issue 13's leftover): its best grasps put a finger on the neighbour. Until
+    2026-12-25 the pick's search re-routed those grasps until its checks were spent, and the loop deferred both
+    cubes and pushed one; a grasp at another yaw was free all along."""
     out = tmp_path / "r.yaml"
     r = run_cli("sort", "--robot", "panda", "--scenario", "random", "--seed", "19", "--out", out)
     assert r.exit_code == 0, r.output
     doc = yaml.safe_load(out.read_text())
     assert doc["success"] and doc["collisions"] == []
-    assert len(doc["pushes"]) >= 1 and doc["deferrals"] >= 1
+    assert doc["pushes"] == [] and doc["deferrals"] == 0
     assert [c["fate"] for c in doc["cubes"]] == ["sorted"] * 3
-    assert any(c["pushes"] and c["summary"].endswith("then sorted") for c in doc["cubes"])
 
 
 def test_a_cube_with_no_place_on_its_pad_is_put_back_down_and_skipped(cell, monkeypatch) -> None:

@@ -164,3 +164,29 @@ def test_a_slot_passed_over_as_blocked_has_no_free_goal(planner: MotionPlanner, 
                 continue
             assert all(scene.in_collision(c.q_goal) for c in goals), (sx, sy)
     assert blocked > 5 and free > 5  # both outcomes were exercised
+
+
+def test_a_grasp_whose_goal_collides_is_dropped_not_re_routed(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A grasp's goal is checked with its path (the walk starts there). When it collides, every route of that
+    candidate ends there too: the search drops it rather than lengthening its straight parts. The case (the
+    Panda, random 25, from a release): the five best grasps put a finger on the neighbour; their route changes
+    used up the 40 checks, every fallback failed, and the loop deferred the cube and pushed its neighbour."""
+    pl = MotionPlanner(load_cell(robot="panda"))
+    q_start = np.array([-1.7649336784243386, 1.6025271880610454, 1.3411736728879826, -2.1590474101795243,
+                        -1.7263541884799425, 1.7433022694357792, -1.7685224841644767])
+    obstacles = pl.obstacles([("red cube", 0.18209410489155403, -0.11576820667612524, 0.5778070193002404)])
+    goals_hit: list[tuple[float, ...]] = []
+    check = CollisionScene.check_path
+
+    def recording(self: CollisionScene, path, s_end, *args, **kwargs):  # type: ignore[no-untyped-def]
+        out = check(self, path, s_end, *args, **kwargs)
+        if not out.free and out.s >= s_end:
+            goals_hit.append(tuple(np.round(path(np.array([s_end]))[0], 9)))
+        return out
+
+    monkeypatch.setattr(CollisionScene, "check_path", recording)
+    move = pl.plan_pick(q_start, 0.16448168432901306, -0.07118272272692819, 1.5707732520163633, obstacles,
+                        released=(0.15599998060461434, -0.21399999172452058, -0.1764211304634312))
+    assert goals_hit, "the case no longer has a colliding grasp goal: it tests nothing"
+    assert len(goals_hit) == len(set(goals_hit))  # each colliding goal checked once
+    assert check_limits(move.trajectory, pl.vmax, pl.amax).ok

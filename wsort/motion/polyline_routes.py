@@ -131,6 +131,8 @@ class PolylineRoutes(GoalSearch):
                 if check.free:
                     return self._move(name, q_start, cand, plan, len(cands))
                 contacts.append(f"{route}: {check.contact}")
+                if check.s >= plan.path.length:  # its goal collides (a grasp's is checked with its path): every
+                    cand.free = False  # route ends there, so the later routes pass it over
         first = next((c for c in cands if self._goal_free(c, scene)), None)
         if self.options.rrt and first is not None:
             plan_rrt = self._rrt(q_start, first, scene, straight_start, straight_end)

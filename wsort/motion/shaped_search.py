@@ -129,7 +129,10 @@ class ShapedSearch(PolylineRoutes):
         candidate; with ``group_wrists`` (a place), the wrist turns of one slot and branch are a family that
         shares one shape's verdict per route; a changed route is first probed where its parent collided; a
         goal not checked yet is checked only when it is about to be shaped (a colliding goal is never shaped,
-        and the entries it leaves in the queue until then change no other candidate's turn).
+        and the entries it leaves in the queue until then change no other candidate's turn); a grasp's goal,
+        checked with its path (the walk starts there), drops its candidate when it collides: every route ends
+        there, so changing the route cannot help (before, such a candidate's route changes could use up the
+        check budget).
         The search gives up after ``SHAPED_CHECKS`` collision checks (a place's low first routes not counted: at
         most one each) or ``SHAPED_SHAPES`` shapes.
         ``leans``: the leaning variants of the winner's route also tried (:class:`Lean`, :meth:`_leaning`,
@@ -186,7 +189,7 @@ class ShapedSearch(PolylineRoutes):
                                         next(seq), i, route, path))
                 continue
             _dur, _sq, _t, i, route, path = heapq.heappop(shaped)
-            if _start_key(route) in bad_starts:
+            if _start_key(route) in bad_starts or cands[i].free is False:
                 continue
             family = (families[i], route)
             if family in collided:  # a sibling (same slot and branch, another wrist turn) collided on this route:
@@ -199,6 +202,9 @@ class ShapedSearch(PolylineRoutes):
             check = scene.check_path(path, path.length, hints=probe)
             if not check.free:
                 contacts.append(f"{route.name}: {check.contact}")
+                if check.s >= path.length:  # the goal itself collides (a grasp's goal is checked with its path):
+                    cands[i].free = False  # every route of this candidate ends there, so it is dropped
+                    continue
                 if path.start is not None and check.s <= path.start.duration:
                     bad_starts.add(_start_key(route))  # the start's part is the same for every candidate
                 collided[family] = (check.s / path.length, path.duration)
