@@ -17,7 +17,7 @@ import numpy as np
 
 from wsort.errors import PlanningError, UnreachableError
 from wsort.motion import constants as K
-from wsort.motion.collision import CollisionScene
+from wsort.motion.collision import CollisionScene, PathCheck
 from wsort.motion.goals import GoalSearch
 from wsort.motion.limits import lower_bound
 from wsort.motion.moves import GoalCandidate, Move, PathPlan
@@ -131,8 +131,7 @@ class PolylineRoutes(GoalSearch):
                 if check.free:
                     return self._move(name, q_start, cand, plan, len(cands))
                 contacts.append(f"{route}: {check.contact}")
-                if check.s >= plan.path.length:  # its goal collides (a grasp's is checked with its path): every
-                    cand.free = False  # route ends there, so the later routes pass it over
+                self._goal_collided(cand, check, plan.path.length)  # (then the later routes pass it over)
         first = next((c for c in cands if self._goal_free(c, scene)), None)
         if self.options.rrt and first is not None:
             plan_rrt = self._rrt(q_start, first, scene, straight_start, straight_end)
@@ -148,6 +147,16 @@ class PolylineRoutes(GoalSearch):
         if cand.free is None:
             cand.free = not scene.in_collision(cand.q_goal)
         return cand.free
+
+    @staticmethod
+    def _goal_collided(cand: GoalCandidate, check: PathCheck, length: float) -> bool:
+        """Whether a colliding ``check`` of a path of ``length`` to ``cand`` found its goal itself colliding (a
+        grasp's goal is not checked on its own: its path's check starts there); then the goal is marked so,
+        as :meth:`_goal_free` would have: every route of the candidate ends there."""
+        if check.s < length:
+            return False
+        cand.free = False
+        return True
 
     def _path(self, W: np.ndarray, blends: list[float], verticals: list[tuple[int, int, float]]
               ) -> tuple[BlendedPath, np.ndarray]:

@@ -202,8 +202,7 @@ class ShapedSearch(PolylineRoutes):
             check = scene.check_path(path, path.length, hints=probe)
             if not check.free:
                 contacts.append(f"{route.name}: {check.contact}")
-                if check.s >= path.length:  # the goal itself collides (a grasp's goal is checked with its path):
-                    cands[i].free = False  # every route of this candidate ends there, so it is dropped
+                if self._goal_collided(cands[i], check, path.length):  # no route change can help: dropped
                     continue
                 if path.start is not None and check.s <= path.start.duration:
                     bad_starts.add(_start_key(route))  # the start's part is the same for every candidate
