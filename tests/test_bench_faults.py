@@ -51,7 +51,7 @@ def test_unknown_fault_names_the_option() -> None:
 def test_journal_round_trip_keeps_the_faults() -> None:
     t = Trial("random", 3, "neutral", "wsort", faults=("hang",))
     r = TrialResult(trial=t, success=False, sorted_count=1, cube_count=3, task_time_s=5.0, lower_bound_s=4.0,
-                    lower_bound_best_s=3.9,
+                    lower_bound_best_s=3.9, lower_bound_search_s=3.9,
                     fates=("sorted", "stopped: the cell stopped answering", "stopped: the cell stopped answering"),
                     faults_injected=("hang: the cell stops answering",))
     assert result_from_record(yaml.safe_load(yaml.safe_dump(result_record(r)))) == r

@@ -83,7 +83,9 @@ class TrialResult:
         cube_count: Cubes in the scene.
         task_time_s: Simulated time from the first motion to the last release [s] (``nan`` if crashed).
         lower_bound_s: Per-joint bang-bang time between the run's gripper stops, plus actuation [s].
-        lower_bound_best_s: The task's best lower bound, over every choice of stops (:mod:`wsort.motion.best_bound`) [s].
+        lower_bound_best_s: The task's best lower bound, over every choice of stops (:mod:`wsort.motion.best_bound`),
+            or the bound of the run's own stops where that is lower (:func:`~wsort.sim.episode.best_of`) [s].
+        lower_bound_search_s: The search's bound alone [s].
         picks: Pick attempts, retries included.
         retries: Pick attempts after the first at a cube.
         detection_error_mm: Per cube of the first capture: detected table position vs ground truth [mm].
@@ -113,6 +115,7 @@ class TrialResult:
     task_time_s: float = math.nan
     lower_bound_s: float = math.nan
     lower_bound_best_s: float = math.nan
+    lower_bound_search_s: float = math.nan
     picks: int = 0
     retries: int = 0
     detection_error_mm: tuple[float, ...] = ()
@@ -179,7 +182,8 @@ class TrialResult:
         """The figures of a :class:`~wsort.sim.episode.SortResult`."""
         return cls(trial=trial, success=bool(res.success), sorted_count=res.sorted_count, cube_count=len(res.cubes),
                    task_time_s=float(res.task_time_s), lower_bound_s=float(res.lower_bound_s),
-                   lower_bound_best_s=float(res.lower_bound_best_s), picks=res.picks,
+                   lower_bound_best_s=float(res.lower_bound_best_s),
+                   lower_bound_search_s=float(res.lower_bound_search_s), picks=res.picks,
                    retries=res.retries, detection_error_mm=tuple(float(e) for e in res.detection_error_mm),
                    sim_time_s=float(res.sim_time_s), skipped=tuple(res.skipped), collisions=tuple(res.collisions),
                    max_velocity_ratio=float(res.max_velocity_ratio),
@@ -196,7 +200,8 @@ class TrialResult:
             "planner": self.trial.planner, "robot": self.trial.robot, "success": self.success, "sorted": self.sorted_count,
             "cubes": self.cube_count, "task_time_s": rounded(self.task_time_s, 4), "lower_bound_s": rounded(self.lower_bound_s, 4),
             "ratio": rounded(self.ratio, 4), "lower_bound_best_s": rounded(self.lower_bound_best_s, 4),
-            "ratio_best": rounded(self.ratio_best, 4), "picks": self.picks, "retries": self.retries,
+            "ratio_best": rounded(self.ratio_best, 4), "lower_bound_search_s": rounded(self.lower_bound_search_s, 4),
+            "picks": self.picks, "retries": self.retries,
             "detection_error_mm": {"mean": rounded(self.detection_error_mean_mm, 3), "max": rounded(self.detection_error_max_mm, 3)},
             "sim_time_s": rounded(self.sim_time_s, 4), "skipped": list(self.skipped),
             "collisions": list(self.collisions), "max_velocity_ratio": rounded(self.max_velocity_ratio, 4),
@@ -269,7 +274,8 @@ def synthetic_trial(trial: Trial, settings: TrialSettings) -> TrialResult:
     lb = 4.0 * cubes * (0.8 + 0.4 * unit(trial.scenario, trial.seed))
     task = lb * SYNTHETIC_SLOWDOWN.get(trial.planner, 1.0) * (1.0 + 0.1 * unit(*_key(trial)))
     return TrialResult(trial=trial, success=True, sorted_count=cubes, cube_count=cubes, task_time_s=task,
-                       lower_bound_s=lb, lower_bound_best_s=0.95 * lb, picks=cubes, retries=0,
+                       lower_bound_s=lb, lower_bound_best_s=0.95 * lb, lower_bound_search_s=0.95 * lb, picks=cubes,
+                       retries=0,
                        detection_error_mm=tuple(2.0 * unit("det", i, *_key(trial)) for i in range(cubes)),
                        sim_time_s=task + 0.5, fates=("sorted",) * cubes, wall_time_s=0.01, planning_ms=(1.0,) * (2 * cubes))
 

@@ -200,6 +200,9 @@ def _summary(res: Any, planner: str) -> None:
     console.print(f"task time [bold]{res.task_time_s:.2f} s[/], [bold]{res.ratio_best:.3f}[/] x the best bound "
                   f"{res.lower_bound_best_s:.2f} s ({res.ratio:.3f} x {res.lower_bound_s:.2f} s, the bound of its own "
                   f"stops), {res.picks} picks, {res.retries} retries, wall time {res.wall_time_s:.2f} s")
+    if res.lower_bound_best_s < res.lower_bound_search_s:
+        console.print(f"the best bound is this run's own stops: the search's {res.lower_bound_search_s:.2f} s was "
+                      "higher (it samples a redundant arm's self-motion at its IK branches)")
     for s in res.skipped:
         console.print(f"[yellow]skipped:[/] {s}")
     for u in res.unknown:

@@ -60,6 +60,7 @@ class SortResult:
     max_acceleration_ratio: float = 0.0
     events: tuple[Any, ...] = field(default_factory=tuple, repr=False)
     lower_bound_best_s: float = math.nan
+    lower_bound_search_s: float = math.nan  # the search's bound alone (see best_of)
     deferrals: int = 0
     release_retries: int = 0  # times the tool did not let go at a release and was closed and opened again
     fates: tuple[CubeFate, ...] = ()  # one per cube, in the order of ``cubes``
@@ -100,6 +101,8 @@ class SortResult:
             "success": self.success,
             "task_time_s": round(self.task_time_s, 4),
             "lower_bound_best_s": round(self.lower_bound_best_s, 4) if math.isfinite(self.lower_bound_best_s) else None,
+            "lower_bound_search_s": (round(self.lower_bound_search_s, 4) if math.isfinite(self.lower_bound_search_s)
+                                     else None),
             "ratio_best": round(self.ratio_best, 4) if math.isfinite(self.ratio_best) else None,
             "lower_bound_s": round(self.lower_bound_s, 4),
             "ratio": round(self.ratio, 4) if math.isfinite(self.ratio) else None,
@@ -313,13 +316,14 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         v_ratio, a_ratio = _limit_ratios(sim.robot.log, cell)
     lb = ctl.lower_bound_s()
     plain = not by_kind and scn.mode != "pile"
-    best = task_best_bound(cell, scn, seed, cubes, q_capture, placing, ctl.viewing_configurations(),
-                           _push_stops(outcome.pushes, pushed, starts, yaws)) if plain else math.nan
+    search = task_best_bound(cell, scn, seed, cubes, q_capture, placing, ctl.viewing_configurations(),
+                             _push_stops(outcome.pushes, pushed, starts, yaws)) if plain else math.nan
     picks = len(outcome.picks)
     # by rules: every object a rule covers sorted (the others are skipped and reported, or stopped the run)
     shapes += ["cube"] * (len(scores) - len(shapes))  # (the sequential scenario's cubes never seen, the vanished)
     scored = scores if placing.from_pads else [c for c, sh in zip(scores, shapes, strict=True)
                                                if placing.target(c.color, sh) is not None]
+    best = best_of(search, lb, bool(scored) and all(c.sorted for c in scored))
     result = SortResult(
         scenario=scenario, seed=seed, lighting=lighting, success=bool(scored) and all(c.sorted for c in scored),
         task_time_s=outcome.task_time_s, lower_bound_s=lb, wall_time_s=time.perf_counter() - t0, sim_time_s=sim_time,
@@ -327,7 +331,8 @@ def run_sort(cell: Cell, scenario: str = "ABC", *, seed: int = 0, cubes: int | N
         retries=sum(1 for r in outcome.picks if r.attempt > 1),
         cubes=tuple(scores), detection_error_mm=tuple(det_err), planning_ms=tuple(1000 * t for t in outcome.planning_s),
         skipped=tuple(outcome.skipped), collisions=tuple(audit.summary), max_velocity_ratio=v_ratio,
-        max_acceleration_ratio=a_ratio, events=tuple(outcome.events), lower_bound_best_s=best, fates=tuple(fates), faults=records,
+        max_acceleration_ratio=a_ratio, events=tuple(outcome.events), lower_bound_best_s=best,
+        lower_bound_search_s=search, fates=tuple(fates), faults=records,
         deferrals=outcome.deferrals, release_retries=outcome.release_retries, pushes=tuple(_push_yaml(r, t) for r, t in zip(outcome.pushes, pushed, strict=False)),
         stopped=outcome.stopped, rules=None if placing.from_pads else str(rules_path or "rules"),
         on_unknown=on_unknown, unknown=tuple(outcome.unknown), pick_order=tuple(_pick_yaml(r) for r in outcome.picks),
@@ -381,6 +386,20 @@ def watch_point(scenario: Any) -> tuple[float, float] | None:
         return None
     points = {(round(c.x, 9), round(c.y, 9)) for c in scenario.cubes}
     return next(iter(points)) if len(points) == 1 else None
+
+
+def best_of(search_s: float, own_stops_s: float, all_sorted: bool) -> float:
+    """The task's best lower bound [s]: the search's (:func:`task_best_bound`), or the bound of the run's own stops
+    where that is lower and the run sorted everything (its stops are then a chain of the same task).
+
+    The search samples what it cannot enumerate: a redundant arm's (more than six joints) self-motion at its IK
+    branches alone, the pad on a grid. A run's IK starts from where the arm is and can land between those
+    samples (the iiwa's random 13: 3.301 s of its own stops against 3.336 s): the task's least bound is then at
+    most the run's own, and the headline ratio must not be taken over a higher one. This only lowers the
+    bound, so it never flatters a run."""
+    if all_sorted and own_stops_s > 0 and math.isfinite(search_s):
+        return min(search_s, own_stops_s)
+    return search_s
 
 
 def task_best_bound(cell: Cell, scenario: Any, seed: int, cubes: int | None, q_capture: np.ndarray,
