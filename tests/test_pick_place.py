@@ -87,3 +87,17 @@ def test_a_blocked_path_is_replanned_and_still_succeeds_without_contact(cell: Ce
     assert out["place"].route != "direct", out["place"].route
     assert out["held"] and out["pad"] == "red" and out["inside"]
     assert out["violations"] == [], out["violations"]
+
+
+def test_a_released_cube_does_not_stay_on_an_open_finger(run_cli, tmp_path) -> None:
+    """Random 9 with 6 cubes (2026-12-25): the fourth cube, released 3 mm over the blue pad, stayed stuck to the
+    open left finger by its friction anchor, touching nothing else; the finger-gap check passed, the arm carried
+    it off and knocked the next cube off the table (2 cubes lost, 1 skipped). An opening finger keeps no anchor."""
+    import yaml
+
+    out = tmp_path / "r.yaml"
+    r = run_cli("sort", "--scenario", "random", "--seed", "9", "--cubes", "6", "--out", out)
+    assert r.exit_code == 0, r.output
+    doc = yaml.safe_load(out.read_text())
+    assert doc["success"] and doc["collisions"] == [] and doc["retries"] == 0
+    assert [c["fate"] for c in doc["cubes"]] == ["sorted"] * 6

@@ -48,6 +48,7 @@ class SimTwoFinger:
         p.changeConstraint(gear, gearRatio=-spec.sign[1] / spec.sign[0], maxForce=FINGER_COUPLING_FORCE, erp=0.2,
                            physicsClientId=c)
         self.command = spec.open_gap  # commanded pad-to-pad opening [m]
+        self._unanchored: set[int] = set()  # bodies whose friction anchor the last release took off
         self.set(self.command, instant=True)
 
     # the commanded opening, as logged (joints.csv's last column)
@@ -69,6 +70,7 @@ class SimTwoFinger:
                                     maxVelocity=self.spec.speed, physicsClientId=w.client)
 
     def grip(self) -> None:
+        self._anchor(True)
         self.set(self.closed_gap)
 
     def reset(self) -> None:
@@ -76,7 +78,27 @@ class SimTwoFinger:
         self.set(self.spec.open_gap, instant=True)
 
     def release(self) -> None:
+        self._anchor(False)
         self.set(self.spec.open_gap)
+
+    def _anchor(self, on: bool) -> None:
+        """Friction anchors on the fingers and the objects they touch while gripping; off while they open.
+
+        An anchor keeps a static contact point where it was (it holds a squeezed cube still); an opening finger
+        slides off the object, which a kept point would not let it do: in random 9 with 6 cubes (2026-12-25) a
+        released cube stayed stuck to the open left finger, touching nothing else, and the arm carried it off.
+        Anchors return with the next grip (an object released and at rest keeps its own anchor on the table
+        from then on)."""
+        w = self.world
+        objects = {c.body for c in w.cubes}
+        touching = set() if on else {cp[2] for j in self.ids
+                                     for cp in p.getContactPoints(bodyA=w.robot, linkIndexA=j, physicsClientId=w.client)
+                                     if cp[2] in objects}
+        for j in self.ids:
+            p.changeDynamics(w.robot, j, frictionAnchor=int(on), physicsClientId=w.client)
+        for body in (touching if not on else self._unanchored):
+            p.changeDynamics(body, -1, frictionAnchor=int(on), physicsClientId=w.client)
+        self._unanchored = set() if on else touching
 
     @property
     def closed_gap(self) -> float:
