@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 
 from wsort.config import Cell
-from wsort.motion.best_bound import Target, _bb, _Stops, best_bound, release_places
+from wsort.motion.best_bound import Target, _bb, _Stops, best_bound
 from wsort.motion.limits import lower_bound_matrix
 from wsort.motion.planner import MotionPlanner
+from wsort.motion.release_grid import release_places
 from wsort.sim.scenarios import placements
 
 YAW_GRID = 4001  # yaw-joint values of the brute-force search over a release's yaw
@@ -86,9 +87,9 @@ def test_the_best_bound_is_the_brute_force_minimum(cell: Cell, planner: MotionPl
     over every order, grasp, and assignment of release places in which a pad's cubes lie an edge apart; and
     above the relaxed bound (any places), by as much as the brute force says where a pad holds two cubes."""
     from wsort.config import get_scenario
-    from wsort.motion import best_bound as module
+    from wsort.motion import release_grid
 
-    monkeypatch.setattr(module, "RELEASE_PITCH", BRUTE_PITCH)
+    monkeypatch.setattr(release_grid, "RELEASE_PITCH", BRUTE_PITCH)
     scn = get_scenario(cell, "random")
     cubes = 2 if seed % 2 else 3
     targets = [Target(p.x, p.y, p.yaw, p.color) for p in placements(cell, scn, seed, cubes)]
@@ -126,7 +127,7 @@ def test_the_best_bound_is_below_the_bound_of_the_stops_a_run_chose(run_cli, tmp
 
 
 def test_the_best_bound_is_the_least_of_the_search_and_a_complete_runs_stops() -> None:
-    from wsort.sim.episode import best_of
+    from wsort.sim.task_bound import best_of
 
     assert best_of(3.3, 3.2, True) == 3.2
     assert best_of(3.1, 3.2, True) == 3.1
@@ -160,12 +161,12 @@ def test_a_finer_release_grid_finds_no_lower_bound(cell: Cell, planner: MotionPl
     on three pads (ABC), two cubes on one (random 0) and three (random 7), where the second and third cube
     of a pad must lie an edge from the first and the grid's places decide how near they may come."""
     from wsort.config import get_scenario
-    from wsort.motion import best_bound as module
+    from wsort.motion import release_grid
 
     targets = [Target(p.x, p.y, p.yaw, p.color) for p in placements(cell, get_scenario(cell, scenario), seed)]
     q0 = planner.capture_configuration()
     coarse = best_bound(planner, q0, targets)
-    monkeypatch.setattr(module, "RELEASE_PITCH", module.RELEASE_PITCH / 2)
+    monkeypatch.setattr(release_grid, "RELEASE_PITCH", release_grid.RELEASE_PITCH / 2)
     fine = best_bound(planner, q0, targets)
     assert coarse.settled and fine.settled
     assert fine.seconds <= coarse.seconds + 1e-9  # the finer grid holds every place of the coarse one

@@ -9,12 +9,13 @@ import pytest
 
 from wsort.config import load_cell
 from wsort.errors import UnreachableError
-from wsort.motion.best_bound import _Stops, release_candidates
+from wsort.motion.best_bound import _Stops
 from wsort.motion.collision import CollisionScene, Obstacle, cube_obstacle
 from wsort.motion.constants import PAD_SLOT_MARGIN, PLACE_WRIST_TURNS, PLACED_CUBE_MARGIN
 from wsort.motion.limits import check_limits
 from wsort.motion.moves import wrap_angle
 from wsort.motion.planner import MotionPlanner, PlannerOptions
+from wsort.motion.release_grid import release_places
 
 
 @pytest.fixture(scope="module")
@@ -76,11 +77,11 @@ def test_pick_and_place_to_every_pad_within_limits(planner: MotionPlanner, q_cap
 def test_a_release_on_an_empty_pad_is_near_the_pads_best(planner: MotionPlanner, q_capture: np.ndarray) -> None:
     """On an empty pad the place goes where the task's best bound would release, up to the pad's edge margin:
     its bound is within 25 ms of the least bound over releases anywhere on the pad (collisions ignored,
-    :func:`release_candidates`), and the cube's footprint stays ``PAD_SLOT_MARGIN`` inside the pad's edges.
+    :func:`release_places`), and the cube's footprint stays ``PAD_SLOT_MARGIN`` inside the pad's edges.
     (With places at most 3 cm from a pad's centre, as before 2026-12-20, the gaps were 28-58 ms.)"""
     cell = planner.cell
     stops = _Stops(planner)
-    best = {pad: release_candidates(planner, pad, q_capture) for pad in cell.pads}
+    best = {pad: release_places(planner, pad, q_capture).q for pad in cell.pads}
     obs = planner.obstacles()
     for point in "ABCDE":
         q_grasp = planner.plan_pick(q_capture, *cell.points[point], math.radians(37), obs).trajectory.end

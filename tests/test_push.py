@@ -15,11 +15,12 @@ import pytest
 import yaml
 
 from wsort.config import Cell
-from wsort.motion.best_bound import PushStops, Target, _Stops, best_bound, release_candidates
+from wsort.motion.best_bound import PushStops, Target, _Stops, best_bound
 from wsort.motion.collision import CollisionScene, cube_obstacle
 from wsort.motion.limits import check_limits, lower_bound
 from wsort.motion.planner import MotionPlanner
 from wsort.motion.push import PUSH_LINE_TOL, PUSH_STANDOFF
+from wsort.motion.release_grid import release_places
 from wsort.sim.episode import run_sort
 from wsort.sort.singulate import CROWDED_GAP, Singulator, footprint, gap
 from wsort.vision import Detection
@@ -127,7 +128,7 @@ def test_a_null_push_leaves_the_best_bound_and_a_real_one_adds_its_stops(planner
     one = best_bound(planner, q0, targets[:1], pushes=[PushStops(stops, 0)])
     st = _Stops(planner)
     G = planner.grasp_goals(q0, 0.22, -0.03, None, 0.0)
-    R = release_candidates(planner, "red", q0)
+    R = release_places(planner, "red", q0).q
     v, a = planner.vmax, planner.amax
     inner = lower_bound(q0, g, v, a) + lower_bound(g, g, v, a) + lower_bound(g, q0, v, a)
     expect = inner + float(np.min([lower_bound(q0, gg, v, a) for gg in G] + st.last_release(G, R)))

@@ -84,7 +84,7 @@ class TrialResult:
         task_time_s: Simulated time from the first motion to the last release [s] (``nan`` if crashed).
         lower_bound_s: Per-joint bang-bang time between the run's gripper stops, plus actuation [s].
         lower_bound_best_s: The task's best lower bound, over every choice of stops (:mod:`wsort.motion.best_bound`),
-            or the bound of the run's own stops where that is lower (:func:`~wsort.sim.episode.best_of`) [s].
+            or the bound of the run's own stops where that is lower (:func:`~wsort.sim.task_bound.best_of`) [s].
         lower_bound_search_s: The search's bound alone [s].
         picks: Pick attempts, retries included.
         retries: Pick attempts after the first at a cube.

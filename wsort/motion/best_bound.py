@@ -22,9 +22,9 @@ How it is minimised:
 * grasps: :meth:`MotionPlanner.grasp_goals` (every IK branch x every yaw of the symmetry x every turn of the
   yaw joint inside its range);
 * releases: the distinct IK branches over a grid of places ``RELEASE_PITCH`` apart covering the part of the
-  pad where a cube lies wholly on it (a cube's edge is a whole number of steps; a grid of half the pitch
-  finds the same bound to 10^-4 s); the yaw at a release is free, and the yaw joint is the last, so it enters
-  only its two moves. For a release ``r`` between grasps ``g`` and ``n`` with the other joints' bounds ``A`` (g -> r) and ``B`` (r -> n), the best
+  pad where a cube lies wholly on it (:mod:`wsort.motion.release_grid`; a grid of half the pitch finds the
+  same bound to 10^-4 s); the yaw at a release is free, and the yaw joint is the last, so it enters only its
+  two moves. For a release ``r`` between grasps ``g`` and ``n`` with the other joints' bounds ``A`` (g -> r) and ``B`` (r -> n), the best
   yaw-joint value ``y`` minimises ``max(A, bb(|y - y_g|)) + max(B, bb(|y_n - y|))``: with ``D = |y_n - y_g|`` and
   ``d_A, d_B`` the distances the yaw joint covers within ``A`` and ``B``, the minimum is ``A + B`` when
   ``D <= d_A + d_B``, else ``min(A + bb(D - d_A), bb(D - d_B) + B)`` (``bb`` is concave in the distance, so the
@@ -33,9 +33,9 @@ How it is minimised:
   objects; from there up to ``MAX_EXACT``, over the sets of objects done and the last one (Held-Karp: the same
   least bound, ``2^k k^2`` chains instead of ``k!``); beyond, the greedy order's chain (``exact`` False: an
   estimate, no longer a bound);
-* free places: branch and bound over the places (:class:`_PlaceSearch`): where the best stops release two
-  objects of one pad too close, the choices are split into the first one elsewhere, or there and the others
-  an edge away, until the best stops release them apart (``BestBound.settled``).
+* free places: branch and bound over the places (:class:`~wsort.motion.place_search.PlaceSearch`): where the
+  best stops release two objects of one pad too close, the choices are split into the first one elsewhere, or
+  there and the others an edge away, until the best stops release them apart (``BestBound.settled``).
 
 Singulation pushes (:mod:`wsort.motion.push`). A run that had to push cubes apart did a task that the cubes as
 placed did not show: when ``pushes`` are given, each is a fixed chain of three stops, as the run made them —
@@ -50,9 +50,7 @@ it (the caller gives that target there).
 
 from __future__ import annotations
 
-import heapq
 import itertools
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -60,14 +58,13 @@ import numpy as np
 
 from wsort.errors import UnreachableError
 from wsort.motion.limits import lower_bound_matrix
+from wsort.motion.place_search import PlaceSearch
 from wsort.motion.planner import MotionPlanner
+from wsort.motion.release_grid import Releases, release_places
 
-RELEASE_PITCH = 0.005  # [m] greatest distance between neighbouring places of a pad's grid of releases
 MAX_CHAINS = 10_000  # order chains evaluated by the search over release places before it stops (then its bound is
 # the least of the place choices still open: a bound still, its stops not yet an edge apart)
 MAX_PARTS = 2000  # parts of the place choices solved at most (each evaluates every order)
-RELEASE_MEMO = 64  # pads' release grids remembered per process (release_places)
-_release_memo: dict[tuple[object, ...], Releases] = {}
 MAX_EXACT = 7  # objects up to which every order is evaluated (beyond: the greedy order's bound, an upper estimate)
 HELD_KARP_FROM = 5  # objects from which every order is evaluated by dynamic programming over the sets of objects
 # done, not one order at a time (the same least bound; below, equal orders keep the permutations' first)
@@ -181,71 +178,6 @@ class _Stops:
         return self.each_last_release(G, R).min(axis=1)
 
 
-@dataclass(frozen=True)
-class Releases:
-    """The release configurations of one place (a pad), over a grid of places on it.
-
-    Attributes:
-        q: Release configurations [rad] (distinct IK branches of each place; yaw joint as solved), shape (K, n).
-        place: The place of each row of ``q``: an index into ``xy``, shape (K,).
-        xy: The grid's places [m] in the cell frame (where the released object's centre is), shape (P, 2).
-    """
-
-    q: np.ndarray
-    place: np.ndarray
-    xy: np.ndarray
-
-
-def release_places(planner: MotionPlanner, pad: str, q_ref: np.ndarray) -> Releases:
-    """The release configurations over a grid of the place ``pad`` (a pad's colour or another of the planner's
-    places): its places ``RELEASE_PITCH`` apart or closer, from edge to edge of the part of the pad where a cube
-    lies wholly on it (a cube's edge is a whole number of steps when it is a multiple of the pitch).
-
-    They depend on the robot, the release height, the place's area and, for a redundant arm, the IK's start
-    ``q_ref``, and nothing else: they are remembered per process for those (``RELEASE_MEMO`` of them), so the
-    sorting loop's order and the run's score, and the runs of one process, solve a pad's grid once."""
-    area = planner.places[pad]
-    q_ref = np.asarray(q_ref, dtype=float)
-    key = (planner.cell.robot, round(planner.z_release, 9), tuple(area.x), tuple(area.y), planner.cell.cube.edge,
-           RELEASE_PITCH, np.round(q_ref, 9).tobytes())
-    if key in _release_memo:
-        return _release_memo[key]
-    half = planner.cell.cube.edge / 2
-    axes = []
-    for lo, hi in (area.x, area.y):
-        span = max(hi - lo - 2 * half, 0.0)
-        axes.append(np.linspace(lo + half, hi - half, int(math.ceil(span / RELEASE_PITCH - 1e-9)) + 1))
-    keep = np.ones(len(planner.vmax), dtype=bool)
-    keep[planner.facts.yaw_joint] = False
-    rows: list[np.ndarray] = []
-    places: list[np.ndarray] = []
-    xy: list[tuple[float, float]] = []
-    for x in axes[0]:
-        for y in axes[1]:
-            try:
-                R = planner.release_goals(q_ref, float(x), float(y))
-            except UnreachableError:
-                continue
-            _, idx = np.unique(np.round(R[:, keep], 6), axis=0, return_index=True)
-            rows.append(R[np.sort(idx)])
-            places.append(np.full(len(idx), len(xy)))
-            xy.append((float(x), float(y)))
-    if not rows:
-        raise UnreachableError(f"the {pad} pad", "no place on it inside the joint limits")
-    out = Releases(np.concatenate(rows), np.concatenate(places), np.array(xy))
-    for a in (out.q, out.place, out.xy):
-        a.flags.writeable = False  # shared by every caller
-    if len(_release_memo) >= RELEASE_MEMO:
-        _release_memo.pop(next(iter(_release_memo)))
-    _release_memo[key] = out
-    return out
-
-
-def release_candidates(planner: MotionPlanner, pad: str, q_ref: np.ndarray) -> np.ndarray:
-    """The release configurations of :func:`release_places` alone, (K, n)."""
-    return release_places(planner, pad, q_ref).q
-
-
 class BoundSolver:
     """:func:`best_bound` for one planner, remembering each pad's release candidates (they do not depend on
     where the arm is): the sorting loop asks it for the best order after every capture."""
@@ -326,7 +258,7 @@ def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Ta
         after[push.target] = n + k
         if k:
             after[n + k] = n + k - 1
-    search = _PlaceSearch(start, each, fixed, last, R, [t.pad for t in targets], planner.cell.cube.edge)
+    search = PlaceSearch(start, each, fixed, last, R, [t.pad for t in targets], planner.cell.cube.edge)
     masks = [np.ones(len(r.xy), dtype=bool) for r in R]
 
     def allowed(order: Sequence[int]) -> bool:
@@ -361,199 +293,5 @@ def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Ta
     return BestBound(motion + 2 * n * act, motion, node.order, exact, settled, release_xy)
 
 
-@dataclass(frozen=True)
-class _Node:
-    """A solution of the relaxed bound under some place masks: its value [s], order and each target's place."""
-
-    value: float
-    order: tuple[int, ...]
-    places: dict[int, int]
-
-
-class _PlaceSearch:
-    """The best bound with every object of a pad at its own place: branch and bound over the release places.
-
-    The relaxed bound (each target's release anywhere on its pad's grid) is a chain over the order's grasps
-    (:meth:`solve`). Where two targets of one pad release closer than a cube's edge (their footprints would
-    overlap: two squares of edge ``e`` whose centres are closer than ``e`` overlap), the set of place choices is
-    split in two (:meth:`run`): the first target elsewhere than its place, or the first target there and every
-    other target of its pad at least an edge away from it. Both parts exclude the relaxed solution and together
-    hold every choice in which no two places are too close, so best-first over the parts ends at the least
-    bound of such choices; a part's relaxed bound is never below its parent's.
-    """
-
-    def __init__(self, start: list[np.ndarray], each: dict[tuple[int, int], np.ndarray],
-                 fixed: dict[tuple[int, int], np.ndarray], last: list[np.ndarray], releases: list[Releases],
-                 pads: list[str], edge: float) -> None:
-        self.start, self.each, self.fixed, self.last = start, each, fixed, last
-        self.releases, self.pads = releases, pads
-        self.far = {pad: _far_apart(rel.xy, edge) for pad, rel in zip(pads, releases, strict=True)}
-        self._pairs: dict[tuple[int, int, bytes], tuple[np.ndarray, np.ndarray]] = {}
-        self._lasts: dict[tuple[int, bytes], tuple[np.ndarray, np.ndarray]] = {}
-
-    def pair(self, i: int, j: int, masks: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray | None]:
-        """The least bound (M, L) from item ``i``'s grasps to item ``j``'s over ``i``'s allowed releases, and the
-        release row of each (``None`` for a push, which releases nothing)."""
-        if (i, j) in self.fixed:
-            return self.fixed[(i, j)], None
-        key = (i, j, masks[i].tobytes())
-        if key not in self._pairs:
-            rows = np.flatnonzero(masks[i][self.releases[i].place])
-            sub = self.each[(i, j)][:, rows, :]
-            self._pairs[key] = (sub.min(axis=1), rows[sub.argmin(axis=1)])
-        return self._pairs[key]
-
-    def _last(self, i: int, masks: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-        key = (i, masks[i].tobytes())
-        if key not in self._lasts:
-            rows = np.flatnonzero(masks[i][self.releases[i].place])
-            sub = self.last[i][:, rows]
-            self._lasts[key] = (sub.min(axis=1), rows[sub.argmin(axis=1)])
-        return self._lasts[key]
-
-    def _tables(self, masks: Sequence[np.ndarray], moves: Sequence[tuple[int, int]], ends: Sequence[int]
-                ) -> tuple[dict[tuple[int, int], np.ndarray], dict[int, np.ndarray]]:
-        """The least bounds between the items' stops under ``masks``: of each of ``moves``, (M, L), and of the
-        last release of each of ``ends``, (M,)."""
-        return {m: self.pair(*m, masks)[0] for m in moves}, {i: self._last(i, masks)[0] for i in ends}
-
-    @staticmethod
-    def chain(order: Sequence[int], start: list[np.ndarray], pairs: dict[tuple[int, int], np.ndarray],
-              lasts: dict[int, np.ndarray]) -> float:
-        """The relaxed bound [s] of the moves in ``order`` (the tables of :meth:`_tables`)."""
-        cost = start[order[0]]
-        for m in itertools.pairwise(order):
-            cost = np.min(cost[:, None] + pairs[m], axis=0)
-        return float(np.min(cost + lasts[order[-1]]))
-
-    def _best_of(self, orders: Sequence[tuple[int, ...]], masks: Sequence[np.ndarray]
-                 ) -> tuple[float, tuple[int, ...], list[int]]:
-        """The least chain over ``orders`` (the first of equal ones): its bound [s], order and grasp per item."""
-        moves = {m for o in orders for m in itertools.pairwise(o)}
-        pairs, lasts = self._tables(masks, sorted(moves), sorted({o[-1] for o in orders}))
-        order = min(orders, key=lambda o: self.chain(o, self.start, pairs, lasts))
-        costs, args = [self.start[order[0]]], []
-        for m in itertools.pairwise(order):
-            total = costs[-1][:, None] + pairs[m]
-            args.append(total.argmin(axis=0))
-            costs.append(total.min(axis=0))
-        final = costs[-1] + lasts[order[-1]]
-        grasp = [int(final.argmin())]
-        for a in reversed(args):
-            grasp.insert(0, int(a[grasp[0]]))
-        return float(final.min()), tuple(order), grasp
-
-    def _held_karp(self, masks: Sequence[np.ndarray], n_items: int, after: dict[int, int]
-                   ) -> tuple[float, tuple[int, ...], list[int]]:
-        """The least chain over every allowed order (:func:`best_bound`'s rules: an item after its push, a target
-        last) by dynamic programming over the sets of items done: its bound [s], order and grasp per item."""
-        n = len(self.releases)
-        moves = [(i, j) for i in range(n_items) for j in range(n_items) if i != j]
-        pairs, lasts = self._tables(masks, moves, range(n))
-        cost: dict[tuple[int, int], np.ndarray] = {}  # (set done, last item) -> least bound per grasp of that item
-        back: dict[tuple[int, int], tuple[np.ndarray, np.ndarray]] = {}  # -> the item and grasp before, per grasp
-        for j in range(n_items):
-            if j not in after:
-                cost[(1 << j, j)] = self.start[j]
-        for done in range(1, 1 << n_items):
-            for j in range(n_items):
-                here = cost.get((done, j))
-                if here is None:
-                    continue
-                for k in range(n_items):
-                    if done >> k & 1 or (k in after and not done >> after[k] & 1):
-                        continue
-                    total = here[:, None] + pairs[(j, k)]
-                    best, arg = total.min(axis=0), total.argmin(axis=0)
-                    key = (done | 1 << k, k)
-                    if key not in cost:
-                        cost[key], back[key] = best, (np.full(len(best), j), arg)
-                    else:
-                        better = best < cost[key]
-                        cost[key] = np.where(better, best, cost[key])
-                        prev_item, prev_grasp = back[key]
-                        back[key] = (np.where(better, j, prev_item), np.where(better, arg, prev_grasp))
-        full = (1 << n_items) - 1
-        ends = [(float(np.min(cost[(full, j)] + lasts[j])), j) for j in range(n) if (full, j) in cost]
-        value, j = min(ends)
-        g = int(np.argmin(cost[(full, j)] + lasts[j]))
-        order, grasp, done = [j], [g], full
-        while (done, j) in back:
-            prev, arg = back[(done, j)]
-            done, j, g = done & ~(1 << j), int(prev[g]), int(arg[g])
-            order.insert(0, j)
-            grasp.insert(0, g)
-        return value, tuple(order), grasp
-
-    def solve(self, masks: Sequence[np.ndarray], orders: Sequence[tuple[int, ...]] | None, n_items: int = 0,
-              after: dict[int, int] | None = None) -> _Node | None:
-        """The relaxed bound's best order under ``masks`` (over ``orders``, or with ``None`` every allowed order
-        of ``n_items`` by :meth:`_held_karp`) and the place of each target there (``None``: some target has no
-        place left)."""
-        n = len(self.releases)
-        if any(not m.any() for m in masks[:n]):
-            return None
-        if orders is None:
-            value, order, grasp = self._held_karp(masks, n_items, after or {})
-        else:
-            value, order, grasp = self._best_of(orders, masks)
-        places = {order[-1]: int(self.releases[order[-1]].place[self._last(order[-1], masks)[1][grasp[-1]]])}
-        for k, (i, j) in enumerate(itertools.pairwise(order)):
-            rows = self.pair(i, j, masks)[1]
-            if rows is not None:
-                places[i] = int(self.releases[i].place[rows[grasp[k], grasp[k + 1]]])
-        return _Node(value, order, places)
-
-    def _conflict(self, node: _Node) -> tuple[int, int] | None:
-        """Two targets of one pad that ``node`` releases closer than an edge, the one released first first."""
-        done = [i for i in node.order if i in node.places]
-        for a, i in enumerate(done):
-            for j in done[a + 1:]:
-                if self.pads[i] == self.pads[j] and not self.far[self.pads[i]][node.places[i], node.places[j]]:
-                    return i, j
-        return None
-
-    def run(self, masks: list[np.ndarray], orders: Sequence[tuple[int, ...]] | None, max_nodes: int,
-            n_items: int = 0, after: dict[int, int] | None = None) -> tuple[_Node | None, float, bool]:
-        """Best-first over parts of the place choices: the best node with no two places too close, the bound
-        [s], and whether the search ended (else, after ``max_nodes`` parts, the bound is the least of the
-        parts still open, which is still a bound, and the node is that part's relaxed solution)."""
-        root = self.solve(masks, orders, n_items, after)
-        if root is None:
-            return None, math.inf, True
-        heap = [(root.value, 0, masks, root)]
-        count = itertools.count(1)
-        solved = 1
-        while heap:
-            value, _k, m, node = heapq.heappop(heap)
-            clash = self._conflict(node)
-            if clash is None:
-                return node, value, True
-            if solved >= max_nodes:
-                return node, value, False
-            i, _j = clash
-            p = node.places[i]
-            away = [mm.copy() for mm in m]
-            away[i][p] = False
-            here = [mm.copy() for mm in m]
-            here[i] = np.zeros_like(m[i])
-            here[i][p] = True
-            for k in range(len(self.releases)):
-                if k != i and self.pads[k] == self.pads[i]:
-                    here[k] = here[k] & self.far[self.pads[i]][p]
-            for part in (away, here):
-                child = self.solve(part, orders, n_items, after)
-                solved += 1
-                if child is not None:
-                    heapq.heappush(heap, (child.value, next(count), part, child))
-        return None, math.inf, True
-
-
-def _far_apart(xy: np.ndarray, edge: float) -> np.ndarray:
-    """(P, P): whether two places are at least ``edge`` apart (two cubes released there do not overlap)."""
-    d = np.linalg.norm(xy[:, None, :] - xy[None, :, :], axis=2)
-    return d >= edge - 1e-9
-
-
-__all__ = ["MAX_EXACT", "RELEASE_PITCH", "BestBound", "BoundSolver", "PushStops", "Releases", "Target", "best_bound",
-           "release_candidates", "release_places"]
+__all__ = ["HELD_KARP_FROM", "MAX_CHAINS", "MAX_EXACT", "MAX_PARTS", "BestBound", "BoundSolver", "PushStops", "Target",
+           "best_bound"]
