@@ -109,7 +109,7 @@ def run_random(planner: MotionPlanner, seeds: range) -> tuple[list[float], int]:
 # the steps timed by --phases: (class, method), each inside a pick or a place
 PHASES: list[tuple[type, str]] = [
     (goals.GoalSearch, "_grasp_candidates"), (MotionPlanner, "_slot_candidates"), (CollisionScene, "__init__"),
-    (CollisionScene, "check_path"), (shaped_search.ShapedSearch, "_shape"), (shaped_search.ShapedSearch, "_leaning"),
+    (CollisionScene, "check_path"), (shaped_search.ShapedSearch, "_shape"), (shaped_search.ShapedSearch, "_transfer"), (shaped_search.ShapedSearch, "_leaning"),
     (shaped_search.ShapedSearch, "_timed"), (goals.GoalSearch, "_ik"), (goals.GoalSearch, "_branch_solutions"),
 ]
 

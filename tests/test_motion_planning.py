@@ -191,3 +191,29 @@ def test_a_grasp_whose_goal_collides_is_dropped_not_re_routed(monkeypatch: pytes
     assert goals_hit, "the case no longer has a colliding grasp goal: it tests nothing"
     assert len(goals_hit) == len(set(goals_hit))  # each colliding goal checked once
     assert check_limits(move.trajectory, pl.vmax, pl.amax).ok
+
+
+@pytest.mark.parametrize("robot", ["wx250s", "ur5", "iiwa14", "panda"])
+def test_any_yaw_goals_are_where_their_forward_kinematics_puts_the_tool(robot: str) -> None:
+    """A place's goals at any yaw are one verified IK solution per branch turned by the yaw joint (its other
+    values are not solved again): each goal's tool is at the place, points down, at the yaw it is listed with, and
+    the goals of all slots solved at once are those of each slot solved alone, in the same order."""
+    planner = MotionPlanner(load_cell(robot=robot))
+    q = planner.capture_configuration()
+    pad = next(iter(planner.cell.pads.values())).area
+    slots = [(pad.center[0] + dx, pad.center[1] + dy) for dx in (-0.025, 0.0, 0.025) for dy in (-0.02, 0.0, 0.02)]
+    wrists = planner._free_wrists(q)
+    batch = planner._any_yaw_goals(q, slots, planner.z_release, wrists, lambda p: "slot")
+    n = 0
+    for (sx, sy), got in zip(slots, batch, strict=True):
+        assert not isinstance(got, UnreachableError)
+        assert np.all(np.diff(got.lb) >= 0)
+        alone = planner._candidates(q, sx, sy, planner.z_release, None, "slot", wrists)
+        np.testing.assert_array_equal(np.array([c.q_goal for c in alone]), got.q)
+        for qg, yaw in zip(got.q, got.yaw, strict=True):
+            T = planner.kin.T_tool_to_base(qg)
+            assert np.linalg.norm(T[:3, 3] - (sx, sy, planner.z_release)) < 1e-5
+            assert planner.kin.points_down(T, 1e-4)
+            assert abs(wrap_angle(planner.kin.yaw_of(T) - yaw)) < 1e-9
+            n += 1
+    assert n >= len(slots) * len(wrists)  # every wrist turn on at least one branch

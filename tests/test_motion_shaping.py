@@ -338,3 +338,28 @@ def test_a_place_carrying_a_cube_starts_its_transfer_lower_than_a_pick() -> None
             assert place_low.duration_s <= place_high.duration_s + 1e-3  # (TOPP-RA's own slack on another path)
             if pad == "green":
                 assert place_high.duration_s - place_low.duration_s > 0.08
+
+
+def test_a_transfer_bounds_its_shaped_path_from_below(planner: MotionPlanner) -> None:
+    """The search sets a candidate aside by its unraised transfer's duration (:meth:`_transfer`) while that cannot
+    beat the best shaped path: it must never exceed the path shaped from it, raised through a via or not."""
+    from wsort.motion.shaped_search import Route
+
+    q_grasp, _place = _place_from(planner, "C")
+    slots = [(x, y) for x in (-0.02, 0.0, 0.02) for y in (-0.02, 0.02)]
+    cands = [c for dx, dy in slots
+             for c in planner._candidates(q_grasp, planner.places["red"].center[0] + dx,
+                                          planner.places["red"].center[1] + dy, planner.z_release, None, "slot",
+                                          planner._free_wrists(q_grasp))[:3]]
+    raised = 0
+    for cand, (h_start, h_end, z, at) in itertools.product(cands, [(0.003, 0.003, 0.05, 0.5), (0.012, 0.02, 0.12, 0.3),
+                                                                    (0.003, 0.05, 0.2, 0.7)]):
+        route = Route(h_start, h_end, z, at)
+        starts: dict = {}
+        transfer = planner._transfer(q_grasp, cand, route, starts)
+        path = planner._shape(q_grasp, cand, route, starts, transfer)
+        assert transfer.duration <= path.duration + 1e-9
+        raised += len(path.segments) == 2
+        np.testing.assert_array_equal(path(np.linspace(0, path.duration, 50)),
+                                      planner._shape(q_grasp, cand, route, {})(np.linspace(0, path.duration, 50)))
+    assert raised >= 5  # the raised case was exercised

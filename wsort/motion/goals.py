@@ -11,6 +11,8 @@ above a stop, which the vertical parts of every route are made of.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -21,6 +23,29 @@ from wsort.motion.kinematics import ArmKinematics
 from wsort.motion.limits import lower_bound_many
 from wsort.motion.moves import GoalCandidate, PlannerOptions, wrap_angle
 from wsort.robots.derived import RobotFacts, arm_azimuth
+
+
+@dataclass(frozen=True)
+class VerifiedSolutions:
+    """A place's IK solutions, one per branch, checked by forward kinematics: configurations [rad], shape (S, n),
+    and their tool yaws [rad], shape (S,)."""
+
+    q: np.ndarray
+    yaw: np.ndarray
+
+
+@dataclass
+class AnyYawGoals:
+    """The goals of one place at any yaw, ranked by lower bound: configurations [rad] (K, n), tool yaws [rad]
+    (K,), lower bounds from the start [s] (K,)."""
+
+    q: np.ndarray
+    yaw: np.ndarray
+    lb: np.ndarray
+
+    def candidates(self) -> list[GoalCandidate]:
+        yaws, lbs = self.yaw.tolist(), self.lb.tolist()
+        return [GoalCandidate(self.q[i], lbs[i], yaws[i]) for i in range(len(lbs))]
 
 
 class GoalSearch:
@@ -39,7 +64,7 @@ class GoalSearch:
     _pieces: int
     _rng: np.random.Generator
     _above_memo: dict[tuple[tuple[float, ...], float, float, float], np.ndarray]
-    _any_yaw_memo: dict[tuple[float, float, float], list[np.ndarray] | None]
+    _any_yaw_memo: dict[tuple[float, float, float], VerifiedSolutions | None]
     _grasp_yaw_count: int | None
     _grasp_yaw_period: float | None
 
@@ -74,8 +99,15 @@ class GoalSearch:
         One IK solution per branch (:meth:`_branch_solutions`); the yaw joint then gives every other tool yaw
         without another solve, in each of its turns that the joint's range allows (one more turn each way for a
         joint of more than a turn). A yaw joint of less than a full turn cannot reach every yaw from one
-        solution: each requested yaw is then solved. Every goal is checked by forward kinematics.
+        solution: each requested yaw is then solved. Every IK solution is checked by forward kinematics; the goals
+        turned from it by the yaw joint share its position and down-ness, and their tool yaws follow from its own
+        (the yaw joint turns the tool about its approach axis through the tool frame's origin: derive_facts).
         """
+        if yaws is None and wrists is not None:  # any yaw: the place's remembered solutions, turned to each wrist
+            got = self._any_yaw_goals(q_start, [(x, y)], z, wrists, lambda _xy: what)[0]
+            if isinstance(got, UnreachableError):
+                raise got
+            return got.candidates()
         yj, sign = self._yj, self.facts.yaw_sign
         lo, hi = self.kin.lower - 1e-9, self.kin.upper + 1e-9  # as kin.within_limits
         # the yaw joint turns one IK solution to every yaw when it spans a full turn; else each yaw is solved
@@ -87,61 +119,115 @@ class GoalSearch:
         solved: list[tuple[float, np.ndarray]] = []
         for yaw0 in targets:
             try:
-                solved += [(yaw0, q) for q in self._solutions(x, y, z, yaw0, q_start, what, yaws is None and wrists is not None)]
+                solved += [(yaw0, q) for q in self._branch_solutions(self.kin.top_down(x, y, z, yaw0), q_start, what)]
             except UnreachableError:
                 if len(targets) == 1:
                     raise
         if not solved:
             raise UnreachableError(what, "no inverse-kinematics branch inside the joint limits")
-        blocks = []
-        for yaw0, q in solved:
+        # verify each solution by forward kinematics (cheap, and it catches a model or IK mistake); the yaw joint
+        # turns the tool about its approach axis through the tool frame's origin (derive_facts checks it), so
+        # its other values keep that position and down-ness and turn the tool's yaw by ``sign`` times as much
+        Ts = self.kin.tool_poses(np.array([q for _yaw0, q in solved]))
+        ok = ((np.linalg.norm(Ts[:, :3, 3] - (x, y, z), axis=1) < K.GOAL_POSITION_TOL)
+              & (self.kin.down_components(Ts) < -1 + K.GOAL_DOWN_TOL)).tolist()
+        yaw_at = self.kin.yaws_of(Ts).tolist()  # each solution's tool yaw [rad]
+        blocks, yaw_blocks = [], []
+        for (yaw0, q), good_q, yaw_q in zip(solved, ok, yaw_at, strict=True):
+            if not good_q:
+                continue
             if yaws is None:
                 variants = list(wrists) if wrists is not None else [q[yj]]
             else:
                 variants = [wrap_angle(q[yj] + sign * (yw - yaw0)) for yw in yaws]  # tool yaw + d <=> yaw joint + sign d
             if hi[yj] - lo[yj] > 2 * math.pi + 1e-6 and yaws is not None:  # the same tool yaws a turn away
                 variants += [v + k * 2 * math.pi for v in variants for k in (-1, 1)]
-            rows = np.repeat(q[None, :], len(variants), axis=0)
-            rows[:, yj] = variants
+            vs = np.array(variants)
+            rows = np.repeat(q[None, :], len(vs), axis=0)
+            rows[:, yj] = vs
             blocks.append(rows)
-        qs = np.concatenate(blocks)
-        qs = qs[np.all((qs >= lo) & (qs <= hi), axis=1)]
-        qs = qs[_unique(qs)]
-        # verify each goal by forward kinematics (cheap, and it catches a model or IK mistake)
-        Ts = self.kin.tool_poses(qs)
-        ok = ((np.linalg.norm(Ts[:, :3, 3] - (x, y, z), axis=1) < K.GOAL_POSITION_TOL)
-              & (self.kin.down_components(Ts) < -1 + K.GOAL_DOWN_TOL))
+            yaw_blocks.append(yaw_q + sign * (vs - q[yj]))
+        if not blocks:
+            raise UnreachableError(what, "no inverse-kinematics branch inside the joint limits")
+        good, tool_yaws = np.concatenate(blocks), np.concatenate(yaw_blocks)
+        inside = np.all((good >= lo) & (good <= hi), axis=1)
+        good, tool_yaws = good[inside], tool_yaws[inside]
+        kept = _unique(good)
+        good, tool_yaws = good[kept], tool_yaws[kept]
+        tool_yaws = np.arctan2(np.sin(tool_yaws), np.cos(tool_yaws))  # as yaw_of: in (-pi, pi]
         if yaws is not None:  # and at one of the yaws asked for (a derived branch's yaw joint is set by FK)
-            got = self.kin.yaws_of(Ts)
-            ok &= np.min(np.abs(np.angle(np.exp(1j * (got[:, None] - np.asarray(yaws)[None, :])))), axis=1) < 1e-4
-        good, poses = qs[ok], Ts[ok]
+            keep = np.min(np.abs(np.angle(np.exp(1j * (tool_yaws[:, None] - np.asarray(yaws)[None, :])))), axis=1) < 1e-4
+            good, tool_yaws = good[keep], tool_yaws[keep]
         if not len(good):
             raise UnreachableError(what, "no inverse-kinematics branch inside the joint limits")
         lbs = lower_bound_many(q_start, good, self.vmax, self.amax)
-        yaws_out = self.kin.yaws_of(poses).tolist()
+        yaws_out = tool_yaws.tolist()
         return [GoalCandidate(good[i], float(lbs[i]), yaws_out[i]) for i in np.argsort(lbs).tolist()]
 
-    def _solutions(self, x: float, y: float, z: float, yaw0: float, q_start: np.ndarray, what: str,
-                   any_yaw: bool) -> list[np.ndarray]:
-        """:meth:`_branch_solutions` of the top-down pose at (x, y, z) [m] with tool yaw ``yaw0`` [rad].
+    def _any_yaw_goals(self, q_start: np.ndarray, points: Sequence[tuple[float, float]], z: float,
+                       wrists: Sequence[float], what: Callable[[tuple[float, float]], str]
+                       ) -> list[AnyYawGoals | UnreachableError]:
+        """The goals of a top-down tool at each of ``points`` ((x, y) [m], at height ``z`` [m]) at any yaw: every IK
+        branch with its yaw joint set to each of ``wrists`` [rad], ranked by lower bound from ``q_start``, as
+        :meth:`_candidates` gives them, for all points at once (one lower-bound evaluation for all their goals);
+        per point, the error it would raise (``what``: the place's name for it) when none is inside the limits.
 
-        With ``any_yaw`` (every yaw-joint value is then set by the caller, e.g. a release on a pad) the
-        solutions depend on the place alone, not on the start: they are remembered per place (a pad's places
-        are solved once per planner, also when unreachable; up to ``ABOVE_CACHE_SIZE`` places)."""
-        if not any_yaw:
-            return self._branch_solutions(self.kin.top_down(x, y, z, yaw0), q_start, what)
+        The solutions of a point depend on the point alone (:meth:`_any_yaw_solutions`). Two goals of one point
+        are the same goal only on one branch (branches differ in the other joints by ``BRANCH_DISTINCT``) at two
+        wrist values within 1e-6 rad: those are merged once, the first kept, as :func:`_unique` would."""
+        yj, sign = self._yj, self.facts.yaw_sign
+        lo, hi = self.kin.lower - 1e-9, self.kin.upper + 1e-9  # as kin.within_limits
+        w = np.array([v for v in wrists if lo[yj] <= v <= hi[yj]], dtype=float)
+        w = w[_unique(w[:, None])]
+        out: list[AnyYawGoals | UnreachableError] = []
+        blocks: list[np.ndarray] = []
+        for xy in points:
+            sols = self._any_yaw_solutions(xy[0], xy[1], z, q_start, what(xy))
+            inside = (np.zeros(0, dtype=bool) if sols is None else  # (the yaw joint is set to each of w)
+                      np.all((sols.q >= lo) & (sols.q <= hi) | (np.arange(len(lo)) == yj), axis=1))
+            if sols is None or not len(w) or not inside.any():
+                out.append(UnreachableError(what(xy), "no inverse-kinematics branch inside the joint limits"))
+                continue
+            Q, yaw_at = sols.q[inside], sols.yaw[inside]
+            rows = np.repeat(Q, len(w), axis=0)  # each branch at every wrist value, in that order
+            rows[:, yj] = np.tile(w, len(Q))
+            yaw = (yaw_at[:, None] + sign * (w[None, :] - Q[:, yj, None])).ravel()
+            out.append(AnyYawGoals(rows, np.arctan2(np.sin(yaw), np.cos(yaw)), np.zeros(0)))  # (as yaw_of: (-pi, pi])
+            blocks.append(rows)
+        if blocks:
+            lbs = lower_bound_many(q_start, np.concatenate(blocks), self.vmax, self.amax)
+            at = 0
+            for got in out:
+                if isinstance(got, AnyYawGoals):
+                    lb = lbs[at:at + len(got.q)]
+                    at += len(got.q)
+                    order = np.argsort(lb)
+                    got.q, got.yaw, got.lb = got.q[order], got.yaw[order], lb[order]
+        return out
+
+    def _any_yaw_solutions(self, x: float, y: float, z: float, q_start: np.ndarray, what: str) -> VerifiedSolutions | None:
+        """:meth:`_branch_solutions` of the top-down pose at (x, y, z) [m] whose yaw joint is set by the caller
+        (a release on a pad, a suction grasp), each checked by forward kinematics (its position and down-ness; the
+        goals turned from it by the yaw joint share them: the joint turns the tool about its approach axis through
+        the tool frame's origin, see ``derive_facts``), with its tool yaw; ``None`` when none is reachable.
+
+        They depend on the place alone, not on the start: they are remembered per place (a pad's places are
+        solved once per planner, also when unreachable; up to ``ABOVE_CACHE_SIZE`` places)."""
         key = (round(x, 7), round(y, 7), round(z, 7))
         if key not in self._any_yaw_memo:
             if len(self._any_yaw_memo) >= K.ABOVE_CACHE_SIZE:  # (a suction tool's grasps are any-yaw goals too)
                 self._any_yaw_memo.pop(next(iter(self._any_yaw_memo)))
+            yaw0 = arm_azimuth(np.array([x, y]), self.facts.azimuth_axis_xy)
             try:
-                self._any_yaw_memo[key] = self._branch_solutions(self.kin.top_down(x, y, z, yaw0), q_start, what)
+                Q = np.array(self._branch_solutions(self.kin.top_down(x, y, z, yaw0), q_start, what))
             except UnreachableError:
                 self._any_yaw_memo[key] = None
-        got = self._any_yaw_memo[key]
-        if got is None:
-            raise UnreachableError(what, "no inverse-kinematics branch inside the joint limits")
-        return [q.copy() for q in got]
+            else:
+                Ts = self.kin.tool_poses(Q)
+                ok = ((np.linalg.norm(Ts[:, :3, 3] - (x, y, z), axis=1) < K.GOAL_POSITION_TOL)
+                      & (self.kin.down_components(Ts) < -1 + K.GOAL_DOWN_TOL))
+                self._any_yaw_memo[key] = VerifiedSolutions(Q[ok], self.kin.yaws_of(Ts)[ok]) if ok.any() else None
+        return self._any_yaw_memo[key]
 
     def _branch_solutions(self, T: np.ndarray, q_start: np.ndarray, what: str) -> list[np.ndarray]:
         """IK solutions of ``T``, one per branch: the one nearest the start first (:meth:`_ik`), then one per

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg import lapack
 
 from wsort.errors import UnreachableError
 from wsort.robots.derived import BranchSeeds, RobotFacts, arm_azimuth, derive_facts, find_branches, turn_seed
@@ -220,7 +221,11 @@ class ArmKinematics:
                 if big > IK_MAX_STEP:
                     dq *= IK_MAX_STEP / big
             else:
-                dq = Je.T @ np.linalg.solve(Je @ Je.T + _DAMPING, err)
+                # (LAPACK's dgesv, as np.linalg.solve calls it, without its wrapper: a quarter of a step's time)
+                _lu, _piv, x, info = lapack.dgesv(Je @ Je.T + _DAMPING, err)
+                if info != 0:
+                    return None
+                dq = Je.T @ x
             q = np.minimum(np.maximum(q + dq, lower), upper)
         return None
 

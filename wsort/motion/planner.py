@@ -32,6 +32,7 @@ The planner is built in layers, one concept per module:
 from __future__ import annotations
 
 import dataclasses
+import itertools
 import logging
 import math
 import time
@@ -50,6 +51,7 @@ from wsort.motion.collision import (
     cell_obstacles,
     cube_obstacle,
 )
+from wsort.motion.goals import AnyYawGoals, VerifiedSolutions
 from wsort.motion.kinematics import arm_kinematics, capture_configuration
 from wsort.motion.limits import lower_bound, lower_bound_matrix
 from wsort.motion.moves import GoalCandidate, Move, PathPlan, PlannerOptions, Timing, ToolAction, wrap_angle
@@ -96,7 +98,7 @@ class MotionPlanner(ShapedSearch):
         self._grasp_yaw_period = period
         self._rng = np.random.default_rng(K.RRT_SEED)
         self._above_memo: dict[tuple[tuple[float, ...], float, float, float], np.ndarray] = {}  # see _above_cached
-        self._any_yaw_memo: dict[tuple[float, float, float], list[np.ndarray] | None] = {}  # see _solutions
+        self._any_yaw_memo: dict[tuple[float, float, float], VerifiedSolutions | None] = {}  # see _any_yaw_solutions
         # IK waypoints per vertical part: the baseline stops only at the key waypoints
         self._pieces = 1 if o.stop_at_waypoints else K.VERTICAL_PIECES
 
@@ -244,32 +246,33 @@ class MotionPlanner(ShapedSearch):
         checked only if the search is about to shape them (see :meth:`_best_shaped`), colliding ones before it
         are dropped."""
         cands: list[GoalCandidate] = []
+        wrists = self._free_wrists(q_start)
         for slots in slot_sets:
-            ranked: list[list[GoalCandidate]] = []
-            for sx, sy in slots:
-                if len(ranked) >= K.PAD_SLOTS_RANKED:
+            # the goals of the first PAD_SLOTS_RANKED reachable slots not certainly blocked, solved together
+            ranked: list[tuple[float, AnyYawGoals, np.ndarray]] = []  # (least lb plus after, the goals, after [s])
+            todo = iter(p for p in slots if placed is None or not self._slot_blocked(p[0], p[1], placed))
+            while len(ranked) < K.PAD_SLOTS_RANKED:
+                batch = list(itertools.islice(todo, K.PAD_SLOTS_RANKED - len(ranked)))
+                if not batch:
                     break
-                if placed is not None and self._slot_blocked(sx, sy, placed):
-                    continue  # every goal there collides: no goal checks
-                try:
-                    got = self._candidates(q_start, sx, sy, self.z_release, None, f"{pad_color} pad at ({sx:.3f}, "
-                                           f"{sy:.3f}) m", self._free_wrists(q_start))
-                except UnreachableError:
-                    continue
-                after = (np.zeros(len(got)) if nxt is None else
-                         lower_bound_matrix(np.array([c.q_goal for c in got]), nxt, self.vmax, self.amax).min(axis=1))
-                for c, a in zip(got, after.tolist(), strict=True):
-                    c.free, c.after = None, a
-                ranked.append(got)
-            ranked.sort(key=lambda got: min(c.lb + c.after for c in got))
+                for got in self._any_yaw_goals(q_start, batch, self.z_release, wrists,
+                                               lambda p: f"{pad_color} pad at ({p[0]:.3f}, {p[1]:.3f}) m"):
+                    if isinstance(got, AnyYawGoals):
+                        after = (np.zeros(len(got.q)) if nxt is None else
+                                 lower_bound_matrix(got.q, nxt, self.vmax, self.amax).min(axis=1))
+                        ranked.append((float(np.min(got.lb + after)), got, after))
+            ranked.sort(key=lambda r: r[0])
             n_free = 0
-            for got in ranked:
+            for _key, slot, after in ranked:
                 if n_free >= K.PAD_SLOTS_SOLVED:
                     break
-                for i, c in enumerate(got):
+                got_c = slot.candidates()
+                for c, a in zip(got_c, after.tolist(), strict=True):
+                    c.free, c.after = None, a
+                for i, c in enumerate(got_c):
                     if self._goal_free(c, scene):
                         n_free += 1
-                        cands.extend(got[i:])
+                        cands.extend(got_c[i:])
                         break
             if cands:
                 break

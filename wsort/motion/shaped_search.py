@@ -30,7 +30,7 @@ from wsort.motion.collision import CollisionScene
 from wsort.motion.limits import check_limits
 from wsort.motion.moves import GoalCandidate, PathPlan, Timing, wrap_angle
 from wsort.motion.polyline_routes import PolylineRoutes
-from wsort.motion.shaping import ShapedPath, VerticalPart, ruckig_segment, vertical_part
+from wsort.motion.shaping import Segment, ShapedPath, VerticalPart, ruckig_segment, vertical_part
 from wsort.motion.timing import time_geometric_path
 from wsort.motion.trajectory import Trajectory
 
@@ -105,6 +105,28 @@ class Route:
         return out
 
 
+@dataclass(frozen=True)
+class Transfer:
+    """A shaped path before its transfer is raised (:meth:`ShapedSearch._transfer`): its straight parts (``None``:
+    none at that end), the time-optimal ruckig profile between their tops, and the states there (position [rad],
+    velocity [rad/s], acceleration [rad/s^2]) at the start's top and at the goal's top.
+
+    Its duration bounds the shaped path's from below: raising the transfer through a via state only adds a
+    constraint to a time-optimal profile between the same states."""
+
+    start: VerticalPart | None
+    end: VerticalPart | None
+    segment: Segment
+    top_start: tuple[np.ndarray, np.ndarray, np.ndarray]
+    top_end: tuple[np.ndarray, np.ndarray, np.ndarray]
+
+    @property
+    def duration(self) -> float:
+        """[s] the straight parts' and the unraised profile's design times."""
+        return ((self.start.duration if self.start is not None else 0.0) + self.segment.duration
+                + (self.end.duration if self.end is not None else 0.0))
+
+
 class ShapedSearch(PolylineRoutes):
     """The shaped route search (see the module docstring)."""
 
@@ -158,6 +180,7 @@ class ShapedSearch(PolylineRoutes):
         collided: dict[tuple[tuple[float, ...], Route], tuple[float, float]] = {}  # family -> (where, design time)
         pending: dict[tuple[tuple[float, ...], Route], float] = {}  # design time of a family's first shape
         hints: dict[tuple[int, Route], float] = {}  # where (fraction of the path) the route it changes collided
+        transfers: dict[tuple[int, Route], Transfer] = {}  # the unraised transfer of a (candidate, route) bounded
         checks = shapes = 0
         bad_starts: set[tuple[float | None, float, bool]] = set()  # (start height, its lean) whose own start part collides (for every goal)
         while (waiting or shaped) and checks < K.SHAPED_CHECKS and shapes < K.SHAPED_SHAPES:
@@ -177,9 +200,17 @@ class ShapedSearch(PolylineRoutes):
                     continue
                 if not self._goal_free(cands[i], scene):  # (checked only now: see the docstring)
                     continue
-                shapes += 1
+                transfer = transfers.get((i, route))
                 try:
-                    path = self._shape(q_start, cands[i], route, starts)
+                    if transfer is None:
+                        transfer = transfers[(i, route)] = self._transfer(q_start, cands[i], route, starts)
+                        bound = round(transfer.duration + cands[i].after, 6)
+                        if shaped and bound > shaped[0][0] and bound > key:  # it cannot beat the best shaped one
+                            heapq.heappush(waiting, (bound, next(seq), i, route))  # (yet: see the docstring)
+                            pending.setdefault(family, round(transfer.duration, 6))  # its siblings wait as for a shape
+                            continue
+                    shapes += 1
+                    path = self._shape(q_start, cands[i], route, starts, transfer)
                 except (PlanningError, UnreachableError) as exc:
                     skipped.append(f"{route.name}: {exc}")
                     continue
@@ -264,7 +295,10 @@ class ShapedSearch(PolylineRoutes):
         for lean in leans:
             leaning = dataclasses.replace(route, lean=lean)
             try:
-                other = self._shape(q_start, cand, leaning, starts)
+                transfer = self._transfer(q_start, cand, leaning, starts)
+                if transfer.duration >= path.duration - 1e-6:  # (a lower bound of its design: not faster)
+                    continue
+                other = self._shape(q_start, cand, leaning, starts, transfer)
             except (PlanningError, UnreachableError):
                 continue
             if other.duration < path.duration - 1e-6:
@@ -311,14 +345,12 @@ class ShapedSearch(PolylineRoutes):
         q_via, _qd = seg.state_at(seg.duration * via_at)
         return bool(self.kin.T_tool_to_base(q_via)[2, 3] >= self.options.clear_height)
 
-    def _shape(self, q_start: np.ndarray, cand: GoalCandidate, route: Route,
-               starts: dict[tuple[float, ...], VerticalPart]) -> ShapedPath:
-        """The shaped path (see :mod:`wsort.motion.shaping`) from ``q_start`` to ``cand`` on ``route``: its
-        straight parts (leaning by ``route.lean`` toward the other end), a ruckig transfer between their tops,
-        raised through a via state (at the route's fraction of the transfer's time) where the tool would be
-        lower than the route's transfer height."""
+    def _transfer(self, q_start: np.ndarray, cand: GoalCandidate, route: Route,
+                  starts: dict[tuple[float, ...], VerticalPart]) -> Transfer:
+        """The parts of the shaped path from ``q_start`` to ``cand`` on ``route`` before its transfer is raised:
+        the straight parts (leaning by ``route.lean`` toward the other end) and the ruckig profile between their
+        tops (see :meth:`_shape`)."""
         start = end = None
-        via_z = route.transfer_z
         if route.start is not None:
             hs = round(route.start, 6)
             ls = self._lean(q_start, cand.q_goal, route.lean.start, route.lean.start_along_faces)
@@ -332,8 +364,20 @@ class ShapedSearch(PolylineRoutes):
         zero = np.zeros_like(q_start)
         p0, v0, a0 = (start.q_top, start.qd_top, start.qdd_top) if start is not None else (q_start, zero, zero)
         p1, v1, a1 = (end.q_top, -end.qd_top, end.qdd_top) if end is not None else (cand.q_goal, zero, zero)
+        seg = ruckig_segment(p0, v0, p1, v1, self.vmax, self._amax_plan, self._jerk_plan, a0, a1)
+        return Transfer(start, end, seg, (p0, v0, a0), (p1, v1, a1))
+
+    def _shape(self, q_start: np.ndarray, cand: GoalCandidate, route: Route,
+               starts: dict[tuple[float, ...], VerticalPart], transfer: Transfer | None = None) -> ShapedPath:
+        """The shaped path (see :mod:`wsort.motion.shaping`) from ``q_start`` to ``cand`` on ``route``: its
+        straight parts (leaning by ``route.lean`` toward the other end), a ruckig transfer between their tops,
+        raised through a via state (at the route's fraction of the transfer's time) where the tool would be
+        lower than the route's transfer height. ``transfer``: its :meth:`_transfer`, when already made."""
+        t = transfer if transfer is not None else self._transfer(q_start, cand, route, starts)
+        start, end, seg = t.start, t.end, t.segment
+        (p0, v0, a0), (p1, v1, a1) = t.top_start, t.top_end
+        via_z = route.transfer_z
         jerk = self._jerk_plan
-        seg = ruckig_segment(p0, v0, p1, v1, self.vmax, self._amax_plan, jerk, a0, a1)
         q_via, qd_via = seg.state_at(seg.duration * route.via_at)
         T = self.kin.T_tool_to_base(q_via)
         if T[2, 3] >= via_z:
