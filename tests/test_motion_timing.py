@@ -121,22 +121,90 @@ def test_violating_parametrization_is_retimed_within_limits_or_rejected(monkeypa
         time_path(W, vmax, amax, RATE)
 
 
-@pytest.mark.parametrize("seed", range(6))
-def test_lean_toppra_gives_toppras_numbers(seed: int) -> None:
-    """The tight-loop TOPPRA returns exactly what toppra's own passes return (controllable sets, speeds)."""
-    from wsort.motion._toppra import LeanTOPPRA, toppra
-    from wsort.motion.timing import _constraints
-
+def _random_case(seed: int) -> tuple[BlendedPath, np.ndarray, np.ndarray]:
+    """A blended path through 2-5 random waypoints and random limits [rad/s], [rad/s^2]."""
     rng = np.random.default_rng(seed)
     W = np.cumsum(rng.uniform(-0.8, 0.8, (int(rng.integers(2, 6)), 6)), axis=0)
-    path = BlendedPath(W, [0.5] * (len(W) - 2))
-    vel, acc = _constraints(tuple(rng.uniform(0.5, 2.0, 6).tolist()), tuple(rng.uniform(1.0, 4.0, 6).tolist()))
-    out = []
-    for cls in (toppra.algorithm.TOPPRA, LeanTOPPRA):
-        algo = cls([vel, acc], path, gridpoints=path.gridpoints(), solver_wrapper="seidel",
-                   parametrizer="ParametrizeConstAccel")
-        algo.compute_parameterization(0.0, 0.0)
-        out.append(algo.problem_data)
-    assert out[1].return_code == out[0].return_code == toppra.algorithm.ParameterizationReturnCode.Ok
-    np.testing.assert_array_equal(out[1].sd_vec, out[0].sd_vec)
-    np.testing.assert_array_equal(out[1].K, out[0].K)
+    return BlendedPath(W, [0.5] * (len(W) - 2)), rng.uniform(0.5, 2.0, 6), rng.uniform(1.0, 4.0, 6)
+
+
+def _toppra_reference(path: object, grid: np.ndarray, vmax: np.ndarray, amax: np.ndarray, sd_start: float,
+                      sd_end: float) -> tuple[np.ndarray | None, list[object]]:
+    """toppra's own TOPPRA with the joint velocity and (interpolated) acceleration constraints: its speeds
+    (None on failure) and its constraint parameters at the gridpoints."""
+    from wsort.motion._toppra import toppra
+
+    tc = toppra.constraint
+    vel = tc.JointVelocityConstraint(np.stack([-vmax, vmax], axis=1))
+    acc = tc.JointAccelerationConstraint(np.stack([-amax, amax], axis=1),
+                                         discretization_scheme=tc.DiscretizationType.Interpolation)
+    algo = toppra.algorithm.TOPPRA([vel, acc], path, gridpoints=grid, solver_wrapper="seidel",
+                                   parametrizer="ParametrizeConstAccel")
+    algo.compute_parameterization(sd_start, sd_end)
+    data = algo.problem_data
+    ok = data.return_code == toppra.algorithm.ParameterizationReturnCode.Ok
+    params = [*vel.compute_constraint_params(path, grid), *acc.compute_constraint_params(path, grid)]
+    return (np.asarray(data.sd_vec) if ok else None), params
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_time_optimal_speeds_are_toppras_numbers(seed: int) -> None:
+    """The tight-loop TOPP-RA returns exactly what toppra's TOPPRA returns, from the same constraint parameters."""
+    from wsort.motion._toppra import GridRows, JointLimitRows, _create_velocity_constraint, time_optimal_speeds
+
+    path, vmax, amax = _random_case(seed)
+    grid = path.gridpoints()
+    _q, d1, d2 = path.derivatives(grid)
+    rows, limits = GridRows(grid, d1, d2), JointLimitRows(vmax, amax)
+    for sd_start, sd_end in ((0.0, 0.0), (0.0, 0.3), (0.2, 0.0)):
+        ref, params = _toppra_reference(path, grid, vmax, amax, sd_start, sd_end)
+        sd = time_optimal_speeds(rows, limits, sd_start, sd_end)
+        assert (sd is None) == (ref is None)
+        if ref is not None:
+            np.testing.assert_array_equal(sd, ref)
+    # the constraint parameters handed to the seidel wrapper are toppra's own
+    xbound = params[6]
+    _a, _b, xb = _create_velocity_constraint(d1, limits.vlim)
+    np.testing.assert_array_equal(xbound, np.stack([xb[:, 1], -np.asarray(xb)[:, 0]], axis=1))
+    for mine, theirs in zip((rows.a, rows.b, rows.c, limits.F, limits.g), params[7:12], strict=True):
+        np.testing.assert_array_equal(mine, theirs)
+    assert params[12] is None and params[13] is None
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_time_optimal_speeds_fail_where_toppra_fails(seed: int) -> None:
+    """Start speeds beyond what the path allows: no parametrization, as toppra finds none."""
+    from wsort.motion._toppra import GridRows, JointLimitRows, time_optimal_speeds
+
+    path, vmax, amax = _random_case(seed)
+    grid = path.gridpoints()
+    _q, d1, d2 = path.derivatives(grid)
+    for sd_start in (50.0, 1e3):
+        ref, _params = _toppra_reference(path, grid, vmax, amax, sd_start, 0.0)
+        assert ref is None
+        assert time_optimal_speeds(GridRows(grid, d1, d2), JointLimitRows(vmax, amax), sd_start, 0.0) is None
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_check_limits_is_the_largest_ratio_of_any_sample(seed: int) -> None:
+    """check_limits reduces per joint before dividing: the same ratios and joints as sample by sample."""
+    from wsort.motion.constants import LIMIT_ABS_TOL
+    from wsort.motion.trajectory import Trajectory
+
+    rng = np.random.default_rng(seed)
+    n_t = int(rng.integers(1, 40))
+    t = np.cumsum(rng.uniform(1e-3, 5e-3, n_t)) - 1e-3
+    t[0] = 0.0
+    qd, qdd = rng.normal(0, 1, (n_t, 6)), rng.normal(0, 3, (n_t, 6))
+    qd[rng.uniform(size=qd.shape) < 0.2] = 0.0  # within the absolute tolerance
+    vmax, amax = rng.uniform(0.5, 2, 6), rng.uniform(1, 4, 6)
+    rep = check_limits(Trajectory(t, np.zeros((n_t, 6)), qd, qdd), vmax, amax)
+    v = np.maximum(np.abs(qd) - LIMIT_ABS_TOL, 0.0) / vmax
+    acc = np.abs(qdd)
+    if n_t > 1:
+        mean = np.abs(np.diff(qd, axis=0)) / np.diff(t)[:, None]
+        acc = np.maximum(acc, np.vstack([mean, mean[-1:]]))
+    a = np.maximum(acc - LIMIT_ABS_TOL, 0.0) / amax
+    assert rep.velocity_ratio == float(v.max()) and rep.acceleration_ratio == float(a.max())
+    assert rep.worst_joint_velocity == int(np.argmax(v.max(axis=0)))
+    assert rep.worst_joint_acceleration == int(np.argmax(a.max(axis=0)))

@@ -116,14 +116,17 @@ def check_limits(traj: Trajectory, vmax: np.ndarray, amax: np.ndarray) -> LimitR
         vmax: [rad/s], shape (n,).
         amax: [rad/s^2], shape (n,).
     """
-    v = np.maximum(np.abs(traj.qd) - LIMIT_ABS_TOL, 0.0) / np.asarray(vmax)[None, :]
-    acc = np.abs(traj.qdd)
+    # Per joint the largest |qd| (|qdd|) is reduced first and then forgiven its tolerance and divided by the
+    # limit: both steps are monotone (so are their roundings), so this is the largest ratio of any sample, exactly,
+    # for a fraction of the arithmetic over every sample.
+    v = np.maximum(np.max(np.abs(traj.qd), axis=0) - LIMIT_ABS_TOL, 0.0) / np.asarray(vmax)
+    acc = np.max(np.abs(traj.qdd), axis=0)
     if len(traj.t) > 1:
         # the mean acceleration between samples (mean value theorem) catches velocity jumps that the
         # sampled accelerations cannot show
         mean = np.abs(np.diff(traj.qd, axis=0)) / np.diff(traj.t)[:, None]
-        acc = np.maximum(acc, np.vstack([mean, mean[-1:]]))
-    a = np.maximum(acc - LIMIT_ABS_TOL, 0.0) / np.asarray(amax)[None, :]
-    iv = int(np.argmax(v.max(axis=0))) if v.size else 0
-    ia = int(np.argmax(a.max(axis=0))) if a.size else 0
+        acc = np.maximum(acc, np.max(mean, axis=0))
+    a = np.maximum(acc - LIMIT_ABS_TOL, 0.0) / np.asarray(amax)
+    iv = int(np.argmax(v)) if v.size else 0
+    ia = int(np.argmax(a)) if a.size else 0
     return LimitReport(float(v.max(initial=0.0)), float(a.max(initial=0.0)), iv, ia)

@@ -29,7 +29,7 @@ from typing import Protocol
 import numpy as np
 
 from wsort.errors import PlanningError
-from wsort.motion._toppra import LeanTOPPRA, toppra
+from wsort.motion._toppra import GridRows, JointLimitRows, time_optimal_speeds
 from wsort.motion.constants import (
     LIMIT_RETRY_ROOM,
     LIMIT_RETRY_SCALES,
@@ -99,19 +99,22 @@ def time_geometric_path(path: TimablePath, vmax: np.ndarray, amax: np.ndarray, r
     """Time an already built path (a :class:`BlendedPath` or a shaped path) from rest to rest (see
     :func:`time_path`)."""
     grid = path.gridpoints()
+    interval = path.path_interval
+    if grid[0] != interval[0] or grid[-1] != interval[1]:
+        raise ValueError(f"gridpoints [{grid[0]}, {grid[-1]}] do not span the path {interval}")
     on_grid = _OnGrid(path, grid)
     d1, d2 = on_grid.d1, on_grid.d2
     report: LimitReport | None = None
     sv, sa = 1.0, TOPPRA_ACCEL_HEADROOM  # scales of the velocity and acceleration limits handed to TOPP-RA
     for attempt in range(len(LIMIT_RETRY_SCALES)):
         ends = (_rest_speed(d1[0], d2[0], sa * amax), _rest_speed(d1[-1], d2[-1], sa * amax))
-        sd = _toppra_speeds(on_grid, grid, sv * vmax, sa * amax, *ends)
+        sd = _toppra_speeds(on_grid, sv * vmax, sa * amax, *ends)
         if sd is None and ends != (0.0, 0.0):  # the largest end speed sits on the constraint: give it room
-            sd = _toppra_speeds(on_grid, grid, sv * vmax, sa * amax, 0.0, 0.0)
+            sd = _toppra_speeds(on_grid, sv * vmax, sa * amax, 0.0, 0.0)
         if sd is None:  # no parametrization at all: back off bluntly
             sv = sa = LIMIT_RETRY_SCALES[min(attempt + 1, len(LIMIT_RETRY_SCALES) - 1)]
             continue
-        traj = _sample(path, grid, sd, rate_hz)
+        traj = _sample(path, grid, sd, rate_hz, on_grid.q_ends)
         report = check_limits(traj, vmax, amax)
         if report.ok:
             if (sv, sa) != (1.0, TOPPRA_ACCEL_HEADROOM):
@@ -177,47 +180,22 @@ def _limits(vmax: np.ndarray, amax: np.ndarray, n: int) -> tuple[np.ndarray, np.
 
 
 @functools.lru_cache(maxsize=32)
-def _constraints(vmax: tuple[float, ...], amax: tuple[float, ...]) -> tuple[toppra.constraint.Constraint, ...]:
-    """toppra's joint velocity and acceleration constraints, built once per set of limits (building formats
-    the limits into strings, a large part of a short problem's cost)."""
-    v, a = np.array(vmax), np.array(amax)
-    vel = toppra.constraint.JointVelocityConstraint(np.stack([-v, v], axis=1))
-    acc = toppra.constraint.JointAccelerationConstraint(
-        np.stack([-a, a], axis=1), discretization_scheme=toppra.constraint.DiscretizationType.Interpolation)
-    return vel, acc
+def _constraints(vmax: tuple[float, ...], amax: tuple[float, ...]) -> JointLimitRows:
+    """The joint velocity [rad/s] and acceleration [rad/s^2] limits in the form TOPP-RA's LPs take them, built
+    once per set of limits (a path is timed against a handful of sets)."""
+    return JointLimitRows(np.array(vmax), np.array(amax))
 
 
 class _OnGrid:
-    """``path`` with its derivatives q'(s), q''(s) at the TOPP-RA gridpoints ``grid`` evaluated once: the end
-    speeds, both constraints of every parametrization attempt (velocity: q'; acceleration: q', q'') ask
-    for them. Any other query goes to the path."""
+    """``path``'s derivatives q'(s), q''(s) at the TOPP-RA gridpoints ``grid``, evaluated once: the end speeds
+    and every parametrization attempt (its constraint coefficients, :class:`GridRows`) ask for them; and the
+    positions of both ends [rad], for the sampled trajectory."""
 
     def __init__(self, path: TimablePath, grid: np.ndarray) -> None:
         self.path, self.grid = path, grid
-        _q, self.d1, self.d2 = path.derivatives(grid)  # shape (N + 1, n) each
-
-    @property
-    def dof(self) -> int:
-        return self.path.dof
-
-    @property
-    def length(self) -> float:
-        return self.path.length
-
-    @property
-    def path_interval(self) -> np.ndarray:
-        return self.path.path_interval
-
-    def __call__(self, path_positions: float | np.ndarray, order: int = 0) -> np.ndarray:
-        if order in (1, 2) and isinstance(path_positions, np.ndarray) and np.array_equal(path_positions, self.grid):
-            return (self.d1 if order == 1 else self.d2).copy()  # (toppra passes a copy of the grid)
-        return self.path(path_positions, order)
-
-    def derivatives(self, path_positions: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return self.path.derivatives(path_positions)
-
-    def gridpoints(self) -> np.ndarray:
-        return self.grid
+        q, self.d1, self.d2 = path.derivatives(grid)  # shape (N + 1, n) each
+        self.q_ends = q[[0, -1]]
+        self.rows = GridRows(grid, self.d1, self.d2)
 
 
 def _rest_speed(d1: np.ndarray, d2: np.ndarray, amax: np.ndarray) -> float:
@@ -232,34 +210,34 @@ def _rest_speed(d1: np.ndarray, d2: np.ndarray, amax: np.ndarray) -> float:
     if np.max(np.abs(d1)) > REST_TANGENT_TOL:
         return 0.0
     need = np.abs(d2)
-    if not np.any(need > 0):
+    moving = need > 0
+    if not moving.any():
         return 0.0
-    return float(np.sqrt(np.min(amax[need > 0] / need[need > 0])) * (1.0 - LIMIT_RETRY_ROOM))
+    return float(np.sqrt(np.min(amax[moving] / need[moving])) * (1.0 - LIMIT_RETRY_ROOM))
 
 
-def _toppra_speeds(path: TimablePath, grid: np.ndarray, vmax: np.ndarray, amax: np.ndarray,
-                   sd_start: float = 0.0, sd_end: float = 0.0) -> np.ndarray | None:
-    """Path speeds ``sd`` [1/s] at ``grid`` from TOPP-RA between the given end speeds (0: at rest);
+def _toppra_speeds(on_grid: _OnGrid, vmax: np.ndarray, amax: np.ndarray, sd_start: float = 0.0,
+                   sd_end: float = 0.0) -> np.ndarray | None:
+    """Path speeds ``sd`` [1/s] at the gridpoints from TOPP-RA between the given end speeds (0: at rest);
     None on failure."""
-    vel, acc = _constraints(tuple(vmax.tolist()), tuple(amax.tolist()))
-    algo = LeanTOPPRA([vel, acc], path, gridpoints=grid, solver_wrapper="seidel",
-                        parametrizer="ParametrizeConstAccel")
+    limits = _constraints(tuple(vmax.tolist()), tuple(amax.tolist()))
     try:
-        algo.compute_parameterization(sd_start, sd_end)
+        sd = time_optimal_speeds(on_grid.rows, limits, sd_start, sd_end)
     except Exception as exc:  # toppra raises bare exceptions from its solvers
         logger.debug("TOPP-RA raised %s: %s", type(exc).__name__, exc)
         return None
-    data = algo.problem_data
-    if data.return_code != toppra.algorithm.ParameterizationReturnCode.Ok or data.sd_vec is None:
-        return None
-    sd = np.asarray(data.sd_vec, dtype=float)
-    if sd.shape != grid.shape or not np.all(np.isfinite(sd)):
+    if sd is None or sd.shape != on_grid.grid.shape or not np.all(np.isfinite(sd)):
         return None
     return np.maximum(sd, 0.0)
 
 
-def _sample(path: TimablePath, ss: np.ndarray, sd: np.ndarray, rate_hz: float) -> Trajectory:
-    """Evaluate the constant-path-acceleration parametrization every ``1 / rate_hz`` s (see module doc)."""
+def _sample(path: TimablePath, ss: np.ndarray, sd: np.ndarray, rate_hz: float,
+            q_ends: np.ndarray | None = None) -> Trajectory:
+    """Evaluate the constant-path-acceleration parametrization every ``1 / rate_hz`` s (see module doc).
+
+    ``q_ends``: ``path`` at ``ss[0]`` and ``ss[-1]`` [rad], shape (2, n), when already known (the gridpoints'
+    evaluation has them: path evaluation is elementwise in ``s``, so they are the same numbers); else evaluated.
+    """
     ds = np.diff(ss)
     x = sd**2
     u = (x[1:] - x[:-1]) / (2.0 * ds)  # path acceleration on each interval [1/s^2]
@@ -269,13 +247,15 @@ def _sample(path: TimablePath, ss: np.ndarray, sd: np.ndarray, rate_hz: float) -
     ts = np.concatenate([[0.0], np.cumsum(2.0 * ds / vsum)])
     T = float(ts[-1])
     t = sample_times(T, rate_hz)
-    i = np.clip(np.searchsorted(ts, t, side="right") - 1, 0, len(ds) - 1)
+    # (np.minimum(np.maximum(.)) and tau * tau: np.clip and tau**2, with less overhead)
+    i = np.minimum(np.maximum(np.searchsorted(ts, t, side="right") - 1, 0), len(ds) - 1)
     tau = t - ts[i]
-    s = np.clip(ss[i] + sd[i] * tau + 0.5 * u[i] * tau**2, ss[0], ss[-1])
-    v = np.maximum(sd[i] + u[i] * tau, 0.0)
+    sd_i, u_i = sd[i], u[i]
+    s = np.minimum(np.maximum(ss[i] + sd_i * tau + 0.5 * u_i * (tau * tau), ss[0]), ss[-1])
+    v = np.maximum(sd_i + u_i * tau, 0.0)
     q, d1, d2 = path.derivatives(s)
     qd = d1 * v[:, None]
-    qdd = d2 * (v**2)[:, None] + d1 * u[i][:, None]
-    q[[0, -1]] = path(ss[[0, -1]])  # the exact ends
+    qdd = d2 * (v * v)[:, None] + d1 * u_i[:, None]
+    q[[0, -1]] = path(ss[[0, -1]]) if q_ends is None else q_ends  # the exact ends
     qd[0], qd[-1] = 0.0, 0.0
     return Trajectory(t, q, qd, qdd)
