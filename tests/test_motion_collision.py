@@ -162,3 +162,62 @@ def test_a_configuration_of_the_wrong_size_is_refused(setup) -> None:
     for query in (scene.clearance, scene.in_collision, scene.contact):
         with pytest.raises(ValueError):
             query(np.zeros(arm.nq - 1))
+
+
+def test_scenes_from_the_cached_layout_answer_as_scenes_built_from_scratch(setup) -> None:
+    """A scene takes its pair groups from a layout its arm caches (per carried box, box count and target index)
+    and its boxes' shapes from a cache of boxes: built after scenes of other boxes in every role, it answers
+    exactly as the same scene built with both caches emptied (the same path checks, clearances, contacts)."""
+    cell, kin, arm = setup
+    rng = np.random.default_rng(11)
+    carried = carried_cube(cell.cube.edge, 0.0115)
+    target = cube_obstacle("target", 0.22, 0.0, 0.3, cell.cube.edge, -0.001)
+    roles = [(None, None), (carried, None), (None, target), (carried, target)]
+
+    def obstacles() -> list[Obstacle]:
+        return cell_obstacles(cell) + [cube_obstacle(f"cube {i}", *rng.uniform([0.14, -0.14], [0.32, 0.14]),
+                                                     float(rng.uniform(0, math.pi)), cell.cube.edge) for i in range(4)]
+
+    seed = np.array([0.0, 0.0, 0.0, 0.0, 1.5708, 0.0])
+    paths = [BlendedPath(np.stack([kin.ik(top_down_pose(*rng.uniform([0.14, -0.16, 0.01], [0.32, 0.16, 0.12]), 0.0),
+                                          seed) for _ in range(2)]), []) for _ in range(8)]
+    n_free = 0
+    for carry, tgt in roles:
+        boxes = obstacles()
+        for other_carry, other_tgt in roles:  # the caches hold scenes of other boxes, of every role
+            CollisionScene(arm, obstacles(), other_carry, other_tgt).check_path(paths[0], paths[0].length)
+        cached = CollisionScene(arm, boxes, carry, tgt)
+        arm._layouts.clear()
+        collision._box_core.cache_clear()
+        fresh = CollisionScene(arm, boxes, carry, tgt)
+        assert fresh._layout is not cached._layout
+        for path in paths:
+            check = cached.check_path(path, path.length)
+            assert check == fresh.check_path(path, path.length)
+            n_free += check.free
+            for q in path(np.linspace(0.0, path.length, 5)):
+                assert cached.clearance(q) == fresh.clearance(q)
+                assert cached.contact(q) == fresh.contact(q)
+    assert 0 < n_free < 8 * len(roles)  # free and colliding paths were compared
+
+
+def test_the_layout_cache_is_keyed_on_what_the_pairs_depend_on(setup) -> None:
+    """The carried box, the number of boxes and which of them is the target each change a scene's pairs: each
+    combination has its own layout, and asking again gives the same one."""
+    cell, _kin, arm = setup
+    carried = carried_cube(cell.cube.edge, 0.0115)
+    n = 6
+    alone = arm.scene_layout(None, n, ())
+    assert arm.scene_layout(None, n, ()) is alone
+    carrying = arm.scene_layout(carried, n, ())
+    at_target = arm.scene_layout(carried, n, (n - 1,))
+    more = arm.scene_layout(None, n + 1, ())
+    other_cube = arm.scene_layout(carried_cube(cell.cube.edge, 0.02), n, ())
+    assert len({id(layout) for layout in (alone, carrying, at_target, more, other_cube)}) == 5
+    assert len(carrying.first) > len(alone.first)  # the carried cube against the boxes and the arm
+    assert len(at_target.first) == len(carrying.first) - 1  # the target is not paired with the carried cube
+    assert len(more.first) > len(alone.first)
+    # a scene's pairs are its layout's, in its pinocchio model's order
+    scene = CollisionScene(arm, cell_obstacles(cell) + [cube_obstacle("c", 0.2, 0.0, 0.0, cell.cube.edge)], carried)
+    pairs = [(cp.first, cp.second) for cp in scene._geom.collisionPairs]
+    assert pairs == list(zip(scene._layout.first.tolist(), scene._layout.second.tolist(), strict=True))

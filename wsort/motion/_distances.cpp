@@ -126,6 +126,8 @@ class Distances {
     }
     const long np = pair_first.shape(0);
     const long ng = share.shape(0);
+    functors_.reserve(np);  // built in place: no copies of their solvers when the vectors grow
+    requests_.reserve(np);
     if (lever.size() != ng * nq_) throw std::invalid_argument("lever: expected (n_groups, nq)");
     if (pair_second.shape(0) != np || pair_group.shape(0) != np)
       throw std::invalid_argument("pairs: expected pair_first, pair_second and pair_group of one length");
@@ -148,8 +150,15 @@ class Distances {
     touching_.assign(ng, false);
     oMi_.resize(nj);
     oMg_.resize(no);
+    q_now_.resize(nq_);
+    joint_stamp_.assign(nj, 0);
+    object_stamp_.assign(no, 0);
     lower_.resize(ng);
-    order_.resize(ng);
+    done_.resize(ng);
+    // the objects fixed in the base frame are placed once, as they would be placed at any q
+    oMi_[0] = Transform3s::Identity();
+    for (long o = 0; o < no; ++o)
+      if (object_joint_[o] == 0) oMg_[o] = oMi_[0] * object_placement_[o];
   }
 
   double clearance(Array q) {
@@ -245,21 +254,11 @@ class Distances {
     return need;
   }
 
+  // Place the geometry at q: the lower bounds now, the joints and objects when a distance needs them (most
+  // queries compute a few groups; placing every object at every query was a tenth of the walk's time).
   void place(const double* q) {
-    oMi_[0] = Transform3s::Identity();
-    for (long j = 1; j <= nq_; ++j) {
-      const double s = std::sin(q[j - 1]), c = std::cos(q[j - 1]);
-      Matrix3s R;
-      switch (aligned_[j]) {
-        case 0: R << 1, 0, 0, 0, c, -s, 0, s, c; break;
-        case 1: R << c, 0, s, 0, 1, 0, -s, 0, c; break;
-        case 2: R << c, -s, 0, s, c, 0, 0, 0, 1; break;
-        default: R = Eigen::AngleAxis<double>(q[j - 1], axis_[j]).toRotationMatrix();
-      }
-      const Transform3s liMi = placement_[j] * Transform3s(R, Vec3s::Zero());
-      oMi_[j] = oMi_[parent_[j]] * liMi;
-    }
-    for (size_t o = 0; o < oMg_.size(); ++o) oMg_[o] = oMi_[object_joint_[o]] * object_placement_[o];
+    std::copy(q, q + nq_, q_now_.begin());
+    ++stamp_;
     const long ng = static_cast<long>(share_.size());
     for (long i = 0; i < ng; ++i) {
       double b = 0.0;
@@ -270,20 +269,58 @@ class Distances {
     }
   }
 
+  // The groups in the order of their lower bounds (ties by index, as a stable sort orders them), each computed
+  // while its bound is below the least step clearance found. The next group is picked from those left when
+  // needed: most queries compute a few of the groups, and sorting them all took a tenth of a query.
   double clearance_placed(const double* q) {
-    std::iota(order_.begin(), order_.end(), 0L);
-    std::stable_sort(order_.begin(), order_.end(), [this](long a, long b) { return lower_[a] < lower_[b]; });
+    const long ng = static_cast<long>(lower_.size());
+    std::fill(done_.begin(), done_.end(), 0);
     double best = kInf;
-    for (const long i : order_) {
+    for (long n = 0; n < ng; ++n) {
+      long i = -1;
+      for (long k = 0; k < ng; ++k)
+        if (!done_[k] && (i < 0 || lower_[k] < lower_[i])) i = k;
       if (lower_[i] >= best) break;  // this group, and every later one, is no closer than the least found
+      done_[i] = 1;
       best = std::min(best, share_[i] * compute(i, q).second);
     }
     return best;
   }
 
+  // The pose of joint j at the placed configuration (oMi = oMparent * placement * R(axis, q), as pinocchio
+  // composes it), computed once per placement.
+  const Transform3s& joint_pose(long j) {
+    if (j == 0 || joint_stamp_[j] == stamp_) return oMi_[j];
+    const Transform3s& parent = joint_pose(parent_[j]);
+    const double qj = q_now_[j - 1];
+    const double s = std::sin(qj), c = std::cos(qj);
+    Matrix3s R;
+    switch (aligned_[j]) {
+      case 0: R << 1, 0, 0, 0, c, -s, 0, s, c; break;
+      case 1: R << c, 0, s, 0, 1, 0, -s, 0, c; break;
+      case 2: R << c, -s, 0, s, c, 0, 0, 0, 1; break;
+      default: R = Eigen::AngleAxis<double>(qj, axis_[j]).toRotationMatrix();
+    }
+    const Transform3s liMi = placement_[j] * Transform3s(R, Vec3s::Zero());
+    oMi_[j] = parent * liMi;
+    joint_stamp_[j] = stamp_;
+    return oMi_[j];
+  }
+
+  // The pose of object o at the placed configuration (fixed ones were placed by the constructor).
+  const Transform3s& object_pose(long o) {
+    const long j = object_joint_[o];
+    if (j == 0 || object_stamp_[o] == stamp_) return oMg_[o];
+    oMg_[o] = joint_pose(j) * object_placement_[o];
+    object_stamp_[o] = stamp_;
+    return oMg_[o];
+  }
+
   double pair_distance(long k) {  // as pinocchio::computeDistance
     results_[k].clear();
-    functors_[k](oMg_[first_[k]], oMg_[second_[k]], requests_[k], results_[k]);
+    const Transform3s& a = object_pose(first_[k]);
+    const Transform3s& b = object_pose(second_[k]);
+    functors_[k](a, b, requests_[k], results_[k]);
     return results_[k].min_distance;
   }
 
@@ -334,7 +371,10 @@ class Distances {
   std::vector<std::vector<long>> pairs_of_;
   std::vector<double> share_, lever_, q_at_, c_at_, lower_;
   std::vector<char> touching_;
-  std::vector<long> order_;
+  std::vector<char> done_;  // clearance_placed: the groups already taken
+  std::vector<double> q_now_;  // the placed configuration
+  unsigned long stamp_ = 0;  // counts the placements; a joint's or object's pose is current when its stamp is this
+  std::vector<unsigned long> joint_stamp_, object_stamp_;
   std::vector<Transform3s> oMi_, oMg_;
   std::vector<coal::ComputeDistance> functors_;
   std::vector<coal::DistanceRequest> requests_;

@@ -45,10 +45,12 @@ from wsort.motion.distance_core import (
     distance_core,
     relative_levers,
     shape_spec,
+    shared_shape,
 )
 from wsort.robots.model import build_models
 from wsort.robots.spec import RobotSpec
 
+LAYOUT_CACHE_SIZE = 256  # pair layouts an arm keeps (per carried box, box count and target index; see scene_layout)
 JOINT_LIMIT_TOL = 1e-6  # [rad] a checked path may pass a joint's position limit by this much (rounding)
 DEFAULT_CORE = os.environ.get("WSORT_DISTANCE_CORE", "auto")  # see CollisionScene: auto, compiled or python
 
@@ -140,6 +142,8 @@ class ArmCollisionModel:
         self.self_pairs = self._self_pairs()
         self.lower = self.model.lowerPositionLimit.copy()  # [rad]
         self.upper = self.model.upperPositionLimit.copy()  # [rad]
+        self.lower_tol = self.lower - JOINT_LIMIT_TOL  # [rad] the least position a checked path may take
+        self.upper_tol = self.upper + JOINT_LIMIT_TOL  # [rad] the greatest
         revolute = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"}
         if self.nq != self.model.njoints - 1 or any(self.model.joints[j].shortname() not in revolute
                                                     for j in range(1, self.model.njoints)):
@@ -159,6 +163,7 @@ class ArmCollisionModel:
             for j in range(1, self.model.njoints)])
         self.lever = self._levers(robot)
         self._parts: dict[CarriedBox | None, _ArmPart] = {}
+        self._layouts: dict[tuple[CarriedBox | None, int, tuple[int, ...]], _Layout] = {}
 
     def _self_pairs(self) -> list[tuple[int, int]]:
         """Pairs of arm objects to check: not on one joint, not on a parent and its child joint, and not a pair
@@ -180,6 +185,18 @@ class ArmCollisionModel:
         if carried not in self._parts:
             self._parts[carried] = _ArmPart.build(self, carried)
         return self._parts[carried]
+
+    def scene_layout(self, carried: CarriedBox | None, n_boxes: int, targets: tuple[int, ...]) -> _Layout:
+        """The pair groups of a :class:`CollisionScene` carrying ``carried`` among ``n_boxes`` boxes, those at
+        ``targets`` (indices) being the target (cached: they depend on nothing else, and building them was most
+        of a scene's construction)."""
+        key = (carried, n_boxes, targets)
+        layout = self._layouts.get(key)
+        if layout is None:
+            if len(self._layouts) >= LAYOUT_CACHE_SIZE:  # a bound on the memory, never reached by planning
+                self._layouts.clear()
+            layout = self._layouts[key] = _Layout.build(self.scene_part(carried), self.nq, n_boxes, targets)
+        return layout
 
     def object_lever(self, obj: pin.GeometryObject) -> np.ndarray:
         """Per joint, a bound [m] on the distance from the joint's axis to any point of ``obj`` (placed on
@@ -233,6 +250,7 @@ class _ArmPart:
         placements: Per object, its pose in its joint's frame, shape (n_objects, 4, 4).
         shapes: Per object, its shape for the compiled distance core (:func:`core_shape`; ``None``: a shape it
             does not know).
+        names: Per object, its name.
     """
 
     model: pin.GeometryModel
@@ -245,6 +263,7 @@ class _ArmPart:
     parents: np.ndarray
     placements: np.ndarray
     shapes: list[ShapeSpec | object | None]
+    names: list[str]
 
     @staticmethod
     def build(arm: ArmCollisionModel, carried: CarriedBox | None) -> _ArmPart:
@@ -272,7 +291,79 @@ class _ArmPart:
         return _ArmPart(gm, carried_id, [i for i in moving if parents[i] != arm.tool_joint],
                         [i for i in moving if parents[i] == arm.tool_joint], [g for g in groups if g], levers, moves,
                         np.array(parents, dtype=int), np.array([o.placement.homogeneous for o in objs]),
-                        [core_shape(shape_spec(o.geometry)) for o in objs])
+                        [core_shape(shape_spec(o.geometry)) for o in objs], [o.name for o in objs])
+
+
+@dataclass(frozen=True)
+class _Layout:
+    """The pair groups of every scene of one arm part (:class:`_ArmPart`) among a number of boxes: they depend on
+    the part, the boxes' count and which of them is the target, not on where the boxes are or how large.
+
+    Object indices: the part's objects, then the boxes in order. Pairs are in the model's order ((first,
+    second) row-major, as ``GeometryModel.setCollisionPairs`` makes them).
+
+    Attributes:
+        masks: Per group, its pairs, shape (n_groups, n_objects, n_objects).
+        pair_matrix: Every pair (any group's), shape (n_objects, n_objects).
+        group_of: Per pair, its group.
+        first, second: Per pair, its two objects, shape (n_pairs,) each.
+        share: Per group, the factor of its step clearance (1 with an obstacle, 0.5 between two moving bodies).
+        lever: Per group and joint, the bound [m per rad] on how fast its step clearance changes, shape
+            (n_groups, nq).
+        n_env: The groups with a box come first: how many.
+        parents: Per object, its joint (0 for a box), shape (n_objects,).
+    """
+
+    masks: np.ndarray
+    pair_matrix: np.ndarray
+    group_of: list[int]
+    first: np.ndarray
+    second: np.ndarray
+    share: np.ndarray
+    lever: np.ndarray
+    n_env: int
+    parents: np.ndarray
+
+    @staticmethod
+    def build(part: _ArmPart, nq: int, n_boxes: int, targets: tuple[int, ...]) -> _Layout:
+        """Groups of pairs: per box, the bodies on the tool joint (the fastest, and the nearest at a grasp or a
+        release) apart from the others (a target box is not paired with the carried one); then the arm's
+        self-collision groups (see :class:`_ArmPart`)."""
+        n_part = len(part.parents)
+        groups: list[tuple[list[tuple[int, int]], float]] = []
+        for k in range(n_boxes):
+            oid = n_part + k
+            on_tool = part.on_tool + ([part.carried_id] if part.carried_id is not None and k not in targets else [])
+            groups += [([(i, oid) for i in part.off_tool], 1.0), ([(i, oid) for i in on_tool], 1.0)]
+        groups = [g for g in groups if g[0]]
+        n_env = len(groups)
+        groups += [(pairs, 0.5) for pairs in part.self_groups]
+        pairs = [p for g, _ in groups for p in g]
+        first, second = (np.array(pairs, dtype=int).reshape(-1, 2).T if pairs else (np.zeros(0, int),) * 2)
+        lo, hi = np.minimum(first, second), np.maximum(first, second)
+        sizes = [len(g) for g, _ in groups]
+        group = np.repeat(np.arange(len(groups)), sizes)
+        n_objects = n_part + n_boxes
+        masks = np.zeros((len(groups), n_objects, n_objects), dtype=bool)  # per group: its pairs
+        masks[group, lo, hi] = True
+        in_model = np.lexsort((hi, lo))  # the pairs in the model's order
+        share = np.array([share for _, share in groups])  # step clearance = share * distance
+        # per group, the bound [m per rad] on how fast its step clearance changes: the largest of its pairs'
+        levers = np.zeros((n_objects, nq))  # per object and joint [m]: see ArmCollisionModel.object_lever
+        levers[:len(part.levers)] = part.levers
+        moves = np.zeros((n_objects, nq), dtype=bool)  # (object, joint): the joint moves the object
+        moves[:len(part.moves)] = part.moves
+        if pairs:
+            rel = relative_levers(levers, moves, pairs)
+            starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+            lever = share[:, None] * np.maximum.reduceat(rel, starts, axis=0)
+        else:
+            lever = np.zeros((0, nq))
+        out = _Layout(masks, np.any(masks, axis=0), group[in_model].tolist(), lo[in_model], hi[in_model], share,
+                      np.ascontiguousarray(lever), n_env, np.concatenate([part.parents, np.zeros(n_boxes, dtype=int)]))
+        for a in (out.masks, out.pair_matrix, out.first, out.second, out.share, out.lever, out.parents):
+            a.setflags(write=False)  # shared by every scene of the layout
+        return out
 
 
 @cache
@@ -352,50 +443,41 @@ class CollisionScene:
                  target: Obstacle | None = None, core: str | None = None) -> None:
         self.arm = arm
         part = arm.scene_part(carried)
-        gm = part.model.copy()  # the arm's objects (and the carried box); the obstacles are added here
-        # groups of pairs: per obstacle, the bodies on the tool joint (the fastest, and the nearest at a
-        # grasp or a release) apart from the others; then the arm's self-collision groups (see _ArmPart)
-        groups: list[tuple[list[tuple[int, int]], float]] = []
         boxes = list(obstacles) + ([target] if target is not None else [])
-        for ob in boxes:
-            oid = gm.addGeometryObject(_obstacle_object(ob))
-            on_tool = part.on_tool + ([part.carried_id] if part.carried_id is not None and ob is not target else [])
-            groups += [([(i, oid) for i in part.off_tool], 1.0), ([(i, oid) for i in on_tool], 1.0)]
-        groups = [g for g in groups if g[0]]
-        n_env = len(groups)
-        groups += [(pairs, 0.5) for pairs in part.self_groups]
-        pairs = [p for g, _ in groups for p in g]
-        first, second = (np.array(pairs, dtype=int).reshape(-1, 2).T if pairs else (np.zeros(0, int),) * 2)
-        lo, hi = np.minimum(first, second), np.maximum(first, second)
-        sizes = [len(g) for g, _ in groups]
-        group = np.repeat(np.arange(len(groups)), sizes)
-        n_objects = len(gm.geometryObjects)
-        self._masks = np.zeros((len(groups), n_objects, n_objects), dtype=bool)  # per group: its pairs
-        self._masks[group, lo, hi] = True
-        gm.setCollisionPairs(np.any(self._masks, axis=0))  # every pair, in the order (lo, hi) row-major
-        in_model = np.lexsort((hi, lo))  # the pairs in the model's order
-        self._group_of: list[int] = group[in_model].tolist()  # per pair of the model: its group
-        self._geom = gm
-        share = np.array([share for _, share in groups])  # step clearance = share * distance
-        # per group, the bound [m per rad] on how fast its step clearance changes: the largest of its pairs'
-        levers = np.zeros((n_objects, arm.nq))  # per object and joint [m]: see ArmCollisionModel.object_lever
-        levers[:len(part.levers)] = part.levers
-        moves = np.zeros((n_objects, arm.nq), dtype=bool)  # (object, joint): the joint moves the object
-        moves[:len(part.moves)] = part.moves
-        if pairs:
-            rel = relative_levers(levers, moves, pairs)
-            starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
-            lever = share[:, None] * np.maximum.reduceat(rel, starts, axis=0)
-        else:
-            lever = np.zeros((0, arm.nq))
-        objects = CoreObjects(np.concatenate([part.parents, np.zeros(len(boxes), dtype=int)]),
-                           np.concatenate([part.placements, np.array([ob.T_box_to_base() for ob in boxes]).reshape(-1, 4, 4)]),
-                           part.shapes + [("box", *ob.size) for ob in boxes], lo[in_model], hi[in_model])
-        self._core: DistanceCore = distance_core(arm, gm, objects, self._masks, self._group_of, share, lever, n_env,
-                                                   core if core is not None else DEFAULT_CORE)
+        # the pair groups depend on the boxes' count and on which of them is the target only: shared by scenes
+        layout = arm.scene_layout(carried, len(boxes), tuple(k for k, ob in enumerate(boxes) if ob is target))
+        self._layout = layout
+        self._boxes = boxes
+        self._part = part
+        self._names = part.names + [ob.name for ob in boxes]
+        self._masks = layout.masks
+        self._group_of = layout.group_of
+        self._geom_model: pin.GeometryModel | None = None
+        placed = [_box_core(ob) for ob in boxes]
+        objects = CoreObjects(layout.parents, np.concatenate([part.placements, np.array([p for p, _ in placed]
+                                                                                        ).reshape(-1, 4, 4)]),
+                              part.shapes + [shape for _, shape in placed], layout.first, layout.second)
+        self._core: DistanceCore = distance_core(arm, self._model, objects, layout.masks, layout.group_of,
+                                                 layout.share, layout.lever, layout.n_env,
+                                                 core if core is not None else DEFAULT_CORE)
         self.obstacles = tuple(obstacles)
         self.target = target
         self.carried = carried
+
+    @property
+    def _geom(self) -> pin.GeometryModel:
+        """The scene's pinocchio geometry model (the arm's objects, the carried box, then the boxes; the pairs of
+        every group), built when first asked: the Python core needs it, the compiled one does not."""
+        return self._model()
+
+    def _model(self) -> pin.GeometryModel:
+        if self._geom_model is None:
+            gm = self._part.model.copy()
+            for ob in self._boxes:
+                gm.addGeometryObject(_obstacle_object(ob))
+            gm.setCollisionPairs(self._layout.pair_matrix)  # every pair, in the order (lo, hi) row-major
+            self._geom_model = gm
+        return self._geom_model
 
     @property
     def core(self) -> str:
@@ -417,9 +499,8 @@ class CollisionScene:
         k = int(self._core.contact(np.asarray(q, dtype=float)))
         if k < 0:
             return None
-        g = self._geom
-        cp = g.collisionPairs[k]
-        return Contact(_pretty(g.geometryObjects[cp.first].name), _pretty(g.geometryObjects[cp.second].name))
+        layout = self._layout
+        return Contact(_pretty(self._names[layout.first[k]]), _pretty(self._names[layout.second[k]]))
 
     def clearance(self, q: np.ndarray) -> float:
         """Step clearance [m] at ``q``: min(obstacle clearance, self clearance / 2).
@@ -455,12 +536,17 @@ class CollisionScene:
         fine = max(8, int(math.ceil(s_end / 0.002)))
         ss = np.linspace(0.0, s_end, fine + 1)
         qs = path(ss)
-        outside = (qs < self.arm.lower - JOINT_LIMIT_TOL) | (qs > self.arm.upper + JOINT_LIMIT_TOL)
-        if outside.any():  # a profile between two states can overshoot a joint's range: no robot can follow it
+        arm = self.arm
+        # a profile between two states can overshoot a joint's range: no robot can follow it (the per-joint least
+        # and greatest first: most paths stay inside, and the element-wise test is only made for those that leave)
+        if (qs.min(axis=0) < arm.lower_tol).any() or (qs.max(axis=0) > arm.upper_tol).any():
+            outside = (qs < arm.lower_tol) | (qs > arm.upper_tol)
             k, j = np.argwhere(outside)[0]
-            return PathCheck(Contact(f"joint {self.arm.model.names[int(j) + 1]}", "its position limit"), float(ss[k]),
+            return PathCheck(Contact(f"joint {arm.model.names[int(j) + 1]}", "its position limit"), float(ss[k]),
                              n_probe, -math.inf)
-        cum = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(qs, axis=0)) @ self.arm.lever)])
+        cum = np.empty(len(qs))  # [m] the motion bound accumulated from the start, 0 at s = 0
+        cum[0] = 0.0
+        np.cumsum(np.abs(np.diff(qs, axis=0)) @ arm.lever, out=cum[1:])
         i, n_eval, lowest = self._core.walk(np.ascontiguousarray(qs), cum, float(floor))
         if i < 0:
             return PathCheck(None, float(s_end), n_probe + n_eval, lowest)
@@ -474,6 +560,15 @@ class CollisionScene:
             if c is not None:
                 return k, c
         return None
+
+
+@lru_cache(maxsize=1024)
+def _box_core(ob: Obstacle) -> tuple[np.ndarray, ShapeSpec | object]:
+    """The box's pose, shape (4, 4), and its shape for the compiled core, built once (cached: scenes share their
+    obstacles, the table and the pads every one)."""
+    T = ob.T_box_to_base()
+    T.setflags(write=False)
+    return T, shared_shape(("box", *ob.size))
 
 
 @lru_cache(maxsize=256)

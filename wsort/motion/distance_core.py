@@ -7,7 +7,7 @@ reference and the fallback) or compiled (``_distances.cpp``, coal from C++, buil
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from types import ModuleType
 from typing import TYPE_CHECKING, Protocol
@@ -184,20 +184,25 @@ class CoreObjects:
     second: np.ndarray
 
 
-def distance_core(arm: ArmCollisionModel, geom: pin.GeometryModel, objects: CoreObjects, masks: np.ndarray,
-                   group_of: list[int], share: np.ndarray, lever: np.ndarray, n_env: int, core: str) -> DistanceCore:
-    """The compiled core for this scene when ``core`` allows it and it can be used, else the Python one."""
+def distance_core(arm: ArmCollisionModel, geom: Callable[[], pin.GeometryModel], objects: CoreObjects,
+                  masks: np.ndarray, group_of: list[int], share: np.ndarray, lever: np.ndarray, n_env: int,
+                  core: str) -> DistanceCore:
+    """The compiled core for this scene when ``core`` allows it and it can be used, else the Python one.
+
+    ``geom`` makes the scene's pinocchio geometry model, which only the Python core uses (building it is most
+    of a scene's construction when the compiled core is used).
+    """
     if core not in ("auto", "compiled", "python"):
         raise ValueError(f"distance core {core!r}: expected auto, compiled or python")
     if core == "python":
-        return PyDistances(arm, geom, masks, group_of, share, lever, n_env)
+        return PyDistances(arm, geom(), masks, group_of, share, lever, n_env)
     why = compiled_core_unavailable()
     if why is None and any(s is None for s in objects.shapes):
         why = "the geometry has shapes other than boxes, cylinders, spheres, capsules and convex hulls"
     if why is not None:
         if core == "compiled":
             raise RuntimeError(f"the compiled distance core cannot be used: {why}")
-        return PyDistances(arm, geom, masks, group_of, share, lever, n_env)
+        return PyDistances(arm, geom(), masks, group_of, share, lever, n_env)
     return _compiled.Distances(  # type: ignore[union-attr]
         arm.joint_parents, arm.joint_placements, arm.joint_axes, objects.parents, objects.placements, objects.shapes,
         objects.first, objects.second, np.array(group_of, dtype=int), share, np.ascontiguousarray(lever), n_env)
@@ -240,12 +245,16 @@ def shape_spec(g: coal.CollisionGeometry) -> ShapeSpec | None:
 
 
 def core_shape(spec: ShapeSpec | None) -> ShapeSpec | object | None:
-    """``spec`` as scenes hand it to the compiled core: a convex hull built there once (``_distances.Shape``,
-    shared by every scene of the arm: building a hull's neighbour lists took ~2 ms per Panda scene), any other
-    shape as its description (cheap to build)."""
-    if spec is None or spec[0] != "convex" or _compiled is None:
-        return spec
-    return _compiled.Shape(spec)
+    """``spec`` as scenes hand it to the compiled core: built there once (``_distances.Shape``, shared by every
+    scene of the arm: building a hull's neighbour lists took ~2 ms per Panda scene, and even a box built per
+    scene was a tenth of a scene's construction), ``None`` as it is."""
+    return None if spec is None else shared_shape(spec)
+
+
+def shared_shape(spec: ShapeSpec) -> ShapeSpec | object:
+    """The compiled core's shape built from ``spec`` once, for any number of scenes (``_distances.Shape``), or
+    ``spec`` itself when the compiled core is not there."""
+    return spec if _compiled is None else _compiled.Shape(spec)
 
 
 def relative_levers(levers: np.ndarray, moves: np.ndarray, pairs: Sequence[tuple[int, int]]) -> np.ndarray:
