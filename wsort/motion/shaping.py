@@ -221,29 +221,29 @@ def ruckig_segment(p0: np.ndarray, v0: np.ndarray, p1: np.ndarray, v1: np.ndarra
     velocity and acceleration limits and the jerk limit ``jmax`` [rad/s^3] (``inf``: accelerations change
     in steps), starting and ending with accelerations ``a0`` and ``a1`` [rad/s^2] (default zero; ignored
     without a jerk limit)."""
+    # (plain floats: the solve itself takes a tenth of the time numpy's small-array calls around it did)
     n = len(p0)
-    vmax, amax = np.asarray(vmax, dtype=float), np.asarray(amax, dtype=float)
-    v_over = vmax * (1.0 + 1e-9)
-    for name, v in (("start", v0), ("end", v1)):
-        if (np.abs(v) > v_over).any():
+    vm, am = np.asarray(vmax, dtype=float).tolist(), np.asarray(amax, dtype=float).tolist()
+    v0l, v1l = np.asarray(v0, dtype=float).tolist(), np.asarray(v1, dtype=float).tolist()
+    for name, v in (("start", v0l), ("end", v1l)):
+        if any(abs(x) > m * (1.0 + 1e-9) for x, m in zip(v, vm, strict=True)):
             raise PlanningError(f"the {name} velocity {np.round(v, 3).tolist()} rad/s exceeds the limits")
     # a boundary speed exactly at a limit (a cruise state) comes back a rounding error above it
-    # (np.minimum(np.maximum(.)): np.clip, with less overhead)
-    v_in = vmax * (1.0 - 1e-12)
-    v0 = np.minimum(np.maximum(v0, -v_in), v_in)
-    v1 = np.minimum(np.maximum(v1, -v_in), v_in)
-    inp = InputParameter(n)
-    inp.current_position = p0.tolist()
-    inp.current_velocity = v0.tolist()
+    v_in = [m * (1.0 - 1e-12) for m in vm]
     finite = math.isfinite(jmax)
-    inp.current_acceleration = (np.minimum(np.maximum(a0, -amax), amax).tolist() if a0 is not None and finite
-                                else [0.0] * n)
-    inp.target_position = p1.tolist()
-    inp.target_velocity = v1.tolist()
-    inp.target_acceleration = (np.minimum(np.maximum(a1, -amax), amax).tolist() if a1 is not None and finite
-                               else [0.0] * n)
-    inp.max_velocity = vmax.tolist()
-    inp.max_acceleration = amax.tolist()
+
+    def within(x: Sequence[float], lim: Sequence[float]) -> list[float]:
+        return [min(max(xi, -li), li) for xi, li in zip(x, lim, strict=True)]  # (as np.minimum(np.maximum(.)))
+
+    inp = InputParameter(n)
+    inp.current_position = np.asarray(p0, dtype=float).tolist()
+    inp.current_velocity = within(v0l, v_in)
+    inp.current_acceleration = within(np.asarray(a0, dtype=float).tolist(), am) if a0 is not None and finite else [0.0] * n
+    inp.target_position = np.asarray(p1, dtype=float).tolist()
+    inp.target_velocity = within(v1l, v_in)
+    inp.target_acceleration = within(np.asarray(a1, dtype=float).tolist(), am) if a1 is not None and finite else [0.0] * n
+    inp.max_velocity = vm
+    inp.max_acceleration = am
     inp.max_jerk = [float(jmax)] * n
     traj = RuckigTrajectory(n)
     try:
