@@ -145,7 +145,11 @@ class ShapedSearch(PolylineRoutes):
         shaped (IK of its vertical parts, ruckig) only while the candidate's lower bound is below the least
         design time shaped but not yet checked (it could not be faster otherwise); shaped ones are
         collision-checked in order of design time. So no candidate is given up for a slower one, yet
-        usually one or two are shaped and only the winner is timed by TOPP-RA.
+        usually one or two are shaped and only the winner is timed by TOPP-RA. Before a candidate is raised
+        through its via state (an IK solve and two more profiles), its unraised transfer (:meth:`_transfer`), a
+        tighter lower bound, is compared with the least design time shaped: when it cannot beat it, the candidate
+        is set aside with that bound as its key (and its wrist-turn siblings wait for its turn as they would for
+        its shape), the same search with fewer shapes.
 
         Shortcuts: a contact inside the start's own vertical part rules out that start height for every
         candidate; with ``group_wrists`` (a place), the wrist turns of one slot and branch are a family that
@@ -179,6 +183,8 @@ class ShapedSearch(PolylineRoutes):
                     if group_wrists and cands else [(float(i),) for i in range(len(cands))])
         collided: dict[tuple[tuple[float, ...], Route], tuple[float, float]] = {}  # family -> (where, design time)
         pending: dict[tuple[tuple[float, ...], Route], float] = {}  # design time of a family's first shape
+        # a family whose first member to be shaped was set aside by its bound: that member and its key
+        bounded: dict[tuple[tuple[float, ...], Route], tuple[int, float]] = {}
         hints: dict[tuple[int, Route], float] = {}  # where (fraction of the path) the route it changes collided
         transfers: dict[tuple[int, Route], Transfer] = {}  # the unraised transfer of a (candidate, route) bounded
         checks = shapes = 0
@@ -193,6 +199,13 @@ class ShapedSearch(PolylineRoutes):
                     where, dur = collided[family]
                     self._push_successors(i, route, where, max(dur + cands[i].after, key), waiting, seen, seq, hints)
                     continue
+                if family in bounded and bounded[family][0] != i:  # the family's first member is set aside: its
+                    # siblings wait for its turn, as they would for its shape (below); once its turn has come
+                    # (it was shaped, or dropped), they go on
+                    if key < bounded[family][1]:
+                        heapq.heappush(waiting, (bounded[family][1], next(seq), i, route))
+                        continue
+                    del bounded[family]
                 if family in pending and pending[family] + cands[i].after > key:  # a sibling is shaped and not
                     # yet checked: its time is this one's too when the wrist does not limit the move, so wait for
                     # its verdict
@@ -207,13 +220,15 @@ class ShapedSearch(PolylineRoutes):
                         bound = round(transfer.duration + cands[i].after, 6)
                         if shaped and bound > shaped[0][0] and bound > key:  # it cannot beat the best shaped one
                             heapq.heappush(waiting, (bound, next(seq), i, route))  # (yet: see the docstring)
-                            pending.setdefault(family, round(transfer.duration, 6))  # its siblings wait as for a shape
+                            if family not in pending and family not in bounded:  # its siblings wait for its turn
+                                bounded[family] = (i, bound)
                             continue
                     shapes += 1
                     path = self._shape(q_start, cands[i], route, starts, transfer)
                 except (PlanningError, UnreachableError) as exc:
                     skipped.append(f"{route.name}: {exc}")
                     continue
+                bounded.pop(family, None)
                 pending.setdefault(family, round(path.duration, 6))
                 # equal times (a wrist turn that does not limit the move): the least turn, not rounding noise
                 heapq.heappush(shaped, (round(path.duration + cands[i].after, 6), _wrist_turn(cands[i], q_start, self._yj),
