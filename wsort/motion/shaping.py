@@ -163,20 +163,22 @@ class Segment:
     def _table(self) -> _Tables:
         if self._tables is None:
             T = self._duration
-            profs = self._traj.profiles[0]
-            # per joint (rows): its phases' durations, and its state and jerk at the start of each phase
-            dur = np.array([prof.t for prof in profs], dtype=float)
-            tk = np.zeros((self._dof, dur.shape[1] + 1))  # each joint's phase boundaries
+            # per joint (rows): its phases' durations, and its state and jerk at the start of each phase (one
+            # array of every profile's numbers: t (m phases), p, v, a (m + 1 states), j (m))
+            rows = np.array([prof.t + prof.p + prof.v + prof.a + prof.j for prof in self._traj.profiles[0]],
+                            dtype=float)
+            m = (rows.shape[1] - 3) // 5
+            dur, p0, v0, a0 = rows[:, :m], rows[:, m:2 * m], rows[:, 2 * m + 1:3 * m + 1], rows[:, 3 * m + 2:4 * m + 2]
+            j0 = rows[:, 4 * m + 3:]
+            tk = np.zeros((self._dof, m + 1))  # each joint's phase boundaries
             np.cumsum(dur, axis=1, out=tk[:, 1:])
             tk[:, -1] = T  # the synchronised duration (rounding)
-            p0, v0, a0 = (np.array([getattr(prof, x) for prof in profs], dtype=float)[:, :-1] for x in "pva")
-            j0 = np.array([prof.j for prof in profs], dtype=float)
-            knots = np.unique(np.clip(tk.ravel(), 0.0, T))
+            knots = np.unique(np.minimum(np.maximum(tk.ravel(), 0.0), T))
             starts = knots[:-1] if len(knots) > 1 else knots
-            k = np.empty((len(starts), self._dof), dtype=np.intp)  # each joint's phase at every merged start
-            for j in range(self._dof):
-                k[:, j] = np.searchsorted(tk[j], starts, side="right") - 1
-            np.clip(k, 0, p0.shape[1] - 1, out=k)
+            # each joint's phase at every merged start: how many of its boundaries are at or before it, less one
+            # (np.searchsorted(tk[j], starts, side="right") - 1, for all joints at once)
+            k = np.count_nonzero(tk[None, :, :] <= starts[:, None, None], axis=2) - 1
+            np.clip(k, 0, m - 1, out=k)
             cols = np.arange(self._dof)
             tau = starts[:, None] - tk[cols, k]
             pj, vj, aj, jj = p0[cols, k], v0[cols, k], a0[cols, k], j0[cols, k]
