@@ -214,3 +214,41 @@ def test_dynamic_programming_keeps_the_pushes_rules(cell: Cell, planner: MotionP
     assert sets.seconds == pytest.approx(each.seconds, abs=1e-9)
     at = {item: pos for pos, item in enumerate(sets.order)}
     assert at[3] < at[4] and at[3] < at[0] and at[4] < at[1] and sets.order[-1] < 3
+
+
+def test_a_greedy_bound_of_many_targets_makes_its_tables_on_demand(planner: MotionPlanner,
+                                                                 monkeypatch: pytest.MonkeyPatch) -> None:
+    """Beyond ``MAX_EXACT`` targets the order is greedy: it asks for about half the target-to-target tables and
+    keeps only its own order's. The bound is the one made with every table made up front."""
+    from wsort.config import load_scenarios
+    from wsort.motion import best_bound as bb
+
+    cell = planner.cell
+    cubes = placements(cell, load_scenarios(cell)["random"], 3, bb.MAX_EXACT + 2)
+    targets = [Target(c.x, c.y, c.yaw, c.color) for c in cubes]
+    q0 = planner.capture_configuration()
+    made: list[tuple[int, int]] = []
+    kept: list[set[tuple[int, int]]] = []
+
+    class Counted(bb._PairTables):
+        def __missing__(self, key: tuple[int, int]) -> np.ndarray:
+            made.append(key)
+            return super().__missing__(key)
+
+    class Eager(bb._PairTables):
+        def __init__(self, stops: bb._Stops, G: list[np.ndarray], R: list[object]) -> None:
+            super().__init__(stops, G, R)
+            for i, j in itertools.permutations(range(len(G)), 2):
+                self[(i, j)] = stops.via_each_release(G[i], R[i].q, G[j])  # type: ignore[attr-defined]
+            kept.append(self)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(bb, "_PairTables", Counted)
+    lazy = best_bound(planner, q0, targets)
+    monkeypatch.setattr(bb, "_PairTables", Eager)
+    eager = best_bound(planner, q0, targets)
+    assert (lazy.seconds, lazy.order, lazy.release_xy) == (eager.seconds, eager.order, eager.release_xy)
+    n = len(targets)
+    assert len(set(made)) == len(made) < n * (n - 1)  # each made once, not all of them
+    assert set(kept[0]) == set(itertools.pairwise(eager.order))  # only the order's own tables are kept
+    with pytest.raises(KeyError):
+        bb._PairTables(bb._Stops(planner), [np.zeros((1, 6))], [])[(0, 0)]

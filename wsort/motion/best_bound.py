@@ -178,6 +178,23 @@ class _Stops:
         return self.each_last_release(G, R).min(axis=1)
 
 
+class _PairTables(dict[tuple[int, int], np.ndarray]):
+    """The bounds [s] of target ``i``'s grasps x its pad's releases x target ``j``'s grasps, shape (M, K, L), per
+    pair of targets ``(i, j)``, made when first asked for and kept (a greedy order of many targets asks for
+    about half of the pairs, and keeps only its own). Other moves (to a push) are set in it."""
+
+    def __init__(self, stops: _Stops, G: Sequence[np.ndarray], R: Sequence[Releases]) -> None:
+        super().__init__()
+        self._stops, self._G, self._R = stops, G, R
+
+    def __missing__(self, key: tuple[int, int]) -> np.ndarray:
+        i, j = key
+        if i == j or not (0 <= i < len(self._G) and 0 <= j < len(self._G)):
+            raise KeyError(key)
+        table = self[key] = self._stops.via_each_release(self._G[i], self._R[i].q, self._G[j])
+        return table
+
+
 class BoundSolver:
     """:func:`best_bound` for one planner, remembering each pad's release candidates (they do not depend on
     where the arm is): the sorting loop asks it for the best order after every capture."""
@@ -232,7 +249,7 @@ def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Ta
     R = [rel[t.pad] for t in targets]
     start = [stops.move(q_start[None, :], g)[0] for g in G]  # (|G_i|,)
     last = [stops.each_last_release(g, r.q) for g, r in zip(G, R, strict=True)]  # (|G_i|, K)
-    each: dict[tuple[int, int], np.ndarray] = {}  # target i's grasps x its releases x the next item's first stops
+    each: dict[tuple[int, int], np.ndarray] = _PairTables(stops, G, R)  # i's grasps x its releases x the next stops
     fixed: dict[tuple[int, int], np.ndarray] = {}  # from a push (no release): its grasps x the next item's
     if sequential:
         view = np.atleast_2d(q_view)  # (k, n)
@@ -240,8 +257,7 @@ def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Ta
         from_view = [stops.move(view, g) for g in G]  # (k, |G_j|)
         for i in range(n - 1):  # the objects appear in their order
             each[(i, i + 1)] = np.min(to_view[i][:, :, :, None] + from_view[i + 1][None, None, :, :], axis=2)
-    else:
-        each.update({(i, j): stops.via_each_release(G[i], R[i].q, G[j]) for i in range(n) for j in range(n) if i != j})
+    # (else: target to target, each table made when the search first asks for it)
     n_items = n + len(pushes)
     after: dict[int, int] = {}  # item -> the push that must come before it
     for k, push in enumerate(pushes):
@@ -285,6 +301,8 @@ def best_bound(planner: MotionPlanner, q_start: np.ndarray, targets: Sequence[Ta
             seq.append(nxt)
             left.discard(nxt)
         orders = [tuple(seq)]
+        for m in set(each) - set(itertools.pairwise(seq)):  # the tables of the moves the order does not make
+            del each[m]
     work = n_items * 2 ** n_items if orders is None else len(orders)  # chain steps per part, about
     node, motion, settled = search.run(masks, orders, min(MAX_PARTS, max(1, MAX_CHAINS // work)), n_items, after)
     if node is None:
