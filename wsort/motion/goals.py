@@ -129,8 +129,7 @@ class GoalSearch:
         # turns the tool about its approach axis through the tool frame's origin (derive_facts checks it), so
         # its other values keep that position and down-ness and turn the tool's yaw by ``sign`` times as much
         Ts = self.kin.tool_poses(np.array([q for _yaw0, q in solved]))
-        ok = ((np.linalg.norm(Ts[:, :3, 3] - (x, y, z), axis=1) < K.GOAL_POSITION_TOL)
-              & (self.kin.down_components(Ts) < -1 + K.GOAL_DOWN_TOL)).tolist()
+        ok = self._top_down_at(Ts, x, y, z).tolist()
         yaw_at = self.kin.yaws_of(Ts).tolist()  # each solution's tool yaw [rad]
         blocks, yaw_blocks = [], []
         for (yaw0, q), good_q, yaw_q in zip(solved, ok, yaw_at, strict=True):
@@ -184,7 +183,7 @@ class GoalSearch:
         for xy in points:
             sols = self._any_yaw_solutions(xy[0], xy[1], z, q_start, what(xy))
             inside = (np.zeros(0, dtype=bool) if sols is None else  # (the yaw joint is set to each of w)
-                      np.all((sols.q >= lo) & (sols.q <= hi) | (np.arange(len(lo)) == yj), axis=1))
+                      np.all(((sols.q >= lo) & (sols.q <= hi)) | (np.arange(len(lo)) == yj), axis=1))
             if sols is None or not len(w) or not inside.any():
                 out.append(UnreachableError(what(xy), "no inverse-kinematics branch inside the joint limits"))
                 continue
@@ -224,10 +223,15 @@ class GoalSearch:
                 self._any_yaw_memo[key] = None
             else:
                 Ts = self.kin.tool_poses(Q)
-                ok = ((np.linalg.norm(Ts[:, :3, 3] - (x, y, z), axis=1) < K.GOAL_POSITION_TOL)
-                      & (self.kin.down_components(Ts) < -1 + K.GOAL_DOWN_TOL))
+                ok = self._top_down_at(Ts, x, y, z)
                 self._any_yaw_memo[key] = VerifiedSolutions(Q[ok], self.kin.yaws_of(Ts)[ok]) if ok.any() else None
         return self._any_yaw_memo[key]
+
+    def _top_down_at(self, Ts: np.ndarray, x: float, y: float, z: float) -> np.ndarray:
+        """Which tool poses ``Ts`` (K, 4, 4) are at (x, y, z) [m] within ``GOAL_POSITION_TOL`` and point down within
+        ``GOAL_DOWN_TOL``: the forward-kinematics check of an IK solution (it catches a model or IK mistake)."""
+        return ((np.linalg.norm(Ts[:, :3, 3] - (x, y, z), axis=1) < K.GOAL_POSITION_TOL)
+                & (self.kin.down_components(Ts) < -1 + K.GOAL_DOWN_TOL))
 
     def _branch_solutions(self, T: np.ndarray, q_start: np.ndarray, what: str) -> list[np.ndarray]:
         """IK solutions of ``T``, one per branch: the one nearest the start first (:meth:`_ik`), then one per
