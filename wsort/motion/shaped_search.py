@@ -186,7 +186,10 @@ class ShapedSearch(PolylineRoutes):
         # a family whose first member to be shaped was set aside by its bound: that member and its key
         bounded: dict[tuple[tuple[float, ...], Route], tuple[int, float]] = {}
         hints: dict[tuple[int, Route], float] = {}  # where (fraction of the path) the route it changes collided
-        transfers: dict[tuple[int, Route], Transfer] = {}  # the unraised transfer of a (candidate, route) bounded
+        # the unraised transfer of a candidate's straight parts (what it depends on of a route: the via state's
+        # height and place do not change it), and the (candidate, route) pairs set aside by it
+        transfers: dict[tuple[int, float | None, float | None, Lean], Transfer] = {}
+        set_aside: set[tuple[int, Route]] = set()
         checks = shapes = 0
         bad_starts: set[tuple[float | None, float, bool]] = set()  # (start height, its lean) whose own start part collides (for every goal)
         while (waiting or shaped) and checks < K.SHAPED_CHECKS and shapes < K.SHAPED_SHAPES:
@@ -213,12 +216,15 @@ class ShapedSearch(PolylineRoutes):
                     continue
                 if not self._goal_free(cands[i], scene):  # (checked only now: see the docstring)
                     continue
-                transfer = transfers.get((i, route))
                 try:
+                    t_key = (i, route.start, route.end, route.lean)
+                    transfer = transfers.get(t_key)
                     if transfer is None:
-                        transfer = transfers[(i, route)] = self._transfer(q_start, cands[i], route, starts)
+                        transfer = transfers[t_key] = self._transfer(q_start, cands[i], route, starts)
+                    if (i, route) not in set_aside:
                         bound = round(transfer.duration + cands[i].after, 6)
                         if shaped and bound > shaped[0][0] and bound > key:  # it cannot beat the best shaped one
+                            set_aside.add((i, route))
                             heapq.heappush(waiting, (bound, next(seq), i, route))  # (yet: see the docstring)
                             if family not in pending and family not in bounded:  # its siblings wait for its turn
                                 bounded[family] = (i, bound)
