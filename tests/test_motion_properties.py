@@ -7,6 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from wsort.motion.limits import bang_bang_time, lower_bound
+from wsort.motion.path import BlendedPath
 from wsort.motion.timing import time_path
 
 RATE = 240.0
@@ -35,5 +36,12 @@ def test_a_straight_joint_move_is_timed_at_its_lower_bound(q0: np.ndarray, q1: n
     traj = time_path(np.stack([q0, q1]), vmax, amax, RATE)
     lb = lower_bound(q0, q1, vmax, amax)
     assert traj.duration >= lb - 1.5 / RATE  # no trajectory beats the bound (up to one sample)
-    assert traj.duration <= lb * 1.02 + 2 / RATE  # and on a straight line, TOPP-RA reaches it
+    # and on a straight line TOPP-RA reaches it, but for its grid: its path acceleration is constant between
+    # gridpoints, so the speed-up and the slow-down each take their whole interval, at most one interval's time
+    # at the cruise speed more than bang-bang (a slow 3 rad move over 50 intervals: 0.23 s of 9.76)
+    path = BlendedPath(np.stack([q0, q1]), [])
+    u = (q1 - q0) / path.length  # dq/ds on the line
+    cruise = float(np.min(vmax / np.maximum(np.abs(u), 1e-12)))  # the path speed at the velocity limits [1/s]
+    grid_slack = 2 * float(np.max(np.diff(path.gridpoints()))) / cruise
+    assert traj.duration <= lb * 1.02 + 2 / RATE + grid_slack
     assert np.all(np.abs(traj.qd) <= v * (1 + 1e-3) + 1e-6)
