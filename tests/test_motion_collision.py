@@ -10,11 +10,10 @@ import pytest
 
 from wsort.config import load_cell
 from wsort.motion import collision, distance_core
+from wsort.motion.arm_collision import arm_collision_model, carried_cube
 from wsort.motion.collision import (
     CollisionScene,
     Obstacle,
-    arm_collision_model,
-    carried_cube,
     cell_obstacles,
     cube_obstacle,
 )

@@ -9,10 +9,9 @@ import numpy as np
 import pytest
 
 from wsort.config import load_cell
+from wsort.motion.arm_collision import arm_collision_model, carried_cube
 from wsort.motion.collision import (
     CollisionScene,
-    arm_collision_model,
-    carried_cube,
     cell_obstacles,
     cube_obstacle,
 )

@@ -117,7 +117,8 @@ def test_blocked_path_is_replanned(planner: MotionPlanner, q_capture: np.ndarray
     obs = planner.obstacles(extra=[wall])
     blocked = planner.plan_place(pick.trajectory.end, "red", obs)
     assert not blocked.route.startswith("direct")
-    from wsort.motion.collision import CollisionScene, carried_cube
+    from wsort.motion.arm_collision import carried_cube
+    from wsort.motion.collision import CollisionScene
     scene = CollisionScene(planner.arm, obs, carried_cube(planner.cell.cube.edge, planner.z_grasp))
     assert scene.first_collision(blocked.trajectory.q) is None  # every sample of the trajectory is free
     assert check_limits(blocked.trajectory, planner.vmax, planner.amax).ok

@@ -17,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 if TYPE_CHECKING:
-    from wsort.motion.collision import ArmCollisionModel
+    from wsort.motion.arm_collision import ArmCollisionModel
 
 ShapeSpec = tuple[str | float | np.ndarray, ...]  # a shape for the compiled core: its kind, then its parameters
 PAIRWISE = 3  # Python core: a group of at most this many pairs is computed pair by pair (else: activated, one call)
@@ -162,6 +162,14 @@ class PyDistances:
         self._c_at[i] = self._share_list[i] * d if d > 0.0 else -math.inf
         self._touching[i] = d <= 0.0
         return k, d
+
+
+def coal_box(size: Sequence[float]) -> coal.Box:
+    """A coal box of edges ``size`` [m] with its bounding box computed (coal's collision pre-filter uses it; a box
+    built from Python without it can be missed by ``computeCollisions`` while ``computeDistances`` sees it)."""
+    b = coal.Box(*size)
+    b.computeLocalAABB()
+    return b
 
 
 @dataclass(frozen=True)

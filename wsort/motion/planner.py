@@ -43,11 +43,10 @@ import numpy as np
 from wsort.config import Box2D, Cell
 from wsort.errors import PlanningError, UnreachableError
 from wsort.motion import constants as K
+from wsort.motion.arm_collision import arm_collision_model, carried_cube
 from wsort.motion.collision import (
     CollisionScene,
     Obstacle,
-    arm_collision_model,
-    carried_cube,
     cell_obstacles,
     cube_obstacle,
 )
