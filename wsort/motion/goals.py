@@ -34,7 +34,7 @@ class VerifiedSolutions:
     yaw: np.ndarray
 
 
-@dataclass
+@dataclass(frozen=True)
 class AnyYawGoals:
     """The goals of one place at any yaw, ranked by lower bound: configurations [rad] (K, n), tool yaws [rad]
     (K,), lower bounds from the start [s] (K,)."""
@@ -178,30 +178,33 @@ class GoalSearch:
         lo, hi = self.kin.lower - 1e-9, self.kin.upper + 1e-9  # as kin.within_limits
         w = np.array([v for v in wrists if lo[yj] <= v <= hi[yj]], dtype=float)
         w = w[_unique(w[:, None])]
-        out: list[AnyYawGoals | UnreachableError] = []
-        blocks: list[np.ndarray] = []
+        made: list[tuple[np.ndarray, np.ndarray] | UnreachableError] = []  # per point: its goals and tool yaws
         for xy in points:
-            sols = self._any_yaw_solutions(xy[0], xy[1], z, q_start, what(xy))
+            name = what(xy)
+            sols = self._any_yaw_solutions(xy[0], xy[1], z, q_start, name)
             inside = (np.zeros(0, dtype=bool) if sols is None else  # (the yaw joint is set to each of w)
                       np.all(((sols.q >= lo) & (sols.q <= hi)) | (np.arange(len(lo)) == yj), axis=1))
             if sols is None or not len(w) or not inside.any():
-                out.append(UnreachableError(what(xy), "no inverse-kinematics branch inside the joint limits"))
+                made.append(UnreachableError(name, "no inverse-kinematics branch inside the joint limits"))
                 continue
             Q, yaw_at = sols.q[inside], sols.yaw[inside]
             rows = np.repeat(Q, len(w), axis=0)  # each branch at every wrist value, in that order
             rows[:, yj] = np.tile(w, len(Q))
             yaw = (yaw_at[:, None] + sign * (w[None, :] - Q[:, yj, None])).ravel()
-            out.append(AnyYawGoals(rows, np.arctan2(np.sin(yaw), np.cos(yaw)), np.zeros(0)))  # (as yaw_of: (-pi, pi])
-            blocks.append(rows)
-        if blocks:
-            lbs = lower_bound_many(q_start, np.concatenate(blocks), self.vmax, self.amax)
-            at = 0
-            for got in out:
-                if isinstance(got, AnyYawGoals):
-                    lb = lbs[at:at + len(got.q)]
-                    at += len(got.q)
-                    order = np.argsort(lb)
-                    got.q, got.yaw, got.lb = got.q[order], got.yaw[order], lb[order]
+            made.append((rows, np.arctan2(np.sin(yaw), np.cos(yaw))))  # (as yaw_of: in (-pi, pi])
+        blocks = [m[0] for m in made if not isinstance(m, UnreachableError)]
+        lbs = lower_bound_many(q_start, np.concatenate(blocks), self.vmax, self.amax) if blocks else np.zeros(0)
+        out: list[AnyYawGoals | UnreachableError] = []
+        at = 0
+        for m in made:
+            if isinstance(m, UnreachableError):
+                out.append(m)
+                continue
+            rows, yaw = m
+            lb = lbs[at:at + len(rows)]
+            at += len(rows)
+            order = np.argsort(lb)
+            out.append(AnyYawGoals(rows[order], yaw[order], lb[order]))
         return out
 
     def _any_yaw_solutions(self, x: float, y: float, z: float, q_start: np.ndarray, what: str) -> VerifiedSolutions | None:

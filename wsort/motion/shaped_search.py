@@ -200,18 +200,6 @@ class ShapedSearch(PolylineRoutes):
                 family = (families[i], route)
                 if family in collided:  # a sibling collided on this route: go on to its changed routes
                     where, dur = collided[family]
-                    if (i, route) in set_aside:  # (had it not been set aside, it would be shaped already: its
-                        # changed routes are ranked by its design time, as below for a shaped one)
-                        if cands[i].free is False:
-                            continue
-                        try:
-                            path = self._shape(q_start, cands[i], route, starts,
-                                               transfers[(i, route.start, route.end, route.lean)])
-                        except (PlanningError, UnreachableError) as exc:
-                            skipped.append(f"{route.name}: {exc}")
-                            continue
-                        shapes += 1
-                        key = max(dur, path.duration) + cands[i].after
                     self._push_successors(i, route, where, max(dur + cands[i].after, key), waiting, seen, seq, hints)
                     continue
                 if family in bounded and bounded[family][0] != i:  # the family's first member is set aside: its
